@@ -1,0 +1,129 @@
+"""Geometric invariants every deposited pack satisfies (DESIGN.md section 4).
+
+`check_packing` measures, for any `Packing`, the worst overlap between two disks, the
+worst residual of a support contact, and lists the disks that break a rule. The tests and
+the stress campaign use it; it is also a cheap sanity check for packs read from files.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from porepack.packing import FLOOR, NONE, WALL, Packing
+
+__all__ = ["PackCheck", "check_packing", "overlaps"]
+
+
+@dataclass(frozen=True)
+class PackCheck:
+    """What `check_packing` found.
+
+    Attributes
+    ----------
+    worst_overlap : float
+        Largest overlap of two disks divided by the smaller radius (0 when none overlap).
+    worst_support : float
+        Largest gap or overlap of a support contact, divided by the smaller radius.
+    unsupported : numpy.ndarray
+        Indices of disks whose support record breaks the rule.
+    outside : numpy.ndarray
+        Indices of disks with a non-finite coordinate or x outside the strip.
+    """
+
+    worst_overlap: float
+    worst_support: float
+    unsupported: np.ndarray
+    outside: np.ndarray
+
+    def ok(self, tol: float = 1e-9) -> bool:
+        """True when every invariant holds to the relative tolerance ``tol``."""
+        return (
+            self.worst_overlap <= tol
+            and self.worst_support <= tol
+            and self.unsupported.size == 0
+            and self.outside.size == 0
+        )
+
+
+def overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of disks closer than the sum of their radii and their relative overlaps.
+
+    Returns ``(pairs, overlap)``: an ``(m, 2)`` index array and the overlap of each pair
+    divided by the smaller radius (positive values only).
+    """
+    x, y, r = packing.x, packing.y, packing.r
+    if packing.n < 2:
+        return np.empty((0, 2), dtype=np.int64), np.empty(0)
+    L = packing.width
+    periodic = packing.boundary == "periodic"
+    ymin = float(np.min(y - r))
+    span = float(np.max(y) - ymin) + 4.0 * float(np.max(r)) + 1.0
+    yy = y - ymin + float(np.max(r))
+    if periodic:
+        tree = cKDTree(np.c_[packing.strip.wrap(x), yy], boxsize=[L, 2.0 * span])
+    else:
+        tree = cKDTree(np.c_[x, yy])
+    pairs = tree.query_pairs(2.0 * float(np.max(r)), output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    dx = packing.strip.minimum_image(x[i] - x[j])
+    gap = np.hypot(dx, y[i] - y[j]) - (r[i] + r[j])
+    rel = -gap / np.minimum(r[i], r[j])
+    hit = rel > 0
+    return pairs[hit], rel[hit]
+
+
+def check_packing(packing: Packing) -> PackCheck:
+    """Measure overlaps, support residuals and rule violations of a pack."""
+    n = packing.n
+    x, y, r = packing.x, packing.y, packing.r
+    L = packing.width
+    strip = packing.strip
+    finite = np.isfinite(x) & np.isfinite(y) & np.isfinite(r)
+    outside = np.flatnonzero(~finite | (x < 0) | (x >= L))
+    _, rel = overlaps(packing)
+    worst_overlap = float(rel.max()) if rel.size else 0.0
+
+    s1, s2 = packing.support[:, 0], packing.support[:, 1]
+    idx = np.arange(n)
+    bad = np.zeros(n, dtype=bool)
+    residual = np.zeros(n)
+
+    floor = (s1 == FLOOR) & (s2 == NONE)
+    residual[floor] = np.abs(y[floor] - r[floor]) / r[floor]
+
+    def contact(a: np.ndarray, sel: np.ndarray) -> np.ndarray:
+        ii = idx[sel]
+        aa = a[sel]
+        dist = np.hypot(strip.minimum_image(x[aa] - x[ii]), y[aa] - y[ii])
+        return np.abs(dist - r[ii] - r[aa]) / np.minimum(r[ii], r[aa])
+
+    valid_a = (s1 >= 0) & (s1 < idx)
+    two = valid_a & (s2 >= 0) & (s2 < idx)
+    if np.any(two):
+        res = np.maximum(contact(s1, two), contact(s2, two))
+        residual[two] = res
+        ii = idx[two]
+        da = strip.minimum_image(x[s1[two]] - x[ii])
+        db = strip.minimum_image(x[s2[two]] - x[ii])
+        bad[ii[~(da * db < 0)]] = True
+
+    wall = valid_a & (s2 == WALL)
+    if np.any(wall):
+        ii = idx[wall]
+        if packing.boundary != "walls":
+            bad[ii] = True
+        else:
+            side = np.minimum(np.abs(x[ii] - r[ii]), np.abs(L - r[ii] - x[ii])) / r[ii]
+            residual[wall] = np.maximum(contact(s1, wall), side)
+
+    bad |= ~(floor | two | wall)
+    worst_support = float(residual.max()) if n else 0.0
+    return PackCheck(
+        worst_overlap=worst_overlap,
+        worst_support=worst_support,
+        unsupported=np.flatnonzero(bad),
+        outside=outside,
+    )

@@ -1,0 +1,148 @@
+"""The result of a deposition: a frozen pack of disks and its porosity."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+
+from porepack.errors import InputError
+from porepack.porosity import band_porosity, bulk_window, porosity_profile
+from porepack.strip import BOUNDARIES, Strip
+
+if TYPE_CHECKING:
+    from porepack.psd import PSD
+
+__all__ = ["FLOOR", "NONE", "STOP_REASONS", "WALL", "Packing", "StopReason"]
+
+#: Support code: the disk rests on the floor.
+FLOOR = -1
+#: Support code: the disk rests against a side wall.
+WALL = -2
+#: Support code: no second support (a floor rest has only one).
+NONE = -3
+
+StopReason = Literal["height", "max_disks", "stream_end"]
+STOP_REASONS: tuple[str, ...] = ("height", "max_disks", "stream_end")
+
+
+def _frozen_array(a: np.ndarray, dtype: type, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    arr = np.asarray(a)
+    if arr.dtype != dtype or arr.flags.writeable or not arr.flags.c_contiguous:
+        arr = np.array(arr, dtype=dtype, copy=True)
+    if arr.shape != shape:
+        raise InputError(f"{name} has shape {arr.shape}, expected {shape}")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Packing:
+    """A deposited pack, in deposition order.
+
+    Parameters
+    ----------
+    x, y, r : numpy.ndarray
+        Disk centres and radii (read-only float arrays).
+    support : numpy.ndarray
+        ``(n, 2)`` integer array of what holds each disk: ``(FLOOR, NONE)`` on the floor,
+        ``(j, WALL)`` against a wall resting on disk ``j``, ``(i, j)`` on disks ``i`` and
+        ``j``.
+    width, height : float
+        Strip width and target height of the deposition.
+    boundary : {"periodic", "walls"}
+        Side boundary of the strip.
+    psd : PSD, optional
+        The size distribution the radii were drawn from (None for a given stream).
+    seed : int, optional
+        The stream seed (None for a given stream).
+    stop : {"height", "max_disks", "stream_end"}
+        Why the deposition ended.
+    events : numpy.ndarray, optional
+        Number of fall and roll events of each disk's descent.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    r: np.ndarray
+    support: np.ndarray
+    width: float
+    height: float
+    boundary: str = "periodic"
+    psd: PSD | None = None
+    seed: int | None = None
+    stop: StopReason = "height"
+    events: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        n = int(np.asarray(self.x).shape[0]) if np.ndim(self.x) == 1 else -1
+        if n < 0:
+            raise InputError("x must be a one-dimensional array")
+        object.__setattr__(self, "x", _frozen_array(self.x, np.float64, "x", (n,)))
+        object.__setattr__(self, "y", _frozen_array(self.y, np.float64, "y", (n,)))
+        object.__setattr__(self, "r", _frozen_array(self.r, np.float64, "r", (n,)))
+        object.__setattr__(
+            self, "support", _frozen_array(self.support, np.int32, "support", (n, 2))
+        )
+        if self.events is not None:
+            object.__setattr__(
+                self, "events", _frozen_array(self.events, np.int32, "events", (n,))
+            )
+        if self.boundary not in BOUNDARIES:
+            raise InputError(
+                f"unknown boundary {self.boundary!r}; use one of {', '.join(BOUNDARIES)}"
+            )
+        if self.stop not in STOP_REASONS:
+            raise InputError(f"unknown stop reason {self.stop!r}; use one of {STOP_REASONS}")
+        object.__setattr__(self, "width", float(self.width))
+        object.__setattr__(self, "height", float(self.height))
+
+    @property
+    def n(self) -> int:
+        """Number of disks."""
+        return int(self.x.shape[0])
+
+    def __len__(self) -> int:
+        return self.n
+
+    @property
+    def strip(self) -> Strip:
+        """The strip the pack lives on."""
+        return Strip(self.width, self.boundary)  # type: ignore[arg-type]
+
+    @property
+    def d_max(self) -> float:
+        """Largest diameter: ``2 (mu + 2 sigma)`` of the PSD, else twice the largest radius."""
+        if self.psd is not None:
+            return 2.0 * self.psd.rmax
+        return 2.0 * float(np.max(self.r)) if self.n else 0.0
+
+    @property
+    def top(self) -> float:
+        """Height of the highest disk top."""
+        return float(np.max(self.y + self.r)) if self.n else 0.0
+
+    def default_window(self) -> tuple[float, float]:
+        """The bulk window ``(2 d_max, lowest top of the envelope - d_max)``."""
+        return bulk_window(
+            self.x, self.y, self.r, self.width, self.d_max, periodic=self.boundary == "periodic"
+        )
+
+    def porosity(self, window: tuple[float, float] | None = None) -> float:
+        """Exact porosity of the band ``window`` (the bulk window by default).
+
+        Examples
+        --------
+        >>> import porepack
+        >>> p = porepack.simulate(mu=1.0, sigma=0.0, width=40.0, height=30.0, seed=1)
+        >>> 0.05 < p.porosity() < 0.3
+        True
+        """
+        if window is None:
+            window = self.default_window()
+        return band_porosity(self.y, self.r, self.width, window)
+
+    def porosity_profile(self, thickness: float) -> tuple[np.ndarray, np.ndarray]:
+        """Porosity in horizontal slices of the given thickness (edges, porosity)."""
+        return porosity_profile(self.y, self.r, self.width, thickness)

@@ -1,0 +1,109 @@
+"""Particle streams: the reproducible sequence of disks a deposition consumes.
+
+A stream is the sequence ``(x_i, r_i, t_i)``, ``i = 0, 1, 2, ...``: the drop position
+``x_i ~ U[0, L)``, the radius ``r_i`` drawn from the PSD by inverse transform, and the
+tie-break coin ``t_i`` in ``{-1, +1}`` (the roll direction of a disk that lands exactly on
+top of another). Particles come in blocks of `BLOCK_SIZE`; block ``b`` has its own
+generator seeded by ``SeedSequence(seed, spawn_key=(b,))``, so particle ``i`` depends only
+on ``(seed, PSD, L, i)``, never on how many particles a consumer has taken.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from porepack.errors import InputError
+from porepack.psd import PSD, psd_from_dict
+
+__all__ = ["BLOCK_SIZE", "ParticleStream", "check_seed"]
+
+#: Number of particles generated from one block generator.
+BLOCK_SIZE = 4096
+
+
+def check_seed(seed: object) -> int:
+    """Return ``seed`` as a non-negative int or raise `InputError`."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+        raise InputError(f"seed must be a non-negative integer (got {seed!r})")
+    if seed < 0:
+        raise InputError(f"seed must be a non-negative integer (got {seed}); use seed >= 0")
+    return int(seed)
+
+
+@dataclass(frozen=True)
+class ParticleStream:
+    """The particle stream of a seed, a PSD and a strip width.
+
+    Parameters
+    ----------
+    seed : int
+        Non-negative stream seed.
+    psd : PSD
+        Size distribution of the radii.
+    width : float
+        Strip width ``L``; drop positions are uniform on ``[0, L)``.
+
+    Examples
+    --------
+    >>> from porepack.psd import WeightedNormalPSD
+    >>> s = ParticleStream(seed=1, psd=WeightedNormalPSD(30.0, 6.0), width=4000.0)
+    >>> x, r, t = s.take(0, 100)
+    >>> x2, r2, t2 = s.take(10, 90)
+    >>> bool((x[10:] == x2).all() and (r[10:] == r2).all() and (t[10:] == t2).all())
+    True
+    """
+
+    seed: int
+    psd: PSD
+    width: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "seed", check_seed(self.seed))
+        w = self.width
+        if not isinstance(w, int | float | np.floating | np.integer) or not np.isfinite(w):
+            raise InputError(f"width must be a finite number (got {w!r})")
+        if w <= 0:
+            raise InputError(f"width must be positive (got {w!r})")
+        object.__setattr__(self, "width", float(w))
+
+    def block(self, b: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Particles ``b * BLOCK_SIZE`` to ``(b + 1) * BLOCK_SIZE - 1``."""
+        rng = np.random.Generator(
+            np.random.PCG64(np.random.SeedSequence(self.seed, spawn_key=(b,)))
+        )
+        ux = rng.random(BLOCK_SIZE)
+        ur = rng.random(BLOCK_SIZE)
+        tie = np.where(rng.random(BLOCK_SIZE) < 0.5, -1, 1).astype(np.int8)
+        x = ux * self.width
+        x = np.minimum(x, np.nextafter(self.width, 0.0))
+        r = np.asarray(self.psd.ppf(ur), dtype=np.float64)
+        return x, r, tie
+
+    def take(self, start: int, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Particles ``start`` to ``start + count - 1`` as arrays ``(x, r, tie)``."""
+        if start < 0 or count < 0:
+            raise InputError(f"start and count must be >= 0 (got {start}, {count})")
+        if count == 0:
+            return np.empty(0), np.empty(0), np.empty(0, dtype=np.int8)
+        first, last = start // BLOCK_SIZE, (start + count - 1) // BLOCK_SIZE
+        if first == last and start % BLOCK_SIZE == 0 and count == BLOCK_SIZE:
+            return self.block(first)
+        parts = [self.block(b) for b in range(first, last + 1)]
+        lo = start - first * BLOCK_SIZE
+        x, r, t = (np.concatenate([p[k] for p in parts])[lo : lo + count] for k in range(3))
+        return x, r, t
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-serialisable record that fully describes the stream."""
+        return {"seed": self.seed, "psd": self.psd.to_dict(), "width": self.width}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> ParticleStream:
+        """Inverse of `to_dict`."""
+        for key in ("seed", "psd", "width"):
+            if key not in d:
+                raise InputError(f"stream record lacks the key {key!r}")
+        return cls(seed=d["seed"], psd=psd_from_dict(d["psd"]), width=d["width"])
