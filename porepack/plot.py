@@ -1,0 +1,181 @@
+"""Pictures of packs.
+
+matplotlib is imported inside the plotting functions only, and only its object-oriented
+API is used (`matplotlib.figure.Figure` with the Agg canvas), so plotting neither needs a
+display nor touches pyplot's global state.
+"""
+
+from __future__ import annotations
+
+import io as _io
+import os
+import textwrap
+from pathlib import Path
+
+import numpy as np
+
+from porepack.errors import InputError
+from porepack.io import atomic_write_bytes
+from porepack.packing import Packing
+
+__all__ = ["PLOT_FORMATS", "plot_packing"]
+
+#: File extensions `plot_packing` writes, and the matplotlib format of each.
+PLOT_FORMATS: dict[str, str] = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
+
+
+def _periodic_copies(
+    x: np.ndarray, y: np.ndarray, r: np.ndarray, width: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The disks plus ghost copies, shifted by -+width, of those crossing x = 0 or x = L."""
+    left = x - r < 0.0
+    right = x + r > width
+    xs = np.concatenate([x, x[left] + width, x[right] - width])
+    ys = np.concatenate([y, y[left], y[right]])
+    rs = np.concatenate([r, r[left], r[right]])
+    return xs, ys, rs
+
+
+def _figure_size(aspect: float) -> tuple[float, float]:
+    """Figure size (inches) for a pack of height/width ``aspect``, room for labels added."""
+    if aspect <= 1.0:
+        ax_w = 8.0
+        ax_h = float(np.clip(8.0 * aspect, 1.5, 8.0))
+    else:
+        ax_h = float(np.clip(8.0 * aspect, 8.0, 12.0))
+        ax_w = float(np.clip(ax_h / aspect, 2.0, 8.0))
+    return ax_w + 2.0, ax_h + 1.8
+
+
+def plot_packing(
+    packing: Packing,
+    path: str | os.PathLike[str],
+    *,
+    window: tuple[float, float] | None = None,
+    porosity: float | None = None,
+    dpi: int = 150,
+    title: str | None = None,
+) -> Path:
+    """Draw a pack, with its measurement window, to a PNG, SVG or PDF file.
+
+    Disks are drawn in data units as one collection (fast for 10^5 disks), coloured by
+    radius. On a periodic strip the disks crossing ``x = 0`` or ``x = L`` are drawn on
+    both sides and the picture is clipped to ``[0, L]``; with walls the walls are drawn as
+    thick lines. The window is a shaded band between two lines, labelled with its
+    porosity. The file is written atomically (rendered in memory, then renamed into place).
+
+    Parameters
+    ----------
+    packing : Packing
+        The pack.
+    path : str or os.PathLike
+        Target file; the extension (``.png``, ``.svg``, ``.pdf``) picks the format.
+    window : tuple of float, optional
+        Measurement window ``(y0, y1)``; the pack's default bulk window when omitted (no
+        band when the pack is too shallow to have one).
+    porosity : float, optional
+        Porosity shown for the window; computed from the pack when omitted.
+    dpi : int, optional
+        Resolution of raster formats.
+    title : str, optional
+        Figure title; by default mu, sigma, the number of disks and the porosity.
+
+    Returns
+    -------
+    pathlib.Path
+        The written file.
+
+    Raises
+    ------
+    InputError
+        If the extension is not one of `PLOT_FORMATS`.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.figure import Figure
+
+    target = Path(path)
+    fmt = PLOT_FORMATS.get(target.suffix.lower())
+    if fmt is None:
+        raise InputError(
+            f"cannot plot to {target.name}: unknown extension; use one of "
+            f"{', '.join(PLOT_FORMATS)}"
+        )
+
+    width = float(packing.width)
+    periodic = packing.boundary == "periodic"
+    x, y, r = packing.x, packing.y, packing.r
+    if window is None:
+        try:
+            window = packing.default_window()
+        except InputError:
+            window = None
+    if window is not None and porosity is None:
+        porosity = packing.porosity(window)
+
+    top = max(packing.top, float(packing.height), 1e-12)
+    fig_w, fig_h = _figure_size(top / width)
+    fig = Figure(figsize=(fig_w, fig_h), dpi=dpi, layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+
+    if periodic:
+        x, y, r = _periodic_copies(x, y, r, width)
+    if r.size:
+        disks = EllipseCollection(
+            2.0 * r,
+            2.0 * r,
+            np.zeros_like(r),
+            units="xy",
+            offsets=np.column_stack([x, y]),
+            offset_transform=ax.transData,
+            cmap="viridis",
+            edgecolors="black" if packing.n <= 5000 else "none",
+            linewidths=0.2,
+        )
+        disks.set_array(r)
+        rmin, rmax = float(np.min(r)), float(np.max(r))
+        if rmax > rmin:
+            disks.set_clim(rmin, rmax)
+        else:
+            disks.set_clim(rmin * 0.9, rmin * 1.1)
+        ax.add_collection(disks)
+        fig.colorbar(disks, ax=ax, label="radius", shrink=0.8)
+
+    pad = 0.0 if periodic else 0.02 * width
+    ax.set_xlim(-pad, width + pad)
+    ax.set_ylim(0.0, top * 1.02)
+    ax.set_aspect("equal")
+    ax.axhline(0.0, color="black", linewidth=1.5)
+    if not periodic:
+        for wall in (0.0, width):
+            ax.axvline(wall, color="black", linewidth=3.0)
+
+    if window is not None:
+        y0, y1 = (float(v) for v in window)
+        label = f"window [{y0:.4g}, {y1:.4g}]"
+        if porosity is not None:
+            label += f", porosity {porosity:.4f}"
+        ax.axhspan(y0, y1, color="tab:red", alpha=0.10, linewidth=0, zorder=3, label=label)
+        for bound in (y0, y1):
+            ax.axhline(bound, color="tab:red", linewidth=1.5, linestyle="--", zorder=4)
+        fig.legend(loc="outside lower center", fontsize="small", frameon=False)
+
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    if title is None:
+        psd = packing.psd
+        parts = (
+            [f"mu = {psd.mu:g}", f"sigma = {psd.sigma:g}"] if psd is not None else ["given stream"]
+        )
+        parts.append(f"{packing.n} disks")
+        if porosity is not None:
+            parts.append(f"porosity {porosity:.4f}")
+        parts.append(packing.boundary)
+        title = ", ".join(parts)
+    ax.set_title(textwrap.fill(title, width=max(24, int(7 * fig_w))))
+
+    buffer = _io.BytesIO()
+    fig.savefig(buffer, format=fmt, dpi=dpi)
+    atomic_write_bytes(target, buffer.getvalue())
+    return target
