@@ -1,0 +1,126 @@
+"""Disks per second and working memory of the native deposition kernel.
+
+Reports, for 10^4, 10^5 and 10^6 disks at mu = 30, sigma = 6 on a wide periodic strip:
+the kernel's throughput (compilation excluded: the kernel is compiled, or loaded from
+numba's cache, by a warm-up call first), the time per disk relative to the smallest size,
+and the peak working memory of a whole ``porepack.simulate`` call beyond its output arrays
+(measured with tracemalloc, which sees numpy's allocations).
+
+Run::
+
+    python benchmarks/bench_kernel.py            # the table in docs/benchmarks.md
+    python benchmarks/bench_kernel.py --sizes 10000 100000 --repeat 3 --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+import tracemalloc
+
+import numpy as np
+
+import porepack
+from porepack import kernel
+from porepack.deposit import _State
+from porepack.psd import make_psd
+from porepack.stream import ParticleStream
+
+
+def kernel_seconds(
+    x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, rmax: float
+) -> float:
+    """Time one kernel call that deposits all of ``x, r, t`` onto an empty strip."""
+    n = x.size
+    ncols = int(width // (2.0 * rmax))
+    cw = width / ncols
+    state = _State.empty(n, ncols, 64)
+    start = time.perf_counter()
+    count, status, _, _ = kernel.deposit_chunk(
+        x, r, t, state.X, state.Y, state.R, state.support, state.events, state.link,
+        state.head, state.coltop, 0, width, True, cw, rmax, np.inf, n + 1,
+    )  # fmt: skip
+    elapsed = time.perf_counter() - start
+    assert count == n and status == kernel.STATUS_CONTINUE
+    return elapsed
+
+
+def working_bytes(n: int, width: float, mu: float, sigma: float) -> tuple[float, int]:
+    """Peak bytes of ``simulate`` beyond its output arrays, and the output bytes."""
+    tracemalloc.start()
+    p = porepack.simulate(mu=mu, sigma=sigma, width=width, height=1e15, max_disks=n, seed=1)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    out = p.x.nbytes + p.y.nbytes + p.r.nbytes + p.support.nbytes
+    out += p.events.nbytes if p.events is not None else 0
+    return (peak - out) / n, out
+
+
+def cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawTextHelpFormatter
+    )
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 100_000, 1_000_000])
+    ap.add_argument("--mu", type=float, default=30.0)
+    ap.add_argument("--sigma", type=float, default=6.0)
+    ap.add_argument(
+        "--width",
+        type=float,
+        default=20_000.0,
+        help="strip width (periodic; 240 largest diameters)",
+    )
+    ap.add_argument("--repeat", type=int, default=5, help="best of this many runs")
+    ap.add_argument("--json", help="also write the results to this JSON file")
+    args = ap.parse_args()
+
+    psd = make_psd("weighted-normal", args.mu, args.sigma)
+    stream = ParticleStream(seed=1, psd=psd, width=args.width)
+    x, r, t = stream.take(0, max(args.sizes))
+    kernel_seconds(x[:1000], r[:1000], t[:1000], args.width, psd.rmax)  # compile / load
+
+    rows = []
+    for n in args.sizes:
+        best = min(
+            kernel_seconds(x[:n], r[:n], t[:n], args.width, psd.rmax) for _ in range(args.repeat)
+        )
+        extra, out = working_bytes(n, args.width, args.mu, args.sigma)
+        rows.append(
+            {"disks": n, "seconds": best, "disks_per_second": n / best,
+             "us_per_disk": 1e6 * best / n, "working_bytes_per_disk": extra,
+             "output_bytes_per_disk": out / n}
+        )  # fmt: skip
+    base = rows[0]["us_per_disk"]
+    print(f"machine: {os.cpu_count()} cores, {cpu_model()}; python {platform.python_version()}, "
+          f"numpy {np.__version__}, porepack {porepack.__version__}")  # fmt: skip
+    print(f"mu={args.mu:g} sigma={args.sigma:g} width={args.width:g} periodic, "
+          f"best of {args.repeat}")  # fmt: skip
+    print()
+    print("| disks | seconds | disks/s | us/disk | vs smallest | working B/disk | output B/disk |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    for row in rows:
+        print(
+            f"| {row['disks']:,} | {row['seconds']:.4f} | {row['disks_per_second']:,.0f} | "
+            f"{row['us_per_disk']:.3f} | {row['us_per_disk'] / base:.2f} | "
+            f"{row['working_bytes_per_disk']:.0f} | {row['output_bytes_per_disk']:.0f} |"
+        )
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"args": vars(args), "rows": rows}, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
