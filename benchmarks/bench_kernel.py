@@ -109,13 +109,29 @@ def main() -> None:
     print(f"mu={args.mu:g} sigma={args.sigma:g} width={args.width:g} periodic, "
           f"best of {args.repeat}")  # fmt: skip
     print()
-    print("| disks | seconds | disks/s | us/disk | vs smallest | working B/disk | output B/disk |")
-    print("|---:|---:|---:|---:|---:|---:|---:|")
+    print(
+        "| disks | seconds | disks/s | us/disk | vs smallest | working MiB "
+        "| working B/disk | output B/disk |"
+    )
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
     for row in rows:
         print(
             f"| {row['disks']:,} | {row['seconds']:.4f} | {row['disks_per_second']:,.0f} | "
             f"{row['us_per_disk']:.3f} | {row['us_per_disk'] / base:.2f} | "
+            f"{row['working_bytes_per_disk'] * row['disks'] / 2**20:.2f} | "
             f"{row['working_bytes_per_disk']:.0f} | {row['output_bytes_per_disk']:.0f} |"
+        )
+    if len(rows) >= 2:
+        a, b = rows[-2], rows[-1]
+        slope = (
+            b["working_bytes_per_disk"] * b["disks"] - a["working_bytes_per_disk"] * a["disks"]
+        ) / (b["disks"] - a["disks"])
+        fixed = a["working_bytes_per_disk"] * a["disks"] - slope * a["disks"]
+        print()
+        print(
+            f"working memory grows by {slope:.1f} bytes per disk beyond the output arrays "
+            f"(intercept {fixed / 2**20:.2f} MiB); at small sizes the peak is the one-off "
+            "construction of the PSD table instead"
         )
     if args.json:
         with open(args.json, "w") as f:

@@ -197,7 +197,8 @@ def deposit_stream(
     limit = _check_max_disks(max_disks)
     psd = stream.psd
     strip.check_width(2.0 * psd.rmax)
-    mean_area = math.pi * (psd.var() + psd.mean() ** 2)
+    # E[r^2] from 256 quantiles: only sizes the first allocation, needs no quadrature
+    mean_area = math.pi * float(np.mean(psd.ppf((np.arange(256) + 0.5) / 256.0) ** 2))
     n, stop, state = _run(
         stream.take,
         length=None,

@@ -70,7 +70,6 @@ from typing import Any, ClassVar, Final, Protocol, overload, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
-from scipy import integrate, special
 
 from porepack.errors import InputError
 
@@ -747,6 +746,8 @@ class WeightedNormalPSD(_NormalFamilyPSD):
 
         def over_support(f: Callable[[float], float]) -> float:
             lo, hi = math.log1p(-_HALF_WIDTH * c), math.log1p(_HALF_WIDTH * c)
+            from scipy import integrate  # deferred: only the moments need it
+
             return float(integrate.quad(f, lo, hi, **_QUAD_OPTS)[0])
 
         mass = over_support(weight)
@@ -764,7 +765,7 @@ class WeightedNormalPSD(_NormalFamilyPSD):
         return mean_z, var_z
 
     def _pdf_z(self, z: FloatArray) -> FloatArray:
-        return self._weight(z) / self._quad_moments[0]
+        return self._weight(z) / self._cdf_cells.mass
 
     @cached_property
     def _cdf_cells(self) -> _CdfCells:
@@ -831,6 +832,8 @@ class TruncatedNormalPSD(_NormalFamilyPSD):
         return _phi(z) / _TRUNC_MASS
 
     def _cdf_z(self, z: FloatArray) -> FloatArray:
+        from scipy import special  # deferred: keeps `import porepack` light
+
         return np.asarray((special.ndtr(z) - _TRUNC_CDF_LO) / _TRUNC_MASS, dtype=np.float64)
 
     def _z_moments(self) -> tuple[float, float]:
