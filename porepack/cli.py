@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from porepack.errors import InputError
+from porepack.study_cli import add_fit, add_plot, add_sweep
 
 if TYPE_CHECKING:
     import numpy as np
@@ -298,7 +299,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 # ------------------------------------------------------------------------------ parser
 
 #: The subcommands: each adds its parser (with ``func`` set) to the subparsers action.
-SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] = (_add_simulate,)
+SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] = (
+    _add_simulate,
+    add_sweep,
+    add_fit,
+    add_plot,
+)
 
 
 def _add_debug(parser: argparse.ArgumentParser, *, default: object = argparse.SUPPRESS) -> None:

@@ -10,7 +10,10 @@ walls) with no overlaps that is exact, and the porosity is
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from porepack.errors import InputError
 
@@ -19,6 +22,7 @@ __all__ = [
     "band_porosity",
     "band_solid_area",
     "bulk_window",
+    "column_profile",
     "porosity_profile",
     "top_envelope_minimum",
 ]
@@ -108,6 +112,103 @@ def porosity_profile(
     return edges, 1.0 - solid / (width * thickness)
 
 
+@njit(cache=True)
+def _upper_envelope(
+    x: np.ndarray, y: np.ndarray, r: np.ndarray, width: float, nsamples: int, periodic: bool
+) -> np.ndarray:
+    """Height of the union's upper boundary at ``nsamples`` equally spaced x in [0, width)."""
+    step = width / nsamples
+    env = np.zeros(nsamples)
+    for j in range(x.shape[0]):
+        lo = math.ceil((x[j] - r[j]) / step)
+        hi = math.floor((x[j] + r[j]) / step)
+        for k in range(lo, hi + 1):
+            if periodic:
+                kk = k % nsamples
+            elif k < 0 or k >= nsamples:
+                continue
+            else:
+                kk = k
+            dx = k * step - x[j]
+            h = y[j] + math.sqrt(max(r[j] * r[j] - dx * dx, 0.0))
+            if h > env[kk]:
+                env[kk] = h
+    return env
+
+
+@njit(cache=True)
+def _vertical_solid(
+    x: np.ndarray,
+    y: np.ndarray,
+    r: np.ndarray,
+    width: float,
+    nlines: int,
+    y0: float,
+    y1: float,
+    periodic: bool,
+) -> np.ndarray:
+    """Solid length inside ``[y0, y1]`` along ``nlines`` vertical lines at cell midpoints."""
+    step = width / nlines
+    solid = np.zeros(nlines)
+    for j in range(x.shape[0]):
+        if y[j] + r[j] <= y0 or y[j] - r[j] >= y1:
+            continue
+        lo = math.ceil((x[j] - r[j]) / step - 0.5)
+        hi = math.floor((x[j] + r[j]) / step - 0.5)
+        for k in range(lo, hi + 1):
+            if periodic:
+                kk = k % nlines
+            elif k < 0 or k >= nlines:
+                continue
+            else:
+                kk = k
+            dx = (k + 0.5) * step - x[j]
+            h = math.sqrt(max(r[j] * r[j] - dx * dx, 0.0))
+            top = min(y[j] + h, y1)
+            bottom = max(y[j] - h, y0)
+            if top > bottom:
+                solid[kk] += top - bottom
+    return solid
+
+
+def column_profile(
+    x: np.ndarray,
+    y: np.ndarray,
+    r: np.ndarray,
+    width: float,
+    window: tuple[float, float],
+    thickness: float,
+    *,
+    periodic: bool = True,
+    lines_per_radius: int = 16,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Porosity in vertical slices of the band ``window``, from ``x = 0`` across the strip.
+
+    Each slice's solid fraction is the mean solid length along vertical lines (midpoint
+    rule, ``lines_per_radius`` lines per smallest radius), so the profile is sampled, not
+    exact; its mean over the strip converges to `band_porosity`. With walls it shows the
+    ordered layers next to each wall.
+
+    Returns
+    -------
+    edges : numpy.ndarray
+        Slice edges in x.
+    phi : numpy.ndarray
+        Porosity of each slice.
+    """
+    y0, y1 = _check_window(window)
+    if not np.isfinite(thickness) or thickness <= 0:
+        raise InputError(f"slice thickness must be a positive number (got {thickness!r})")
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    r = np.asarray(r, dtype=float)
+    nslices = max(1, round(width / thickness))
+    per_slice = max(1, int(np.ceil(thickness * lines_per_radius / float(np.min(r)))))
+    solid = _vertical_solid(x, y, r, float(width), nslices * per_slice, y0, y1, periodic)
+    fraction = solid.reshape(nslices, per_slice).mean(axis=1) / (y1 - y0)
+    return np.linspace(0.0, width, nslices + 1), 1.0 - fraction
+
+
 def top_envelope_minimum(
     x: np.ndarray, y: np.ndarray, r: np.ndarray, width: float, *, periodic: bool = True
 ) -> float:
@@ -124,31 +225,7 @@ def top_envelope_minimum(
         return 0.0
     step = float(np.min(r)) / 16.0
     nsamples = int(np.ceil(width / step))
-    step = width / nsamples
-    envelope = np.zeros(nsamples)
-    # Highest tops first, in blocks; a disk whose top is below the current minimum of the
-    # envelope cannot raise that minimum, so the scan stops early (O(top layer)).
-    order = np.argsort(-(y + r), kind="stable")
-    block = 4096
-    for start in range(0, order.size, block):
-        sel = order[start : start + block]
-        if y[sel[0]] + r[sel[0]] <= envelope.min():
-            break
-        lo = np.ceil((x[sel] - r[sel]) / step).astype(np.int64)
-        hi = np.floor((x[sel] + r[sel]) / step).astype(np.int64)
-        counts = np.maximum(hi - lo + 1, 0)
-        owner = np.repeat(np.arange(sel.size), counts)
-        idx = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
-        idx += lo[owner]
-        j = sel[owner]
-        dx = idx * step - x[j]
-        h = y[j] + np.sqrt(np.maximum(r[j] ** 2 - dx**2, 0.0))
-        if periodic:
-            idx = np.mod(idx, nsamples)
-        else:
-            keep = (idx >= 0) & (idx < nsamples)
-            idx, h = idx[keep], h[keep]
-        np.maximum.at(envelope, idx, h)
+    envelope = _upper_envelope(x, y, r, float(width), nsamples, periodic)
     return float(np.min(envelope))
 
 

@@ -25,10 +25,12 @@ built from the exact slopes ``1 / pdf``; equal spacing in probability makes a lo
 without any search, so ``ppf`` on 10**6 uniforms takes about 20 ms. (A linear table
 inverted with :func:`numpy.interp` needs some 10**5 nodes for the same accuracy and a
 binary search per value, about 0.1 s per 10**6 uniforms.) The level ``p`` is the smallest
-one (at least 10) for which ``|cdf(ppf(u)) - u| <= 1e-11`` at every cell midpoint, where
-the interpolation error is largest: 2**12 to 2**14 cells on the paper's grid, 2**17 for
-``mu = 20, sigma = 9.9``. The table stops at 2**18 cells (10 MB); that is enough while the
-smallest radius ``mu - 2*sigma`` exceeds about 0.1 % of ``mu``, below which the error grows
+one (at least 10) for which ``|cdf(ppf(u)) - u| <= 1e-9`` at every cell midpoint, where
+the interpolation error is largest: 2**10 to 2**12 cells on the paper's grid. In the
+standardised variable ``z = (r - mu) / sigma`` the table depends on ``sigma / mu`` only,
+so it is built once per law and ratio and shared (an LRU cache of 1024 tables). The
+table stops at 2**18 cells (10 MB); that is enough while the smallest radius
+``mu - 2*sigma`` exceeds about 0.1 % of ``mu``, below which the error grows
 (to about 1e-8 at 0.01 %).
 
 ``ppf`` is deterministic: element ``i`` of the result depends only on ``u[i]``, never on
@@ -62,6 +64,7 @@ True
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 from collections.abc import Callable, Mapping
@@ -97,7 +100,7 @@ _TRUNC_CDF_LO: Final[float] = 0.5 * math.erfc(_HALF_WIDTH / math.sqrt(2.0))
 #: 10-point Gauss-Legendre rule on [-1, 1].
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 #: Largest |cdf(ppf(u)) - u| accepted at the cell midpoints of the inverse-CDF table.
-_PPF_TOL: Final[float] = 1e-11
+_PPF_TOL: Final[float] = 1e-9
 #: The inverse-CDF table has 2**p cells, _PPF_MIN_LEVEL <= p <= _PPF_MAX_LEVEL.
 _PPF_MIN_LEVEL: Final[int] = 10
 _PPF_MAX_LEVEL: Final[int] = 18
@@ -514,7 +517,7 @@ class _NormalFamilyPSD:
         """Inverse CDF: the radius ``r`` with ``cdf(r) = u``.
 
         Evaluated from the inverse-CDF table (built at the first call), with
-        ``|cdf(ppf(u)) - u|`` about 1e-11 or less. Deterministic: each output element
+        ``|cdf(ppf(u)) - u|`` about 1e-9 or less. Deterministic: each output element
         depends only on the matching ``u`` element. Monotone non-decreasing in ``u`` and
         always within ``[rmin, rmax]``; ``ppf(0) = rmin``. With ``sigma = 0`` every value
         is exactly ``mu``.
@@ -655,6 +658,10 @@ class _NormalFamilyPSD:
 
     @cached_property
     def _ppf_table(self) -> _PpfTable:
+        """The inverse-CDF table in z, shared by every PSD of this law and sigma/mu."""
+        return _shared_ppf_table(type(self), self.sigma / self.mu)
+
+    def _build_ppf_table(self) -> _PpfTable:
         """The inverse-CDF table, refined until the midpoint error is below _PPF_TOL."""
         size = 1 << _PPF_MIN_LEVEL
         u = np.arange(size + 1) / size
@@ -678,6 +685,12 @@ class _NormalFamilyPSD:
             finer[0::2] = z
             finer[1::2] = mid_z
             z, size, level = finer, 2 * size, level + 1
+
+
+@functools.lru_cache(maxsize=1024)
+def _shared_ppf_table(law: type[_NormalFamilyPSD], ratio: float) -> _PpfTable:
+    """The table of ``law`` in z, which depends on sigma/mu only: built once per ratio."""
+    return law(1.0, ratio)._build_ppf_table()
 
 
 @dataclasses.dataclass(frozen=True)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -26,7 +28,7 @@ def test_any_split_across_block_boundaries(stream):
     n = 3 * BLOCK_SIZE + 17
     whole = stream.take(0, n)
     cuts = [0, 5, BLOCK_SIZE - 1, BLOCK_SIZE, BLOCK_SIZE + 3, 2 * BLOCK_SIZE + 100, n]
-    parts = [stream.take(a, b - a) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+    parts = [stream.take(a, b - a) for a, b in itertools.pairwise(cuts)]
     for k in range(3):
         assert np.array_equal(whole[k], np.concatenate([p[k] for p in parts]))
 

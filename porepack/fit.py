@@ -1,0 +1,218 @@
+"""Quadratic regression of porosity on s = sigma/mu, and its comparison with the note.
+
+`fit_quadratic` is an ordinary least-squares fit of ``phi = a s^2 + b s + c`` (numpy's
+``lstsq``) with the classical covariance ``sigma_hat^2 (X^T X)^-1`` and Student-t 95%
+intervals (scipy.stats). `confidence_band` is the 95% band of the fitted mean curve.
+`compare_with_note` measures how far the method note's parabola lies from a fit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from porepack.errors import InputError
+
+__all__ = [
+    "NOTE_COEFFICIENTS",
+    "QuadraticFit",
+    "compare_with_note",
+    "confidence_band",
+    "fit_quadratic",
+    "mu_dependence",
+    "replicate_means",
+]
+
+#: The method note's coefficients (a, b, c) of phi = a s^2 + b s + c.
+NOTE_COEFFICIENTS: tuple[float, float, float] = (-0.1611, 0.06882, 0.1818)
+#: The range of s over which parabolas are compared.
+S_RANGE: tuple[float, float] = (0.0, 0.35)
+
+
+def _design(s: np.ndarray) -> np.ndarray:
+    return np.column_stack([s * s, s, np.ones_like(s)])
+
+
+@dataclass(frozen=True)
+class QuadraticFit:
+    """A least-squares parabola ``phi = a s^2 + b s + c`` with its uncertainty.
+
+    Attributes
+    ----------
+    coef : numpy.ndarray
+        ``(a, b, c)``.
+    cov : numpy.ndarray
+        3 x 3 covariance of the coefficients.
+    dof : int
+        Residual degrees of freedom (points - 3).
+    r2 : float
+        Coefficient of determination.
+    residuals : numpy.ndarray
+        ``phi - fitted`` for each point, in input order.
+    level : float
+        Confidence level of the intervals (0.95).
+    """
+
+    coef: np.ndarray
+    cov: np.ndarray
+    dof: int
+    r2: float
+    residuals: np.ndarray
+    level: float = 0.95
+
+    @property
+    def se(self) -> np.ndarray:
+        """Standard errors of (a, b, c)."""
+        return np.sqrt(np.diag(self.cov))
+
+    @property
+    def t(self) -> float:
+        """Student-t quantile of the two-sided interval at `level`."""
+        from scipy import stats
+
+        return float(stats.t.ppf(0.5 + self.level / 2.0, self.dof))
+
+    @property
+    def ci(self) -> np.ndarray:
+        """``(3, 2)`` confidence intervals of (a, b, c)."""
+        half = self.t * self.se
+        return np.column_stack([self.coef - half, self.coef + half])
+
+    @property
+    def residual_std(self) -> float:
+        """Residual standard deviation ``sqrt(SSR / dof)``."""
+        return float(np.sqrt(np.sum(self.residuals**2) / self.dof))
+
+    def __call__(self, s: np.ndarray | float) -> np.ndarray:
+        """The fitted parabola at ``s``."""
+        return _design(np.atleast_1d(np.asarray(s, dtype=float))) @ self.coef
+
+    def to_dict(self) -> dict[str, Any]:
+        """Coefficients, standard errors, intervals, R^2 (JSON-serialisable)."""
+        names = ("a", "b", "c")
+        return {
+            **{n: float(v) for n, v in zip(names, self.coef, strict=True)},
+            "se": {n: float(v) for n, v in zip(names, self.se, strict=True)},
+            f"ci{round(100 * self.level)}": {
+                n: [float(lo), float(hi)] for n, (lo, hi) in zip(names, self.ci, strict=True)
+            },
+            "r2": self.r2,
+            "residual_std": self.residual_std,
+            "n": int(self.residuals.size),
+            "dof": self.dof,
+        }
+
+
+def fit_quadratic(s: np.ndarray, phi: np.ndarray, *, level: float = 0.95) -> QuadraticFit:
+    """Least-squares fit of ``phi = a s^2 + b s + c``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = np.linspace(0, 0.35, 20)
+    >>> fit = fit_quadratic(s, -0.16 * s**2 + 0.07 * s + 0.18)
+    >>> np.round(fit.coef, 6).tolist(), fit.r2
+    ([-0.16, 0.07, 0.18], 1.0)
+    """
+    s = np.asarray(s, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    if s.shape != phi.shape or s.ndim != 1:
+        raise InputError("s and porosity must be 1-D arrays of one length")
+    if not (np.all(np.isfinite(s)) and np.all(np.isfinite(phi))):
+        raise InputError("s and porosity must be finite numbers")
+    if np.unique(s).size < 3 or s.size < 4:
+        raise InputError(
+            f"a quadratic fit needs at least 4 points at 3 or more distinct s values (got "
+            f"{s.size} points, {np.unique(s).size} distinct s); sweep more sigma values"
+        )
+    X = _design(s)
+    coef, *_ = np.linalg.lstsq(X, phi, rcond=None)
+    residuals = phi - X @ coef
+    dof = s.size - 3
+    ssr = float(residuals @ residuals)
+    sst = float(np.sum((phi - phi.mean()) ** 2))
+    cov = ssr / dof * np.linalg.inv(X.T @ X)
+    r2 = 1.0 - ssr / sst if sst > 0 else 1.0
+    return QuadraticFit(coef=coef, cov=cov, dof=dof, r2=r2, residuals=residuals, level=level)
+
+
+def confidence_band(fit: QuadraticFit, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper edges of the confidence band of the fitted mean curve at ``s``."""
+    X = _design(np.asarray(s, dtype=float))
+    mean = X @ fit.coef
+    half = fit.t * np.sqrt(np.einsum("ij,jk,ik->i", X, fit.cov, X))
+    return mean - half, mean + half
+
+
+def compare_with_note(
+    fit: QuadraticFit,
+    note: tuple[float, float, float] = NOTE_COEFFICIENTS,
+    *,
+    s_range: tuple[float, float] = S_RANGE,
+    samples: int = 701,
+) -> dict[str, Any]:
+    """How far the note's parabola lies from ``fit`` over ``s_range``.
+
+    Returns the largest absolute difference of the two curves and where it occurs, the
+    fraction of the range over which the note's curve lies inside the fit's confidence
+    band (and whether it does everywhere), and each note coefficient's distance from the
+    fitted one in standard errors.
+    """
+    s = np.linspace(s_range[0], s_range[1], samples)
+    ours = fit(s)
+    theirs = _design(s) @ np.asarray(note, dtype=float)
+    diff = np.abs(ours - theirs)
+    lo, hi = confidence_band(fit, s)
+    inside = (theirs >= lo) & (theirs <= hi)
+    k = int(np.argmax(diff))
+    z = (np.asarray(note) - fit.coef) / fit.se
+    return {
+        "note": dict(zip(("a", "b", "c"), note, strict=True)),
+        "s_range": list(s_range),
+        "max_abs_difference": float(diff[k]),
+        "at_s": float(s[k]),
+        "mean_abs_difference": float(diff.mean()),
+        "note_inside_band": bool(inside.all()),
+        "fraction_inside_band": float(inside.mean()),
+        "note_minus_fit_in_se": dict(zip(("a", "b", "c"), map(float, z), strict=True)),
+    }
+
+
+def replicate_means(mu: np.ndarray, sigma: np.ndarray, phi: np.ndarray) -> dict[str, np.ndarray]:
+    """Per-combination mean porosity, its standard deviation and the replicate count."""
+    mu = np.asarray(mu, dtype=float)
+    sigma = np.asarray(sigma, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    keys, inverse = np.unique(np.column_stack([mu, sigma]), axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    n = np.bincount(inverse)
+    mean = np.bincount(inverse, phi) / n
+    sq = np.bincount(inverse, (phi - mean[inverse]) ** 2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        std = np.where(n > 1, np.sqrt(sq / np.maximum(n - 1, 1)), np.nan)
+    return {"mu": keys[:, 0], "sigma": keys[:, 1], "s": keys[:, 1] / keys[:, 0],
+            "mean": mean, "std": std, "n": n}  # fmt: skip
+
+
+def mu_dependence(mu: np.ndarray, residuals: np.ndarray, *, level: float = 0.95) -> dict[str, Any]:
+    """Does porosity depend on mu beyond s? A straight-line fit of the residuals on mu.
+
+    Returns the slope (porosity per unit of mu) with its confidence interval and the
+    two-sided p-value of a zero slope (scipy.stats.linregress).
+    """
+    from scipy import stats
+
+    mu = np.asarray(mu, dtype=float)
+    if np.unique(mu).size < 2:
+        return {"slope": None, "ci": None, "p_value": None, "note": "one mu value only"}
+    res = stats.linregress(mu, residuals)
+    t = float(stats.t.ppf(0.5 + level / 2.0, mu.size - 2))
+    half = t * float(res.stderr)
+    return {
+        "slope": float(res.slope),
+        f"ci{round(100 * level)}": [float(res.slope) - half, float(res.slope) + half],
+        "p_value": float(res.pvalue),
+        "change_over_mu_range": float(res.slope * (mu.max() - mu.min())),
+    }
