@@ -25,7 +25,7 @@ FIT_JSON = "fit.json"
 FIGURES = "figures"
 #: What a sweep folder may hold besides its store (anything else: not a sweep folder).
 _SWEEP_FILES = {"results.sqlite", "results.sqlite-wal", "results.sqlite-shm", RESULTS_CSV,
-                SWEEP_JSON, FIT_JSON, FIGURES}  # fmt: skip
+                SWEEP_JSON, FIT_JSON, FIGURES, "README.md"}  # fmt: skip
 
 
 # -------------------------------------------------------------------------------- sweep
@@ -178,11 +178,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _warm_up() -> None:
-    import numpy as np
+    """Load the compiled kernel and porosity functions from numba's cache once, here."""
+    from porepack.deposit import simulate
 
-    from porepack.deposit import deposit_sequence
-
-    deposit_sequence(np.array([1.0, 1.5]), np.array([1.0, 1.0]), width=10.0, height=5.0)
+    simulate(mu=1.0, sigma=0.1, width=40.0, height=20.0, seed=0).porosity()
 
 
 def _progress(todo: int, total: int, *, disable: bool) -> Any:
@@ -269,7 +268,37 @@ def fit_study(rows: list[dict[str, Any]], boundary: str) -> dict[str, Any]:
             "fit": on_means.to_dict(),
             "comparison": pfit.compare_with_note(on_means),
         }
+        out["single_pack_studies"] = _single_pack_studies(rows, mu, sigma, phi)
     return out
+
+
+def _single_pack_studies(
+    rows: list[dict[str, Any]], mu: Any, sigma: Any, phi: Any
+) -> dict[str, Any]:
+    """Fit every repeat index on its own: each is a one-pack-per-combination study like
+    the note's, and their spread is the statistical error of such a study."""
+    import numpy as np
+
+    from porepack import fit as pfit
+
+    repeat = np.array([r.get("repeat", 0) for r in rows])
+    coefs, diffs = [], []
+    for k in np.unique(repeat):
+        sel = repeat == k
+        if np.unique(sigma[sel] / mu[sel]).size < 3 or sel.sum() < 4:
+            continue
+        one = pfit.fit_quadratic(sigma[sel] / mu[sel], phi[sel])
+        coefs.append(one.coef)
+        diffs.append(pfit.compare_with_note(one)["max_abs_difference"])
+    if len(coefs) < 2:
+        return {"studies": len(coefs)}
+    c = np.array(coefs)
+    return {
+        "studies": len(coefs),
+        "coefficients": {n: c[:, i].tolist() for i, n in enumerate("abc")},
+        "std": {n: float(np.std(c[:, i], ddof=1)) for i, n in enumerate("abc")},
+        "max_abs_difference_to_note": diffs,
+    }
 
 
 def cmd_fit(args: argparse.Namespace) -> int:
@@ -326,6 +355,13 @@ def _fit_table(result: dict[str, Any]) -> str:
             f"on replicate means ({rep['repeats_min']}-{rep['repeats_max']} repeats, spread "
             f"{rep['spread_mean_std']:.5f}): a = {f2['a']:.5f} +- {f2['se']['a']:.5f}, "
             f"b = {f2['b']:.5f} +- {f2['se']['b']:.5f}, c = {f2['c']:.5f} +- {f2['se']['c']:.5f}"
+        )
+    single = result.get("single_pack_studies", {})
+    if "std" in single:
+        sd = single["std"]
+        lines.append(
+            f"{single['studies']} one-pack-per-combination studies (one per repeat): std of "
+            f"a {sd['a']:.4f}, b {sd['b']:.4f}, c {sd['c']:.5f}"
         )
     return "\n".join(lines)
 
