@@ -50,6 +50,8 @@ def test_sweep_fit_plot_end_to_end(tmp_path, capsys):
     assert set(fit["fit"]) >= {"a", "b", "c", "se", "ci95", "r2"}
     assert fit["scenes"] == 24 and fit["combinations"] == 12
     assert fit["replicate_means"]["repeats_max"] == 2
+    assert fit["single_pack_studies"]["studies"] == 2
+    assert len(fit["single_pack_studies"]["coefficients"]["a"]) == 2
     assert set(fit["comparison"]) >= {"max_abs_difference", "note_inside_band"}
     assert len(fit["residuals"]) == 24
 
