@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, NoReturn
 
 from porepack.errors import InputError
 from porepack.study_cli import add_fit, add_plot, add_sweep
+from porepack.validation.cli import add_validate
 
 if TYPE_CHECKING:
     import numpy as np
@@ -304,6 +305,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] =
     add_sweep,
     add_fit,
     add_plot,
+    add_validate,
 )
 
 
