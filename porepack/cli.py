@@ -22,6 +22,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
+from porepack.bench_cli import add_bench
 from porepack.errors import InputError
 from porepack.study_cli import add_fit, add_plot, add_sweep
 from porepack.validation.cli import add_validate
@@ -305,6 +306,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] =
     add_sweep,
     add_fit,
     add_plot,
+    add_bench,
     add_validate,
 )
 

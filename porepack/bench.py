@@ -1,0 +1,476 @@
+"""The benchmark study: run time against error, part by part.
+
+Each part is a function ``part(size) -> BenchResult`` with ``size`` ``"quick"`` (seconds
+to a minute) or ``"full"`` (the numbers in ``docs/benchmarks.md``, minutes):
+
+- `native`: disks per second of the compiled kernel against the number of disks and
+  against sigma/mu, events per disk, peak working memory;
+- `error`: the standard deviation of bulk porosity over seeds against the domain size,
+  and the domain (and cost) needed for a target error;
+- `window`: how the porosity depends on the measurement window;
+- `engine`: the pymunk replay's time per disk and porosity difference to the rule against
+  its parameters, with the Pareto front;
+- `polygon`: shapely union porosity against the exact value as a function of the polygon
+  resolution;
+- `sweep`: wall time of ``porepack sweep --preset paper`` on 1 and 2 cores and the error of
+  the fitted coefficients against the repeats per combination.
+
+Figures are drawn by `porepack.bench_plots`; the command is ``porepack bench``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+import tracemalloc
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from porepack.errors import InputError
+
+__all__ = ["PARTS", "SIZES", "BenchResult", "machine", "run_part"]
+
+SIZES: tuple[str, ...] = ("quick", "full")
+
+
+@dataclass(frozen=True)
+class BenchResult:
+    """Rows of one benchmark part, with what it found and how it was run."""
+
+    part: str
+    size: str
+    rows: list[dict[str, Any]]
+    summary: dict[str, Any] = field(default_factory=dict)
+    tables: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
+
+
+def machine() -> dict[str, Any]:
+    """Cores, CPU model and package versions of this machine."""
+    import numba
+    import scipy
+
+    from porepack.io import porepack_version
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    info: dict[str, Any] = {
+        "cores": os.cpu_count(),
+        "cpu": cpu,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "porepack": porepack_version(),
+    }
+    from importlib.metadata import PackageNotFoundError, version
+
+    for name in ("pymunk", "shapely"):
+        try:
+            info[name] = version(name)
+        except PackageNotFoundError:
+            info[name] = None
+    return info
+
+
+def _pick(size: str, quick: Any, full: Any) -> Any:
+    return quick if size == "quick" else full
+
+
+# ---------------------------------------------------------------------------- native
+
+
+def _kernel_seconds(x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, rmax: float):
+    """Seconds and per-disk events of one kernel call depositing ``x, r, t``."""
+    from porepack import kernel
+    from porepack.deposit import _State
+
+    n = x.size
+    ncols = int(width // (2.0 * rmax))
+    state = _State.empty(n, ncols, 64)
+    start = time.perf_counter()
+    count, _, _, _ = kernel.deposit_chunk(
+        x, r, t, state.X, state.Y, state.R, state.support, state.events, state.link,
+        state.head, state.coltop, 0, width, True, width / ncols, rmax, np.inf, n + 1,
+    )  # fmt: skip
+    seconds = time.perf_counter() - start
+    return seconds, state.events[:count].copy()
+
+
+def native(size: str) -> BenchResult:
+    """Disks per second against the number of disks and against sigma/mu."""
+    from porepack.deposit import deposit_stream
+    from porepack.psd import make_psd
+    from porepack.stream import ParticleStream
+
+    mu, width = 30.0, 20_000.0
+    sizes = _pick(size, [1_000, 10_000, 100_000], [1_000, 10_000, 100_000, 1_000_000])
+    repeat = _pick(size, 2, 5)
+    rows = []
+    psd = make_psd("weighted-normal", mu, 6.0)
+    stream = ParticleStream(seed=1, psd=psd, width=width)
+    x, r, t = stream.take(0, max(sizes))
+    _kernel_seconds(x[:500], r[:500], t[:500], width, psd.rmax)  # compile or load
+    for n in sizes:
+        best, events = min(
+            (_kernel_seconds(x[:n], r[:n], t[:n], width, psd.rmax) for _ in range(repeat)),
+            key=lambda item: item[0],
+        )
+        tracemalloc.start()
+        p = deposit_stream(stream, height=1e15, max_disks=n)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        out = p.x.nbytes * 3 + p.support.nbytes + (p.events.nbytes if p.events is not None else 0)
+        rows.append({"scan": "disks", "disks": n, "s": 0.2, "seconds": best,
+                     "disks_per_second": n / best, "us_per_disk": 1e6 * best / n,
+                     "events_mean": float(events.mean()), "events_max": int(events.max()),
+                     "peak_working_bytes_per_disk": (peak - out) / n})  # fmt: skip
+    n_s = _pick(size, 20_000, 100_000)
+    for s in np.round(np.arange(0.0, 0.351, 0.05), 2):
+        psd_s = make_psd("weighted-normal", mu, float(s) * mu)
+        xs, rs, ts = ParticleStream(seed=2, psd=psd_s, width=width).take(0, n_s)
+        best, events = min(
+            (_kernel_seconds(xs, rs, ts, width, psd_s.rmax) for _ in range(repeat)),
+            key=lambda item: item[0],
+        )
+        rows.append({"scan": "s", "disks": n_s, "s": float(s), "seconds": best,
+                     "disks_per_second": n_s / best, "us_per_disk": 1e6 * best / n_s,
+                     "events_mean": float(events.mean()), "events_max": int(events.max()),
+                     "peak_working_bytes_per_disk": None})  # fmt: skip
+    by_n = [row for row in rows if row["scan"] == "disks"]
+    summary = {
+        "mu": mu, "sigma": 6.0, "width": width,
+        "flatness_largest_vs_10k": next(
+            (by_n[-1]["us_per_disk"] / row["us_per_disk"] for row in by_n
+             if row["disks"] == 10_000), None),
+        "min_disks_per_second": min(row["disks_per_second"] for row in rows),
+    }  # fmt: skip
+    return BenchResult("native", size, rows, summary)
+
+
+# ----------------------------------------------------------------------------- error
+
+
+def error(size: str) -> BenchResult:
+    """Standard deviation of bulk porosity over seeds against the domain size."""
+    from porepack.deposit import simulate
+
+    mu = 30.0
+    d = 2.0 * mu
+    seeds = _pick(size, 10, 30)
+    sides = _pick(size, [25, 50, 100], [25, 50, 100, 200])
+    simulate(mu=mu, sigma=0.2 * mu, width=25 * d, height=25 * d).porosity()  # load kernels
+    rows = []
+    for s in (0.0, 0.1, 0.2, 0.3):
+        for w in sides:
+            for h in sides:
+                phis, secs, disks, areas = [], [], [], []
+                for seed in range(seeds):
+                    start = time.perf_counter()
+                    p = simulate(mu=mu, sigma=s * mu, width=w * d, height=h * d, seed=seed)
+                    window = p.default_window()
+                    phis.append(p.porosity(window))
+                    secs.append(time.perf_counter() - start)
+                    disks.append(p.n)
+                    areas.append(p.width * (window[1] - window[0]) / d**2)
+                rows.append({"s": s, "width_d": w, "height_d": h, "seeds": seeds,
+                             "porosity_mean": float(np.mean(phis)),
+                             "porosity_std": float(np.std(phis, ddof=1)),
+                             "window_area_d2": float(np.mean(areas)),
+                             "disks": float(np.mean(disks)),
+                             "seconds_per_pack": float(np.mean(secs))})  # fmt: skip
+    # std = k * area**slope per PSD (slope -1/2 for independent regions), cost per disk
+    fits = {}
+    targets = (0.01, 0.005, 0.002, 0.001)
+    need = []
+    for s in (0.0, 0.1, 0.2, 0.3):
+        sel = [row for row in rows if row["s"] == s]
+        area = np.array([row["window_area_d2"] for row in sel])
+        std = np.array([row["porosity_std"] for row in sel])
+        slope, icpt = np.polyfit(np.log(area), np.log(std), 1)
+        half = float(np.exp(np.mean(np.log(std) + 0.5 * np.log(area))))
+        per_d2 = float(np.mean([row["disks"] / (row["width_d"] * row["height_d"]) for row in sel]))
+        us = float(np.mean([1e6 * row["seconds_per_pack"] / row["disks"] for row in sel]))
+        fits[str(s)] = {"loglog_slope": float(slope), "intercept": float(icpt),
+                        "k_at_slope_minus_half": half, "disks_per_d2": per_d2,
+                        "us_per_disk": us}  # fmt: skip
+        for target in targets:
+            if slope > -0.2:  # the error does not fall with size over the measured range
+                need.append(
+                    {
+                        "s": s,
+                        "target_std": target,
+                        "window_area_d2": None,
+                        "square_side_d": None,
+                        "disks": None,
+                        "seconds_per_pack": None,
+                    }
+                )
+                continue
+            area_needed = float(np.exp((math.log(target) - icpt) / slope))
+            side = math.sqrt(area_needed)
+            # a square bulk window plus the floor and top layers (about 3 d_max in height)
+            height = side + 3.0 * (1.0 + 2.0 * s)
+            n = per_d2 * side * height
+            need.append({"s": s, "target_std": target, "window_area_d2": area_needed,
+                         "square_side_d": side, "disks": n,
+                         "seconds_per_pack": n * us * 1e-6})  # fmt: skip
+    return BenchResult("error", size, rows, {"fits": fits, "mu": mu}, {"needed": need})
+
+
+# ---------------------------------------------------------------------------- window
+
+
+def window(size: str) -> BenchResult:
+    """Mean porosity against the window's floor offset and top offset."""
+    from porepack.deposit import simulate
+
+    mu, s = 30.0, 0.2
+    d = 2.0 * mu
+    seeds = _pick(size, 8, 30)
+    packs = [
+        simulate(mu=mu, sigma=s * mu, width=100 * d, height=150 * d, seed=seed)
+        for seed in range(seeds)
+    ]
+    dmax = packs[0].d_max
+    defaults = [p.default_window() for p in packs]
+    lowest = [w[1] + dmax for w in defaults]  # lowest point of the top envelope
+    reference = np.array(
+        [p.porosity((4 * dmax, low - 3 * dmax)) for p, low in zip(packs, lowest, strict=True)]
+    )
+    rows = []
+    step = 0.25
+    for k in np.arange(0.0, 4.01, step):
+        whole = [p.porosity((k * dmax, w[1])) for p, w in zip(packs, defaults, strict=True)]
+        slab = [p.porosity((k * dmax, (k + step) * dmax)) for p in packs]
+        rows.append(_window_row("floor", k, np.array(whole), np.array(slab), reference))
+    for k in np.arange(-1.0, 3.01, step):
+        whole = [
+            p.porosity((w[0], low - k * dmax))
+            for p, w, low in zip(packs, defaults, lowest, strict=True)
+        ]
+        slab = [
+            p.porosity((low - (k + step) * dmax, low - k * dmax))
+            for p, low in zip(packs, lowest, strict=True)
+        ]
+        rows.append(_window_row("top", k, np.array(whole), np.array(slab), reference))
+    summary = {"mu": mu, "s": s, "seeds": seeds, "width_d": 100, "height_d": 150,
+               "default": {"floor_offset_dmax": 2.0, "top_offset_dmax": 1.0},
+               "reference_window": "4 d_max above the floor to 3 d_max below the lowest top",
+               "reference_porosity": float(reference.mean())}  # fmt: skip
+    return BenchResult("window", size, rows, summary)
+
+
+def _window_row(
+    edge: str, k: float, whole: np.ndarray, slab: np.ndarray, reference: np.ndarray
+) -> dict[str, Any]:
+    """Bias of the window with this edge, and porosity of the slab a quarter d_max thick
+    at this offset, both against each pack's deep-bulk porosity."""
+    diff = whole - reference
+    local = slab - reference
+    return {"edge": edge, "offset_dmax": float(k),
+            "window_bias": float(diff.mean()),
+            "window_bias_sem": float(diff.std(ddof=1) / math.sqrt(diff.size)),
+            "slab_porosity": float(slab.mean()),
+            "slab_excess": float(local.mean()),
+            "slab_excess_sem": float(local.std(ddof=1) / math.sqrt(local.size))}  # fmt: skip
+
+
+# ---------------------------------------------------------------------------- engine
+
+
+ENGINE_VARIANTS: dict[str, tuple[Any, ...]] = {
+    "dt": (0.05, 0.2),
+    "iterations": (5, 20),
+    "damping": (1.0, 6.0),
+    "friction": (1.0, 10.0),
+    "slop": (1e-4, 1e-2),
+}
+
+
+def engine(size: str) -> BenchResult:
+    """pymunk replay: time per disk and porosity difference against its parameters."""
+    from porepack.psd import make_psd
+    from porepack.stream import ParticleStream
+    from porepack.validation.compare import aggregate, compare_seed
+    from porepack.validation.pymunk_engine import PymunkConfig, PymunkEngine
+
+    mu, s = 30.0, 0.2
+    seeds = _pick(size, 3, 10)
+    width, height = _pick(size, (40 * mu, 30 * mu), (100 * mu, 60 * mu))
+    psd = make_psd("weighted-normal", mu, s * mu)
+    configs = [("default", None, PymunkConfig())]
+    for name, values in ENGINE_VARIANTS.items():
+        for value in values:
+            configs.append((name, value, PymunkConfig(**{name: value})))
+    rows = []
+    for name, value, config in configs:
+        comps = []
+        seconds = disks = 0.0
+        for seed in range(seeds):
+            stream = ParticleStream(seed=seed, psd=psd, width=width)
+            comp, _, run = compare_seed(stream, PymunkEngine(config), height=height)
+            comps.append(comp)
+            seconds += run.seconds
+            disks += run.packing.n
+        agg = aggregate(comps)
+        diffs = np.array([c.difference for c in comps])
+        rows.append({"parameter": name, "value": value, "seeds": seeds,
+                     "us_per_disk": 1e6 * seconds / disks, "disks_per_second": disks / seconds,
+                     "difference_mean": float(diffs.mean()),
+                     "abs_difference_mean": float(np.abs(diffs).mean()),
+                     "ci_low": agg.ci_low, "ci_high": agg.ci_high,
+                     "unsettled": int(sum(c.unsettled for c in comps)),
+                     "overlap_max": float(max(c.overlap_max for c in comps))})  # fmt: skip
+    front = pareto_front(
+        [row["us_per_disk"] for row in rows], [abs(row["difference_mean"]) for row in rows]
+    )
+    for row, on in zip(rows, front, strict=True):
+        row["pareto"] = bool(on)
+    summary = {
+        "mu": mu,
+        "s": s,
+        "seeds": seeds,
+        "domain": f"{width / mu:g} mu x {height / mu:g} mu periodic",
+        "default_on_front": bool(rows[0]["pareto"]),
+        "default": PymunkConfig().to_dict(),
+    }
+    return BenchResult("engine", size, rows, summary)
+
+
+def pareto_front(cost: list[float], err: list[float]) -> list[bool]:
+    """Which points no other point beats in both cost and error.
+
+    Examples
+    --------
+    >>> pareto_front([1, 2, 3], [3, 1, 2])
+    [True, True, False]
+    """
+    out = []
+    for i, (c, e) in enumerate(zip(cost, err, strict=True)):
+        dominated = any(
+            (c2 <= c and e2 <= e) and (c2 < c or e2 < e)
+            for j, (c2, e2) in enumerate(zip(cost, err, strict=True))
+            if j != i
+        )
+        out.append(not dominated)
+    return out
+
+
+# --------------------------------------------------------------------------- polygon
+
+
+def polygon(size: str) -> BenchResult:
+    """shapely union porosity against the exact porosity, by polygon resolution."""
+    from porepack.deposit import simulate
+    from porepack.validation.union import (
+        DEFAULT_AREA_TOL,
+        area_factor,
+        quad_segs_for,
+        union_solid_area,
+    )
+
+    width, height = _pick(size, (2000.0, 1500.0), (4000.0, 3000.0))
+    p = simulate(mu=30.0, sigma=6.0, width=width, height=height, seed=1)
+    w = p.default_window()
+    exact = p.porosity(w)
+    default_q = quad_segs_for(DEFAULT_AREA_TOL)
+    rows = []
+    for q in sorted({1, 2, 4, 8, 16, 32, 64, 128, default_q}):
+        start = time.perf_counter()
+        solid = union_solid_area(p.x, p.y, p.r, width=p.width, window=w, quad_segs=q)
+        seconds = time.perf_counter() - start
+        phi = 1.0 - solid / (p.width * (w[1] - w[0]))
+        rows.append({"quad_segs": q, "porosity_union": phi, "porosity_exact": exact,
+                     "error": phi - exact,
+                     "predicted_error": (1.0 - exact) * (1.0 - area_factor(q)),
+                     "seconds": seconds, "default": q == default_q})  # fmt: skip
+    summary = {"disks": p.n, "window": list(w), "default_quad_segs": default_q,
+               "area_tolerance": DEFAULT_AREA_TOL}  # fmt: skip
+    return BenchResult("polygon", size, rows, summary)
+
+
+# ----------------------------------------------------------------------------- sweep
+
+
+def sweep(size: str) -> BenchResult:
+    """Wall time of the paper preset, and coefficient error against repeats."""
+    from porepack import fit as pfit
+    from porepack.executors import LocalExecutor
+    from porepack.sweep import PAPER, run_scene, with_overrides
+
+    runs = _pick(size, 1, 3)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        _paper_process(Path(tmp) / "warm", 2)
+        for workers in (1, 2):
+            times = [_paper_process(Path(tmp) / f"w{workers}-{k}", workers) for k in range(runs)]
+            rows.append({"kind": "wall", "workers": workers, "best_seconds": min(times),
+                         "median_seconds": float(np.median(times))})  # fmt: skip
+    repeats = _pick(size, 4, 8)
+    config = with_overrides(PAPER, repeats=repeats)
+    results = list(LocalExecutor().map_unordered(run_scene, config.scenes()))
+    mu = np.array([r.scene.mu for r in results])
+    sigma = np.array([r.scene.sigma for r in results])
+    rep = np.array([r.scene.repeat for r in results])
+    phi = np.array([r.porosity for r in results])
+    k = 1
+    while k <= repeats:
+        sel = rep < k
+        f = pfit.fit_quadratic(sigma[sel] / mu[sel], phi[sel])
+        groups = [
+            pfit.fit_quadratic(sigma[g] / mu[g], phi[g]).coef
+            for g in (((rep >= j) & (rep < j + k)) for j in range(0, repeats - k + 1, k))
+        ]
+        spread = np.std(groups, axis=0, ddof=1) if len(groups) > 1 else [None] * 3
+        rows.append({"kind": "repeats", "repeats": k, "scenes": int(sel.sum()),
+                     "a": f.coef[0], "b": f.coef[1], "c": f.coef[2],
+                     "se_a": f.se[0], "se_b": f.se[1], "se_c": f.se[2],
+                     "studies": len(groups),
+                     "spread_a": spread[0], "spread_b": spread[1], "spread_c": spread[2],
+                     "max_abs_difference_to_note":
+                         pfit.compare_with_note(f)["max_abs_difference"]})  # fmt: skip
+        k *= 2
+    return BenchResult("sweep", size, rows, {"repeats": repeats})
+
+
+def _paper_process(out: Path, workers: int) -> float:
+    cmd = [sys.executable, "-m", "porepack", "sweep", "--preset", "paper", "--no-progress",
+           "--workers", str(workers), "--out", str(out)]  # fmt: skip
+    start = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - start
+
+
+PARTS: dict[str, Callable[[str], BenchResult]] = {
+    "native": native,
+    "error": error,
+    "window": window,
+    "engine": engine,
+    "polygon": polygon,
+    "sweep": sweep,
+}
+
+
+def run_part(part: str, size: str = "quick") -> BenchResult:
+    """Run one part of the study at the given size."""
+    if part not in PARTS:
+        raise InputError(f"unknown benchmark part {part!r}; use one of {', '.join(PARTS)}")
+    if size not in SIZES:
+        raise InputError(f"unknown size {size!r}; use one of {', '.join(SIZES)}")
+    return PARTS[part](size)

@@ -1,0 +1,98 @@
+"""``porepack bench``: rerun a part of the benchmark study, print, write CSV/JSON/plots."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_bench", "cmd_bench", "markdown_table"]
+
+
+def add_bench(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Declare ``porepack bench``."""
+    from porepack import cli
+    from porepack.bench import PARTS, SIZES
+
+    p = subparsers.add_parser(
+        "bench",
+        help="measure run time against error (native kernel, domain size, window, engine, "
+        "polygons, sweep)",
+        description=(
+            "Rerun a part of the benchmark study at a chosen size (quick: about a minute, "
+            "full: the numbers in docs/benchmarks.md), print its table and write "
+            "PART.csv, PART.json (with the machine and versions) and PART.png into --out."
+        ),
+    )
+    p.add_argument("part", choices=(*PARTS, "all"), help="which part ('all' runs every part)")
+    p.add_argument("--size", choices=SIZES, default="quick", help="quick (default) or full")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
+    cli._add_debug(p)
+    p.set_defaults(func=cmd_bench)
+
+
+def markdown_table(rows: list[dict[str, Any]]) -> str:
+    """Rows as a markdown table, numbers to four significant figures.
+
+    Examples
+    --------
+    >>> print(markdown_table([{"a": 1, "b": 0.123456}]))
+    | a | b |
+    |---|---|
+    | 1 | 0.1235 |
+    """
+    if not rows:
+        return "(no rows)"
+    keys = list(dict.fromkeys(key for row in rows for key in row))
+
+    def fmt(v: Any) -> str:
+        if isinstance(v, float):
+            return f"{v:.4g}"
+        return "" if v is None else str(v)
+
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    lines += ["| " + " | ".join(fmt(row.get(k)) for k in keys) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    """Run ``porepack bench``."""
+    from porepack.bench import PARTS, machine, run_part
+    from porepack.bench_plots import plot_result
+    from porepack.io import atomic_write_text, write_json
+
+    parts = list(PARTS) if args.part == "all" else [args.part]
+    args.out.mkdir(parents=True, exist_ok=True)
+    info = machine()
+    command = "porepack " + shlex.join(getattr(args, "argv", None) or sys.argv[1:])
+    print(
+        f"machine: {info['cores']} cores, {info['cpu']}; python {info['python']}, "
+        f"numpy {info['numpy']}, numba {info['numba']}, porepack {info['porepack']}"
+    )
+    for part in parts:
+        res = run_part(part, args.size)
+        buf = io.StringIO()
+        fields = list(dict.fromkeys(key for row in res.rows for key in row))
+        writer = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n", restval="")
+        writer.writeheader()
+        writer.writerows(res.rows)
+        atomic_write_text(args.out / f"{part}.csv", buf.getvalue())
+        write_json(
+            args.out / f"{part}.json",
+            {"part": part, "size": args.size, "command": command, "machine": info,
+             "summary": res.summary, "rows": res.rows, "tables": res.tables},
+        )  # fmt: skip
+        plot_result(res, args.out / f"{part}.png")
+        print(f"\n## {part} ({args.size})\n")
+        print(markdown_table(res.rows))
+        for name, table in res.tables.items():
+            print(f"\n{name}:\n")
+            print(markdown_table(table))
+        print(f"\nsummary: {json.dumps(res.summary, default=str)}")
+        print(f"-> {args.out / part}.csv, .json, .png")
+    return 0
