@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, NoReturn
 
 from porepack.bench_cli import add_bench
 from porepack.errors import InputError
+from porepack.stress_cli import add_stress
 from porepack.study_cli import add_fit, add_plot, add_sweep
 from porepack.validation.cli import add_validate
 
@@ -273,7 +274,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         porosity = packing.porosity(window)
 
         files = [pio.CSV_NAME, pio.JSON_NAME]
-        pio.write_packing_csv(stage / pio.CSV_NAME, packing)
+        csv_sha256 = pio.write_packing_csv(stage / pio.CSV_NAME, packing)
         if not args.no_plot:
             from porepack import plot
 
@@ -284,6 +285,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "max_disks": args.max_disks,
             "stream": stream_record,
             "files": files,
+            "csv_sha256": csv_sha256,
             "argv": getattr(args, "argv", None),
         }
         meta = pio.packing_metadata(
@@ -307,6 +309,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] =
     add_fit,
     add_plot,
     add_bench,
+    add_stress,
     add_validate,
 )
 

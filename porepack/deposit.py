@@ -102,14 +102,18 @@ def _run(
 ) -> tuple[int, StopReason, _State]:
     width = strip.width
     periodic = strip.periodic
+    if cell_width is not None:
+        cell_width = _check_positive("cell_width", cell_width)
     cw_min = 2.0 * rmax if cell_width is None else max(cell_width, 2.0 * rmax)
     ncols = max(1, int(width // cw_min))
     cw = width / ncols
-    # a dense pack (porosity ~0.1) of the target height bounds the likely disk count
-    estimate = int(1.15 * width * (height + 2.0 * rmax) / mean_area) + 16
+    # a dense pack (porosity ~0.1) of the target height bounds the likely disk count; in
+    # floats, since a huge (finite) height makes the estimate overflow to inf
+    estimate = 1.15 * width * (height + 2.0 * rmax) / mean_area + 16.0
     limit = max_disks if length is None else min(max_disks, length)
-    capacity = max(16, min(limit, estimate))
-    nrows = max(1, min(int((height + 2.0 * rmax) // cw) + 1, capacity // ncols + 2))
+    capacity = max(16, int(min(float(limit), estimate)))
+    rows = (height + 2.0 * rmax) / cw + 1.0
+    nrows = max(1, int(min(rows, float(capacity // ncols + 2))))
     state = _State.empty(capacity, ncols, nrows)
     n = 0
     taken = 0
@@ -139,7 +143,8 @@ def _run(
                 else "ended at a non-finite position"
             )
             raise DepositionError(
-                f"particle {i} (x={xs[consumed - 1]!r}, r={rs[consumed - 1]!r}) {what}; "
+                f"particle {i} (x={float(xs[consumed - 1])!r}, r={float(rs[consumed - 1])!r}) "
+                f"{what}; "
                 "this is a bug: please report it with the stream that reproduces it"
             )
 
@@ -264,8 +269,11 @@ def deposit_sequence(
     strip = Strip(_check_positive("width", width), boundary)  # type: ignore[arg-type]
     height = _check_positive("height", height)
     limit = _check_max_disks(max_disks)
-    xs = np.ascontiguousarray(x, dtype=np.float64)
-    rs = np.ascontiguousarray(r, dtype=np.float64)
+    try:
+        xs = np.ascontiguousarray(x, dtype=np.float64)
+        rs = np.ascontiguousarray(r, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"x and r must be arrays of real numbers ({exc})") from None
     if xs.ndim != 1 or rs.shape != xs.shape:
         raise InputError(f"x and r must be 1-D arrays of one length (got {xs.shape}, {rs.shape})")
     if xs.size == 0:

@@ -55,8 +55,13 @@ def overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
     divided by the smaller radius (positive values only).
     """
     x, y, r = packing.x, packing.y, packing.r
-    if packing.n < 2:
+    # disks with a non-finite coordinate are `check_packing`'s "outside"; the tree needs
+    # finite data, so they are left out here (and the pairs mapped back)
+    keep = np.flatnonzero(np.isfinite(x) & np.isfinite(y) & np.isfinite(r))
+    if keep.size < 2:
         return np.empty((0, 2), dtype=np.int64), np.empty(0)
+    if keep.size < packing.n:
+        x, y, r = x[keep], y[keep], r[keep]
     L = packing.width
     periodic = packing.boundary == "periodic"
     ymin = float(np.min(y - r))
@@ -72,7 +77,8 @@ def overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
     gap = np.hypot(dx, y[i] - y[j]) - (r[i] + r[j])
     rel = -gap / np.minimum(r[i], r[j])
     hit = rel > 0
-    return pairs[hit], rel[hit]
+    pairs = pairs[hit]
+    return (keep[pairs] if keep.size < packing.n else pairs), rel[hit]
 
 
 def check_packing(packing: Packing) -> PackCheck:
@@ -108,7 +114,11 @@ def check_packing(packing: Packing) -> PackCheck:
         ii = idx[two]
         da = strip.minimum_image(x[s1[two]] - x[ii])
         db = strip.minimum_image(x[s2[two]] - x[ii])
-        bad[ii[~(da * db < 0)]] = True
+        # a disk on top of one support (da or db zero, to 1e-9 of its radius plus the
+        # rounding of the coordinates) is held by it and the other
+        slack = 1e-9 * r[ii] + 16.0 * np.finfo(float).eps * (np.abs(x[ii]) + L)
+        on_top = np.minimum(np.abs(da), np.abs(db)) <= slack
+        bad[ii[~((da * db < 0) | on_top)]] = True
 
     wall = valid_a & (s2 == WALL)
     if np.any(wall):

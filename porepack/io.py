@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
+import hashlib
 import json
 import math
 import os
@@ -163,7 +164,7 @@ def _format_rows(columns: Iterable[np.ndarray]) -> str:
     return "\n".join(map(",".join, rows)) + "\n"
 
 
-def write_packing_csv(path: PathLike, packing: Packing) -> None:
+def write_packing_csv(path: PathLike, packing: Packing) -> str:
     """Write the disks of ``packing`` to a CSV file with header ``x,y,r``.
 
     One disk a row, in deposition order. Each value is written as the shortest decimal
@@ -176,9 +177,17 @@ def write_packing_csv(path: PathLike, packing: Packing) -> None:
         Target file (conventionally ``packing.csv`` in an output folder).
     packing : Packing
         The pack to write.
+
+    Returns
+    -------
+    str
+        The SHA-256 of the bytes written; ``porepack simulate`` records it in
+        ``packing.json`` as ``csv_sha256``, and `read_packing` checks it.
     """
     body = _format_rows((packing.x, packing.y, packing.r))
-    atomic_write_text(path, f"{_PACKING_HEADER}\n{body}")
+    data = f"{_PACKING_HEADER}\n{body}".encode()
+    atomic_write_bytes(path, data)
+    return hashlib.sha256(data).hexdigest()
 
 
 def porepack_version() -> str:
@@ -392,7 +401,38 @@ def _number(meta: Mapping[str, Any], key: str, where: Path) -> float:
     return float(value)
 
 
-def read_packing(path: PathLike) -> Packing:
+def _check_disks(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
+    """Refuse a pack whose disks leave the strip, cross the floor or overlap."""
+    x, y, r, L = packing.x, packing.y, packing.r, packing.width
+    outside = (x < 0) | (x >= L)
+    if outside.any():
+        row = int(outside.argmax())
+        raise InputError(
+            f"{csv_path}:{row + 2}: x = {float(x[row])!r} is outside the strip [0, {L:g}); "
+            "the file is damaged or belongs to another width"
+        )
+    below = y - r < -overlap_tol * r
+    if below.any():
+        row = int(below.argmax())
+        raise InputError(
+            f"{csv_path}:{row + 2}: disk {row} (y = {float(y[row])!r}, r = {float(r[row])!r}) "
+            "reaches below the floor y = 0; the file is damaged"
+        )
+    from porepack.invariants import overlaps
+
+    pairs, rel = overlaps(packing)
+    bad = rel > overlap_tol
+    if bad.any():
+        k = int(np.argmax(np.where(bad, rel, -np.inf)))
+        i, j = sorted(int(v) for v in pairs[k])
+        raise InputError(
+            f"{csv_path}: disks {i} and {j} (lines {i + 2} and {j + 2}) overlap by "
+            f"{float(rel[k]):.3g} of the smaller radius (more than {overlap_tol:g}); "
+            "a pack of porepack never overlaps, the file is damaged or edited"
+        )
+
+
+def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e-9) -> Packing:
     """Read a pack written by ``porepack simulate`` back into a `Packing`.
 
     Parameters
@@ -400,6 +440,15 @@ def read_packing(path: PathLike) -> Packing:
     path : str or os.PathLike
         The output folder, or the ``packing.json`` or ``packing.csv`` inside it (the other
         file is taken from the same folder, with the same stem).
+    check : bool, optional
+        Also refuse a pack that breaks the invariants of a deposited pack: a disk outside
+        ``[0, width)``, a disk reaching below the floor, or two disks overlapping by more
+        than ``overlap_tol``. A command that consumes a pack passes ``check=True``. (Off
+        by default so that any table of disks can be read back exactly.)
+    overlap_tol : float, optional
+        With ``check``, the largest overlap of two disks (and of a disk with the floor),
+        relative to the smaller radius, that is accepted; porepack's own packs stay below
+        1e-9.
 
     Returns
     -------
@@ -415,7 +464,10 @@ def read_packing(path: PathLike) -> Packing:
         If a file is missing, the JSON is malformed or lacks a key (the message names the
         key), the CSV has the wrong header, a malformed or truncated row, NaN or inf (the
         message names the file and line), or its row count differs from the JSON's
-        ``n_disks``.
+        ``n_disks``, or it does not match the JSON's ``csv_sha256`` (when recorded); if
+        ``width`` or ``height`` is not positive; with ``check``, if a disk
+        lies outside ``[0, width)``, reaches below the floor or two disks overlap by more
+        than ``overlap_tol`` (the message names them and their lines).
     """
     json_path, csv_path = _packing_paths(path)
     text = _read_text(json_path, "packing metadata")
@@ -433,6 +485,9 @@ def read_packing(path: PathLike) -> Packing:
 
     width = _number(meta, "width", json_path)
     height = _number(meta, "height", json_path)
+    for key, value in (("width", width), ("height", height)):
+        if value <= 0:
+            raise InputError(f"{json_path}: {key!r} must be positive (got {value!r})")
     seed = meta["seed"]
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
         raise InputError(f"{json_path}: 'seed' must be an integer or null (got {seed!r})")
@@ -467,7 +522,7 @@ def read_packing(path: PathLike) -> Packing:
         row = int(np.argmax(~(table[:, 2] > 0)))
         raise InputError(f"{csv_path}:{row + 2}: radius {float(table[row, 2])!r} is not positive")
     try:
-        return Packing(
+        packing = Packing(
             x=table[:, 0],
             y=table[:, 1],
             r=table[:, 2],
@@ -481,6 +536,18 @@ def read_packing(path: PathLike) -> Packing:
         )
     except InputError as exc:
         raise InputError(f"{json_path}: {exc}") from None
+    digest = meta.get("csv_sha256")
+    if digest is not None:
+        if not isinstance(digest, str):
+            raise InputError(f"{json_path}: 'csv_sha256' must be a string (got {digest!r})")
+        if hashlib.sha256(csv_path.read_bytes()).hexdigest() != digest:
+            raise InputError(
+                f"{csv_path} does not match the checksum 'csv_sha256' in {json_path.name}; "
+                "it is truncated, edited or from another run"
+            )
+    if check:
+        _check_disks(packing, csv_path, overlap_tol)
+    return packing
 
 
 def read_stream_csv(path: PathLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

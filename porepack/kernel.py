@@ -42,6 +42,16 @@ MAX_EVENTS = 10_000
 ANGLE_TOL = 1e-9
 #: Relative height tolerance for a contact at the current height of a falling disk.
 HEIGHT_TOL = 1e-10
+#: A falling disk passes a disk it would meet within about ``sqrt(GRAZE_TOL)`` radians of
+#: that disk's equator, or within the rounding of the x difference: such a grazing touch
+#: holds nothing (the disk would roll to the equator at once and fall on), and passing it
+#: costs an overlap of at most ``GRAZE_TOL / 2`` of the contact distance. Without this a
+#: disk sliding down a vertical column of exactly tangent disks took two events per disk.
+GRAZE_TOL = 1e-12
+#: A disk whose centre is within ``TOP_TOL`` of its radius (plus the rounding of the x
+#: difference) of straight above another disk's centre is exactly on top of it.
+TOP_TOL = 1e-10
+_EPS = 2.220446049250313e-16
 
 EV_EQUATOR = 0
 EV_DISK = 1
@@ -68,6 +78,13 @@ def _column(x: float, cw: float, ncols: int) -> int:
     if c >= ncols:
         return ncols - 1
     return c
+
+
+@njit(cache=True, inline="always")
+def on_top(dx: float, r: float, x1: float, x2: float) -> bool:
+    """True when the x difference ``dx = x1 - x2`` of a disk of radius ``r`` above another
+    is zero to `TOP_TOL` of ``r`` and the rounding of the coordinates."""
+    return abs(dx) <= TOP_TOL * r + 8.0 * _EPS * (abs(x1) + abs(x2))
 
 
 @njit(cache=True)
@@ -126,7 +143,7 @@ def fall(
                     dx = minimum_image(px - X[j], width, periodic)
                     s = r + R[j]
                     q = s * s - dx * dx
-                    if q > 0.0:
+                    if q > s * (GRAZE_TOL * s + 8.0 * _EPS * (abs(px) + abs(X[j]))):
                         yc = Y[j] + math.sqrt(q)
                         if yc <= limit and yc > best:
                             best = yc
@@ -362,7 +379,7 @@ def deposit_chunk(
                 s1 = _FLOOR
                 break
             ux = minimum_image(px - X[a], width, periodic)
-            s = 1 if ux > 0.0 else (-1 if ux < 0.0 else int(ties[p]))
+            s = int(ties[p]) if on_top(ux, r, px, X[a]) else (1 if ux > 0.0 else -1)
             while True:
                 nev += 1
                 if nev > MAX_EVENTS:
@@ -373,13 +390,24 @@ def deposit_chunk(
                 if kind == EV_DISK:
                     vx = minimum_image(X[b] - X[a], width, periodic)
                     qx = minimum_image(px - X[a], width, periodic)
-                    if min(0.0, vx) < qx < max(0.0, vx):
+                    ux = minimum_image(px - X[b], width, periodic)
+                    # Exactly on top of b, the coin decides: back towards a it is
+                    # blocked and the disk rests on both, else it rolls on over b.
+                    # Exactly on top of a (its coin's roll was blocked by b at once) it
+                    # rests on both. Else it rests when its centre lies between a and b.
+                    # (Deciding these tops by the sign of a rounding-sized x difference
+                    # made a disk hop between a and b without moving, never settling.)
+                    if on_top(ux, r, px, X[b]):
+                        rest = ties[p] * vx < 0.0
+                        s = int(ties[p])
+                    else:
+                        rest = on_top(qx, r, px, X[a]) or min(0.0, vx) < qx < max(0.0, vx)
+                        s = 1 if ux > 0.0 else -1
+                    if rest:
                         s1 = a
                         s2 = b
                         settled = True
                         break
-                    ux = minimum_image(px - X[b], width, periodic)
-                    s = 1 if ux > 0.0 else (-1 if ux < 0.0 else int(ties[p]))
                     a = b
                 elif kind == EV_FLOOR:
                     s1 = _FLOOR

@@ -132,6 +132,9 @@ class Packing:
     def porosity(self, window: tuple[float, float] | None = None) -> float:
         """Exact porosity of the band ``window`` (the bulk window by default).
 
+        Raises `InputError` for a window that is not two finite numbers ``0 <= y0 < y1``
+        or that reaches above the highest disk top (it would count open air as pores).
+
         Examples
         --------
         >>> import porepack
@@ -141,7 +144,14 @@ class Packing:
         """
         if window is None:
             window = self.default_window()
-        return band_porosity(self.y, self.r, self.width, window)
+        phi = band_porosity(self.y, self.r, self.width, window)  # checks the window itself
+        y1 = float(window[1])
+        if y1 > self.top:
+            raise InputError(
+                f"window [{float(window[0]):g}, {y1:g}] reaches above the pack (highest disk "
+                f"top {self.top:g}); choose a window inside the pack, y1 <= {self.top:g}"
+            )
+        return phi
 
     def porosity_profile(self, thickness: float) -> tuple[np.ndarray, np.ndarray]:
         """Porosity in horizontal slices of the given thickness (edges, porosity)."""

@@ -1,0 +1,458 @@
+"""Bad input everywhere: every case of docs/bad-input.md, on the command line and in Python.
+
+A command given bad input exits with code 2 and one line ``porepack: error: ...`` naming
+the problem, never a traceback, and writes nothing. A public function raises
+`porepack.InputError` with a one-line message. Each case has an id that the table in
+docs/bad-input.md lists; `test_the_docs_table_lists_every_case` keeps the two in step.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import porepack
+from porepack import cli
+from porepack import io as pio
+from porepack.errors import InputError
+from porepack.invariants import check_packing
+from porepack.packing import NONE, Packing
+from porepack.psd import TruncatedNormalPSD, WeightedNormalPSD, make_psd
+from porepack.stream import ParticleStream
+from porepack.stress import StressConfig
+from porepack.strip import Strip
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "bad-input.md"
+SIM = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "40", "--height", "30"]
+
+
+def replace(args: list[str], option: str, value: str | None) -> list[str]:
+    """``args`` with ``option``'s value replaced (or the option dropped for None)."""
+    out = list(args)
+    k = out.index(option)
+    if value is None:
+        del out[k : k + 2]
+    else:
+        out[k + 1] = value
+    return out
+
+
+def stream_file(text: str | bytes) -> Callable[[Path], list[str]]:
+    """``simulate --stream FILE`` arguments with FILE holding ``text``."""
+
+    def make(tmp: Path) -> list[str]:
+        f = tmp / "stream.csv"
+        if isinstance(text, bytes):
+            f.write_bytes(text)
+        else:
+            f.write_text(text)
+        return ["simulate", "--stream", str(f), "--width", "100", "--height", "50"]
+
+    return make
+
+
+def fixed(args: list[str]) -> Callable[[Path], list[str]]:
+    return lambda tmp: list(args)
+
+
+STRESS = ["stress", "--streams", "2", "--disks", "50"]
+
+#: (id, arguments given the scratch folder, fragment of the one-line message)
+CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
+    ("simulate-mu-nan", fixed(replace(SIM, "--mu", "nan")), "--mu: must be a finite number"),
+    ("simulate-mu-inf", fixed(replace(SIM, "--mu", "inf")), "--mu: must be a finite number"),
+    ("simulate-mu-zero", fixed(replace(SIM, "--mu", "0")), "--mu: must be > 0"),
+    ("simulate-mu-negative", fixed(replace(SIM, "--mu", "-1")), "--mu: must be > 0"),
+    ("simulate-mu-text", fixed(replace(SIM, "--mu", "abc")), "'abc' is not a number"),
+    ("simulate-sigma-negative", fixed(replace(SIM, "--sigma", "-0.1")), "--sigma: must be >= 0"),
+    ("simulate-sigma-nan", fixed(replace(SIM, "--sigma", "nan")), "--sigma: must be a finite"),
+    ("simulate-psd-impossible", fixed(replace(SIM, "--sigma", "0.5")), "mu - 2*sigma > 0"),
+    ("simulate-width-zero", fixed(replace(SIM, "--width", "0")), "--width: must be > 0"),
+    ("simulate-width-negative", fixed(replace(SIM, "--width", "-40")), "--width: must be > 0"),
+    ("simulate-width-inf", fixed(replace(SIM, "--width", "inf")), "--width: must be a finite"),
+    ("simulate-width-narrow", fixed(replace(SIM, "--width", "5")), "4 largest diameters"),
+    ("simulate-height-zero", fixed(replace(SIM, "--height", "0")), "--height: must be > 0"),
+    ("simulate-height-nan", fixed(replace(SIM, "--height", "nan")), "--height: must be a finite"),
+    ("simulate-window-one-number", fixed([*SIM, "--window", "5"]), "expected Y0,Y1"),
+    ("simulate-window-reversed", fixed([*SIM, "--window", "20,5"]), "needs Y0 < Y1"),
+    ("simulate-window-below-floor", fixed([*SIM, "--window=-1,5"]), "below the floor"),
+    ("simulate-window-nan", fixed([*SIM, "--window", "5,nan"]), "finite"),
+    ("simulate-window-above-height", fixed([*SIM, "--window", "5,40"]), "above --height"),
+    (
+        "simulate-window-above-pack",
+        lambda tmp: [*stream_file("x,r\n10,5\n30,5\n")(tmp), "--window", "0,45"],
+        "reaches above the pack",
+    ),
+    ("simulate-shallow-pack", fixed([*SIM, "--max-disks", "5"]), "--window Y0,Y1"),
+    ("simulate-max-disks-zero", fixed([*SIM, "--max-disks", "0"]), "--max-disks: must be >= 1"),
+    ("simulate-seed-negative", fixed([*SIM, "--seed", "-1"]), "--seed: must be >= 0"),
+    ("simulate-seed-fraction", fixed([*SIM, "--seed", "1.5"]), "'1.5' is not an integer"),
+    ("simulate-law-unknown", fixed([*SIM, "--law", "gamma"]), "invalid choice"),
+    ("simulate-boundary-unknown", fixed([*SIM, "--boundary", "circle"]), "invalid choice"),
+    ("simulate-unknown-option", fixed([*SIM, "--colour", "red"]), "unrecognized arguments"),
+    ("simulate-missing-width", fixed(replace(SIM, "--width", None)), "required: --width"),
+    ("simulate-missing-mu", fixed(replace(SIM, "--mu", None)), "--mu required"),
+    ("unknown-command", fixed(["simulat", "--mu", "1"]), "invalid choice: 'simulat'"),
+    ("no-command", fixed([]), "required: COMMAND"),
+    (
+        "stream-missing-file",
+        lambda tmp: ["simulate", "--stream", str(tmp / "no.csv"), "--width", "9", "--height", "9"],
+        "does not exist",
+    ),
+    (
+        "stream-is-a-folder",
+        lambda tmp: ["simulate", "--stream", str(tmp), "--width", "9", "--height", "9"],
+        "is a folder",
+    ),
+    ("stream-empty", stream_file(""), "is empty"),
+    ("stream-header-only", stream_file("x,r\n"), "has a header but no disks"),
+    ("stream-wrong-header", stream_file("x,radius\n1,1\n"), ":1: header is 'x,radius'"),
+    ("stream-truncated-row", stream_file("x,r\n10,5\n20"), ":3: 1 values, expected 2"),
+    ("stream-not-a-number", stream_file("x,r\n10,5\n2o,5\n"), ":3: '2o' is not a number"),
+    ("stream-nan", stream_file("x,r\n10,5\nnan,5\n"), ":3: x is 'nan'"),
+    ("stream-inf", stream_file("x,r\n10,inf\n"), ":2: r is 'inf'"),
+    ("stream-radius-zero", stream_file("x,r\n10,5\n20,0\n"), ":3: radius r = 0.0 must be > 0"),
+    ("stream-tie-zero", stream_file("x,r,tie\n10,5,0\n"), ":2: tie = 0.0 must be +1 or -1"),
+    ("stream-x-outside", stream_file("x,r\n10,5\n120,5\n"), ":3: x = 120.0 is outside"),
+    ("stream-blank-line", stream_file("x,r\n10,5\n\n20,5\n"), ":3: blank line"),
+    ("stream-not-utf8", stream_file(b"x,r\n\xff\xfe,1\n"), "is not UTF-8 text"),
+    (
+        "stream-with-mu",
+        lambda tmp: [*stream_file("x,r\n10,5\n")(tmp), "--mu", "1"],
+        "--mu cannot be used with --stream",
+    ),
+    ("stream-too-wide-disk", stream_file("x,r\n10,20\n"), "4 largest diameters"),
+    ("stress-streams-zero", fixed(replace(STRESS, "--streams", "0")), "--streams: must be >= 1"),
+    ("stress-streams-text", fixed(replace(STRESS, "--streams", "many")), "is not an integer"),
+    ("stress-disks-zero", fixed(replace(STRESS, "--disks", "0")), "--disks: must be >= 1"),
+    ("stress-disks-one", fixed(replace(STRESS, "--disks", "1")), "disks must be at least 2"),
+    ("stress-seed-negative", fixed([*STRESS, "--seed", "-3"]), "--seed: must be >= 0"),
+    ("stress-start-negative", fixed([*STRESS, "--start", "-1"]), "--start: must be >= 0"),
+    ("stress-tol-zero", fixed([*STRESS, "--tol", "0"]), "--tol: must be > 0"),
+    ("stress-tol-nan", fixed([*STRESS, "--tol", "nan"]), "--tol: must be a finite number"),
+    ("stress-json-folder", lambda tmp: [*STRESS, "--json", str(tmp)], "is a folder"),
+    (
+        "stress-json-missing-folder",
+        lambda tmp: [*STRESS, "--json", str(tmp / "no" / "r.json")],
+        "does not exist",
+    ),
+    ("stress-unknown-option", fixed([*STRESS, "--fast"]), "unrecognized arguments: --fast"),
+]
+
+
+@pytest.mark.parametrize(("case", "make", "fragment"), CLI_CASES, ids=[c[0] for c in CLI_CASES])
+def test_cli_rejects_bad_input_in_one_line(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    case: str,
+    make: Callable[[Path], list[str]],
+    fragment: str,
+) -> None:
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    args = make(scratch)
+    before = sorted(p.name for p in scratch.iterdir())
+    if args and args[0] == "simulate":
+        args = [*args, "--out", str(tmp_path / "out"), "--no-plot"]
+    assert cli.main(args) == 2
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    assert lines[0].startswith("porepack: error: "), lines[0]
+    assert fragment in lines[0], lines[0]
+    assert captured.out == ""
+    assert not (tmp_path / "out").exists()  # nothing written
+    assert sorted(p.name for p in scratch.iterdir()) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["scratch"]
+
+
+def test_cli_bad_input_after_depositing_keeps_the_old_folder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """An error found only after the deposition (a window above the pack) changes nothing."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "packing.csv").write_text("x,y,r\n1,1,1\n")
+    stream = tmp_path / "s.csv"
+    stream.write_text("x,r\n10,5\n30,5\n")
+    args = ["simulate", "--stream", str(stream), "--width", "100", "--height", "50",
+            "--window", "0,45", "--out", str(out), "--force"]  # fmt: skip
+    assert cli.main(args) == 2
+    assert "reaches above the pack" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == ["packing.csv"]
+    assert (out / "packing.csv").read_text() == "x,y,r\n1,1,1\n"
+
+
+# ------------------------------------------------------------------------- Python API
+
+NAN, INF = float("nan"), float("inf")
+GOOD = {"mu": 1.0, "sigma": 0.2, "width": 40.0, "height": 30.0, "seed": 0}
+
+
+def sim(**changes: Any) -> Callable[[], object]:
+    return lambda: porepack.simulate(**(GOOD | changes))
+
+
+def seq(x: Any, r: Any, tie: Any = None, **kw: Any) -> Callable[[], object]:
+    args = {"width": 40.0, "height": 10.0} | kw
+    return lambda: porepack.deposit_sequence(x, r, tie, **args)
+
+
+def small_pack() -> Packing:
+    return porepack.simulate(mu=1.0, sigma=0.2, width=40.0, height=30.0, seed=1)
+
+
+STREAM = ParticleStream(seed=1, psd=WeightedNormalPSD(1.0, 0.2), width=40.0)
+
+#: (id, the call, fragment of the InputError message)
+API_CASES: list[tuple[str, Callable[[], object], str]] = [
+    ("api-simulate-mu-nan", sim(mu=NAN), "mu must be finite"),
+    ("api-simulate-mu-inf", sim(mu=INF), "mu must be finite"),
+    ("api-simulate-mu-zero", sim(mu=0.0), "mu > 0"),
+    ("api-simulate-mu-negative", sim(mu=-1.0), "mu > 0"),
+    ("api-simulate-mu-text", sim(mu="1"), "mu must be a real number"),
+    ("api-simulate-sigma-negative", sim(sigma=-0.1), "sigma >= 0"),
+    ("api-simulate-sigma-nan", sim(sigma=NAN), "sigma must be finite"),
+    ("api-simulate-psd-impossible", sim(sigma=0.5), "mu - 2*sigma > 0"),
+    ("api-simulate-law-unknown", sim(law="gamma"), "law must be one of"),
+    ("api-simulate-width-zero", sim(width=0.0), "width must be positive"),
+    ("api-simulate-width-nan", sim(width=NAN), "width must be finite"),
+    ("api-simulate-width-narrow", sim(width=11.0), "4 largest diameters"),
+    ("api-simulate-height-negative", sim(height=-1.0), "height must be positive"),
+    ("api-simulate-height-inf", sim(height=INF), "height must be finite"),
+    ("api-simulate-seed-negative", sim(seed=-1), "seed must be a non-negative integer"),
+    ("api-simulate-seed-bool", sim(seed=True), "seed must be a non-negative integer"),
+    ("api-simulate-boundary-unknown", sim(boundary="sticky"), "unknown boundary"),
+    ("api-simulate-max-disks-zero", sim(max_disks=0), "max_disks must be at least 1"),
+    ("api-simulate-max-disks-fraction", sim(max_disks=2.5), "max_disks must be a positive"),
+    ("api-sequence-x-nan", seq([1.0, NAN], [1.0, 1.0]), "non-finite x or r"),
+    ("api-sequence-r-inf", seq([1.0], [INF]), "non-finite x or r"),
+    ("api-sequence-r-zero", seq([1.0, 5.0], [1.0, 0.0]), "radii must be positive"),
+    ("api-sequence-r-negative", seq([1.0], [-1.0]), "radii must be positive"),
+    ("api-sequence-x-outside", seq([1.0, 40.0], [1.0, 1.0]), "outside [0, 40)"),
+    ("api-sequence-x-negative", seq([-0.5], [1.0]), "outside [0, 40)"),
+    ("api-sequence-empty", seq([], []), "the sequence is empty"),
+    ("api-sequence-lengths", seq([1.0, 2.0], [1.0]), "one length"),
+    ("api-sequence-not-numbers", seq(["a"], [1.0]), "arrays of real numbers"),
+    ("api-sequence-tie-zero", seq([1.0], [1.0], [0]), "tie must hold +1 or -1"),
+    ("api-sequence-too-wide-disk", seq([1.0], [20.0]), "4 largest diameters"),
+    ("api-sequence-width-inf", seq([1.0], [1.0], width=INF), "width must be finite"),
+    ("api-sequence-cell-width-nan", seq([1.0], [1.0], cell_width=NAN), "cell_width"),
+    ("api-sequence-cell-width-negative", seq([1.0], [1.0], cell_width=-2.0), "cell_width"),
+    ("api-stream-height-nan", lambda: porepack.deposit_stream(STREAM, height=NAN), "height"),
+    ("api-stream-boundary", lambda: porepack.deposit_stream(STREAM, height=5.0,
+                                                            boundary="x"), "unknown boundary"),
+    ("api-particle-stream-width-nan",
+     lambda: ParticleStream(seed=1, psd=WeightedNormalPSD(1.0, 0.2), width=NAN),
+     "width must be a finite number"),
+    ("api-particle-stream-seed", lambda: ParticleStream(seed=-2, psd=STREAM.psd, width=40.0),
+     "seed must be a non-negative integer"),
+    ("api-particle-stream-take", lambda: STREAM.take(-1, 5), "start and count must be >= 0"),
+    ("api-psd-weighted-impossible", lambda: WeightedNormalPSD(20.0, 10.0), "mu - 2*sigma > 0"),
+    ("api-psd-truncated-nan", lambda: TruncatedNormalPSD(NAN, 1.0), "mu must be finite"),
+    ("api-psd-make-unknown", lambda: make_psd("gamma", 1.0, 0.1), "law must be one of"),
+    ("api-strip-width-zero", lambda: Strip(0.0), "width must be positive"),
+    ("api-strip-boundary", lambda: Strip(10.0, "x"), "unknown boundary"),  # type: ignore[arg-type]
+    ("api-porosity-window-nan", lambda: small_pack().porosity((NAN, 5.0)), "must be finite"),
+    ("api-porosity-window-reversed", lambda: small_pack().porosity((9.0, 5.0)), "y0 < y1"),
+    ("api-porosity-window-below-floor", lambda: small_pack().porosity((-1.0, 5.0)),
+     "below the floor"),
+    ("api-porosity-window-above-pack", lambda: small_pack().porosity((5.0, 1e3)),
+     "reaches above the pack"),
+    ("api-porosity-window-malformed", lambda: small_pack().porosity((5.0,)),  # type: ignore[arg-type]
+     "window must be two numbers"),
+    ("api-porosity-too-shallow", lambda: porepack.simulate(mu=1.0, sigma=0.0, width=40.0,
+                                                           height=3.0).porosity(),
+     "too shallow"),
+    ("api-profile-thickness-zero", lambda: small_pack().porosity_profile(0.0),
+     "slice thickness must be a positive number"),
+    ("api-stress-config-streams", lambda: StressConfig(streams=0), "streams must be at least 1"),
+    ("api-stress-config-tol", lambda: StressConfig(tol=NAN), "tol must be a positive number"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("case", "call", "fragment"), API_CASES, ids=[c[0] for c in API_CASES])
+def test_python_api_rejects_bad_input(
+    case: str, call: Callable[[], object], fragment: str
+) -> None:
+    with pytest.raises(InputError) as info:
+        call()
+    message = str(info.value)
+    assert fragment in message, message
+    assert "\n" not in message
+
+
+# ------------------------------------------------------------------------ malformed files
+
+
+def write_pack(folder: Path, packing: Packing) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    sha = pio.write_packing_csv(folder / pio.CSV_NAME, packing)
+    meta = pio.packing_metadata(
+        packing, window=(2.0, 10.0), porosity=0.2, seconds=0.0, extra={"csv_sha256": sha}
+    )
+    pio.write_json(folder / pio.JSON_NAME, meta)
+    return folder
+
+
+def hand_pack(x: list[float], y: list[float], r: list[float]) -> Packing:
+    n = len(x)
+    return Packing(x=np.array(x), y=np.array(y), r=np.array(r),
+                   support=np.full((n, 2), NONE), width=40.0, height=30.0)  # fmt: skip
+
+
+def mangle_csv(edit: Callable[[list[str]], list[str]]) -> Callable[[Path], None]:
+    def apply(folder: Path) -> None:
+        f = folder / pio.CSV_NAME
+        f.write_text("\n".join(edit(f.read_text().splitlines())) + "\n")
+
+    return apply
+
+
+def mangle_json(edit: Callable[[dict[str, Any]], object]) -> Callable[[Path], None]:
+    def apply(folder: Path) -> None:
+        f = folder / pio.JSON_NAME
+        meta = json.loads(f.read_text())
+        f.write_text(json.dumps(edit(meta)))
+
+    return apply
+
+
+def edit_unchecked(edit: Callable[[list[str]], list[str]]) -> Callable[[Path], None]:
+    """Edit the CSV of a folder whose JSON records no checksum (a table from elsewhere)."""
+
+    def apply(folder: Path) -> None:
+        mangle_json(drop("csv_sha256"))(folder)
+        mangle_csv(edit)(folder)
+
+    return apply
+
+
+def drop(key: str) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    return lambda m: {k: v for k, v in m.items() if k != key}
+
+
+def setting(key: str, value: object) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    return lambda m: m | {key: value}
+
+
+def text(folder: Path, name: str, content: str) -> None:
+    (folder / name).write_text(content)
+
+
+#: (id, how to damage a sound pack folder, fragment of the message, check=True needed)
+FILE_CASES: list[tuple[str, Callable[[Path], None], str, bool]] = [
+    ("file-csv-truncated-row", mangle_csv(lambda ls: [*ls[:-1], ls[-1].rsplit(",", 1)[0]]),
+     "values, expected 3", False),
+    ("file-csv-truncated-rows", mangle_csv(lambda ls: ls[:-3]), "the files are truncated", False),
+    ("file-csv-cut-mid-number", lambda f: (f / pio.CSV_NAME).write_text(
+        (f / pio.CSV_NAME).read_text()[:-7] + "\n"), "does not match the checksum", False),
+    ("file-csv-edited-value", mangle_csv(lambda ls: [*ls[:2], "1.5," + ls[2].split(",", 1)[1],
+                                                    *ls[3:]]), "does not match the checksum",
+     False),
+    ("file-csv-from-another-run", lambda f: pio.write_packing_csv(
+        f / pio.CSV_NAME, porepack.simulate(mu=1.0, sigma=0.2, width=40.0, height=30.0,
+                                            seed=2, max_disks=small_pack().n)),
+     "does not match the checksum", False),
+    ("file-json-checksum-not-text", mangle_json(setting("csv_sha256", 12)),
+     "'csv_sha256' must be a string", False),
+    ("file-csv-nan", mangle_csv(lambda ls: [ls[0], "nan" + ls[1][ls[1].index(","):], *ls[2:]]),
+     ":2: x is 'nan'", False),
+    ("file-csv-inf-radius", mangle_csv(lambda ls: [*ls[:2], ls[2].rsplit(",", 1)[0] + ",inf",
+                                                  *ls[3:]]), ":3: r is 'inf'", False),
+    ("file-csv-negative-radius", mangle_csv(lambda ls: [*ls[:2],
+                                                       ls[2].rsplit(",", 1)[0] + ",-1",
+                                                       *ls[3:]]), "is not positive", False),
+    ("file-csv-wrong-header", mangle_csv(lambda ls: ["x,y", *ls[1:]]), ":1: header", False),
+    ("file-csv-empty", lambda f: text(f, pio.CSV_NAME, ""), "is empty", False),
+    ("file-csv-missing", lambda f: (f / pio.CSV_NAME).unlink(), "does not exist", False),
+    ("file-json-missing", lambda f: (f / pio.JSON_NAME).unlink(), "does not exist", False),
+    ("file-json-invalid", lambda f: text(f, pio.JSON_NAME, '{"width": 40,'), "not valid JSON",
+     False),
+    ("file-json-not-object", lambda f: text(f, pio.JSON_NAME, "[]"), "expected a JSON object",
+     False),
+    *[(f"file-json-missing-{key}", mangle_json(drop(key)), f"missing key '{key}'", False)
+      for key in ("width", "height", "boundary", "seed", "stop", "n_disks", "psd")],
+    ("file-json-width-nan", lambda f: text(f, pio.JSON_NAME, (f / pio.JSON_NAME).read_text()
+                                           .replace('"width": 40.0', '"width": NaN')),
+     "'width' must be a finite number", False),
+    ("file-json-width-zero", mangle_json(setting("width", 0)), "'width' must be positive", False),
+    ("file-json-height-negative", mangle_json(setting("height", -3.0)),
+     "'height' must be positive", False),
+    ("file-json-boundary-unknown", mangle_json(setting("boundary", "circle")),
+     "unknown boundary", False),
+    ("file-json-stop-unknown", mangle_json(setting("stop", "tired")), "unknown stop reason",
+     False),
+    ("file-json-n-disks-text", mangle_json(setting("n_disks", "many")), "'n_disks' must be",
+     False),
+    ("file-json-bad-psd", mangle_json(setting("psd", {"law": "weighted-normal", "mu": 1.0,
+                                                      "sigma": 0.7})), "bad 'psd'", False),
+    ("file-overlapping-disks", edit_unchecked(lambda ls: [*ls[:2], ls[1], *ls[3:]]),
+     "disks 0 and 1 (lines 2 and 3) overlap", True),
+    ("file-disk-outside-strip", edit_unchecked(lambda ls: [ls[0],
+                                                          "45.0" + ls[1][ls[1].index(","):],
+                                                          *ls[2:]]),
+     ":2: x = 45.0 is outside", True),
+    ("file-disk-below-floor", edit_unchecked(lambda ls: [ls[0], ls[1].split(",")[0] + ",0.5,"
+                                                        + ls[1].split(",")[2], *ls[2:]]),
+     "reaches below the floor", True),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("case", "damage", "fragment", "strict"), FILE_CASES, ids=[c[0] for c in FILE_CASES]
+)
+def test_malformed_pack_files_are_rejected(
+    tmp_path: Path, case: str, damage: Callable[[Path], None], fragment: str, strict: bool
+) -> None:
+    folder = write_pack(tmp_path / "run", small_pack())
+    assert pio.read_packing(folder, check=True).n > 10  # sound before the damage
+    damage(folder)
+    with pytest.raises(InputError) as info:
+        pio.read_packing(folder, check=True)
+    message = str(info.value)
+    assert fragment in message, message
+    assert "\n" not in message
+    if strict:  # only the invariant check finds these
+        assert pio.read_packing(folder).n == small_pack().n
+
+
+def test_a_sound_pack_passes_the_read_check(tmp_path: Path) -> None:
+    p = small_pack()
+    q = pio.read_packing(write_pack(tmp_path, p), check=True)
+    assert np.array_equal(q.x, p.x) and np.array_equal(q.y, p.y)
+
+
+def test_overlap_tolerance_of_the_read_check(tmp_path: Path) -> None:
+    # two unit disks 2 - 1e-6 apart overlap by 1e-6 of the radius
+    folder = write_pack(tmp_path, hand_pack([10.0, 12.0 - 1e-6], [1.0, 1.0], [1.0, 1.0]))
+    with pytest.raises(InputError, match=r"disks 0 and 1 .* overlap by 1e-06"):
+        pio.read_packing(folder, check=True)
+    assert pio.read_packing(folder, check=True, overlap_tol=1e-5).n == 2
+
+
+def test_check_packing_reports_non_finite_disks_instead_of_crashing() -> None:
+    """check_packing used to crash in the KD-tree on a NaN coordinate."""
+    p = hand_pack([10.0, 12.0, 20.0], [1.0, 1.0, math.nan], [1.0, 1.0, 1.0])
+    check = check_packing(p)
+    assert check.outside.tolist() == [2]
+    assert not check.ok()
+
+
+# --------------------------------------------------------------------------- the docs
+
+
+def test_the_docs_table_lists_every_case() -> None:
+    table = DOCS.read_text()
+    ids = set(re.findall(r"`([a-z0-9_-]+)`", table))
+    cases = [c[0] for c in CLI_CASES] + [c[0] for c in API_CASES] + [c[0] for c in FILE_CASES]
+    missing = [c for c in cases if c not in ids]
+    assert missing == [], f"docs/bad-input.md lacks the cases {missing}"
