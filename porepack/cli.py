@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, NoReturn
 
 from porepack.bench_cli import add_bench
 from porepack.errors import InputError
+from porepack.export_cli import add_export
 from porepack.stress_cli import add_stress
 from porepack.study_cli import add_fit, add_plot, add_sweep
 from porepack.validation.cli import add_validate
@@ -43,7 +44,7 @@ EXIT_INPUT = 2
 
 PROG = "porepack"
 _BOUNDARIES = ("periodic", "walls")
-_LAWS = ("weighted-normal", "truncated-normal")
+_LAWS = ("weighted-normal", "truncated-normal", "lognormal")
 _MANAGED = ("packing.csv", "packing.json", "packing.png")
 
 
@@ -144,6 +145,14 @@ def _add_simulate(subparsers: argparse._SubParsersAction[_Parser]) -> None:
     psd.add_argument(
         "--law", choices=_LAWS, default=None, help="radius law (default: weighted-normal)"
     )
+    psd.add_argument(
+        "--psd-file",
+        type=Path,
+        metavar="FILE",
+        help="draw radii from a measured sieve table instead of --mu/--sigma/--law (CSV "
+        "with header opening_<unit>,retained_g or percent_passing; radii, --width and "
+        "--height are in the unit of the openings)",
+    )
     psd.add_argument("--seed", type=nonnegative_int, default=None, help="stream seed (default: 0)")
     strip = p.add_argument_group("strip")
     strip.add_argument(
@@ -185,7 +194,18 @@ def _add_simulate(subparsers: argparse._SubParsersAction[_Parser]) -> None:
 
 def _check_simulate_args(args: argparse.Namespace) -> None:
     """Cross-option checks of ``simulate`` (each option's own value is checked already)."""
-    if args.stream is not None:
+    if args.psd_file is not None:
+        given = [
+            f"--{name.replace('_', '-')}"
+            for name in ("mu", "sigma", "law", "stream")
+            if getattr(args, name) is not None
+        ]
+        if given:
+            raise InputError(
+                f"{', '.join(given)} cannot be used with --psd-file (the sieve table gives "
+                "the radii); drop them or drop --psd-file"
+            )
+    elif args.stream is not None:
         given = [
             f"--{name}"
             for name in ("mu", "sigma", "law", "seed")
@@ -234,6 +254,16 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from porepack import io as pio
 
     stream_record = None
+    psd_file_record = None
+    if args.psd_file is not None:
+        from porepack.sieve import read_sieve_csv
+
+        measured = read_sieve_csv(args.psd_file)
+        psd_file_record = {
+            "path": str(args.psd_file),
+            "sha256": hashlib.sha256(args.psd_file.read_bytes()).hexdigest(),
+            "summary": measured.summary(),
+        }
     if args.stream is not None:
         x, r, tie = pio.read_stream_csv(args.stream)
         _check_stream_inside(args.stream, x, args.width)
@@ -244,7 +274,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         }
 
     with pio.OutputFolder(args.out, force=args.force, managed=_MANAGED) as stage:
-        from porepack.deposit import deposit_sequence, simulate
+        from porepack.deposit import deposit_sequence, simulate, simulate_psd
 
         start = time.perf_counter()
         if args.stream is not None:
@@ -254,6 +284,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                 tie,
                 width=args.width,
                 height=args.height,
+                boundary=args.boundary,
+                max_disks=args.max_disks,
+            )
+        elif args.psd_file is not None:
+            packing = simulate_psd(
+                measured,
+                width=args.width,
+                height=args.height,
+                seed=0 if args.seed is None else args.seed,
                 boundary=args.boundary,
                 max_disks=args.max_disks,
             )
@@ -284,6 +323,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             "window_source": "given" if args.window is not None else "default",
             "max_disks": args.max_disks,
             "stream": stream_record,
+            "psd_file": psd_file_record,
             "files": files,
             "csv_sha256": csv_sha256,
             "argv": getattr(args, "argv", None),
@@ -293,8 +333,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         )
         pio.write_json(stage / pio.JSON_NAME, meta)
 
+    measured_stats = ""
+    if psd_file_record is not None:
+        stats = psd_file_record["summary"]
+        measured_stats = (
+            f"  mean radius {stats['mean_radius']:.4g} {stats['unit']}  "
+            f"sigma/mu {stats['sorting']:.4f}"
+        )
     print(
-        f"disks {packing.n}  porosity {porosity:.5f}  window [{window[0]:.4g}, "
+        f"disks {packing.n}  porosity {porosity:.5f}{measured_stats}  window [{window[0]:.4g}, "
         f"{window[1]:.4g}]  stop {packing.stop}  time {seconds:.2f} s  -> {args.out}"
     )
     return EXIT_OK
@@ -311,6 +358,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] =
     add_bench,
     add_stress,
     add_validate,
+    add_export,
 )
 
 

@@ -15,7 +15,7 @@ from porepack.psd import PSD, make_psd
 from porepack.stream import BLOCK_SIZE, ParticleStream, check_seed
 from porepack.strip import Strip
 
-__all__ = ["deposit_sequence", "deposit_stream", "simulate"]
+__all__ = ["deposit_sequence", "deposit_stream", "simulate", "simulate_psd"]
 
 #: Particles handed to the kernel per call: one stream block.
 CHUNK = BLOCK_SIZE
@@ -238,6 +238,33 @@ def simulate(
     ('height', True, True)
     """
     psd = make_psd(law, mu, sigma)
+    return simulate_psd(
+        psd, width=width, height=height, seed=seed, boundary=boundary, max_disks=max_disks
+    )
+
+
+def simulate_psd(
+    psd: PSD,
+    *,
+    width: float,
+    height: float,
+    seed: int = 0,
+    boundary: str = "periodic",
+    max_disks: int | None = None,
+) -> Packing:
+    """Deposit the stream of ``seed`` with radii from a given PSD object.
+
+    Like `simulate`, for any `porepack.psd.PSD`, e.g. a measured sieve table
+    (`porepack.sieve.read_sieve_csv`).
+
+    Examples
+    --------
+    >>> from porepack.sieve import SievePSD
+    >>> psd = SievePSD((0.5, 1.0, 2.0), (0.4, 0.6), unit="mm")
+    >>> p = simulate_psd(psd, width=8.0, height=3.0, seed=1)
+    >>> p.stop, p.psd is psd
+    ('height', True)
+    """
     stream = ParticleStream(seed=check_seed(seed), psd=psd, width=_check_positive("width", width))
     return deposit_stream(stream, height=height, boundary=boundary, max_disks=max_disks)
 

@@ -11,10 +11,19 @@ Two laws share one interface, the :class:`PSD` protocol. Both live on the closed
     in 2D.
 ``"truncated-normal"`` (:class:`TruncatedNormalPSD`)
     The plain normal density truncated to the same support, for comparison.
+``"lognormal"`` (:class:`WeightedLognormalPSD`)
+    The weighted-corrected lognormal, common for sediments: the sieve (area) distribution
+    is a lognormal of mean ``mu`` and standard deviation ``sigma`` truncated at ``+-2 s``
+    in log space, weighted by ``1/r**2`` like the normal. Its support is not
+    ``mu +- 2 sigma``; see the class. Closed form, no table.
 
-Constraints, checked when a PSD is built: ``mu > 0``, ``sigma >= 0``, ``mu - 2*sigma > 0``
-(the smallest radius is positive; it matters for the weighted law, whose weight diverges at
-``r = 0``, and is applied to both laws for consistency), both finite. A violation raises
+A measured sieve table is a fourth law, ``"sieve"`` (:class:`porepack.sieve.SievePSD`,
+read with :func:`porepack.sieve.read_sieve_csv`); :func:`psd_from_dict` rebuilds it too.
+
+Constraints of the normal laws, checked when a PSD is built: ``mu > 0``, ``sigma >= 0``,
+``mu - 2*sigma > 0`` (the smallest radius is positive; it matters for the weighted law,
+whose weight diverges at ``r = 0``, and is applied to both laws for consistency), both
+finite. A violation raises
 :class:`porepack.errors.InputError`. ``sigma = 0`` is exact: every radius equals ``mu``.
 
 Sampling is by inverse transform, ``r = ppf(u)`` with ``u`` uniform on ``[0, 1)``. The
@@ -67,6 +76,7 @@ import dataclasses
 import functools
 import math
 import numbers
+import sys
 from collections.abc import Callable, Mapping
 from functools import cached_property
 from typing import Any, ClassVar, Final, Protocol, overload, runtime_checkable
@@ -81,6 +91,7 @@ __all__ = [
     "LAWS",
     "PSD",
     "TruncatedNormalPSD",
+    "WeightedLognormalPSD",
     "WeightedNormalPSD",
     "make_psd",
     "psd_from_dict",
@@ -94,6 +105,7 @@ DEFAULT_LAW: Final[str] = "weighted-normal"
 #: Half-width of the support in units of sigma: radii lie in [mu - 2 sigma, mu + 2 sigma].
 _HALF_WIDTH: Final[float] = 2.0
 _INV_SQRT_2PI: Final[float] = 1.0 / math.sqrt(2.0 * math.pi)
+_LOG_FLOAT_MAX: Final[float] = math.log(sys.float_info.max)
 #: Mass of the standard normal on [-2, 2], erf(sqrt(2)).
 _TRUNC_MASS: Final[float] = math.erf(_HALF_WIDTH / math.sqrt(2.0))
 _TRUNC_CDF_LO: Final[float] = 0.5 * math.erfc(_HALF_WIDTH / math.sqrt(2.0))
@@ -120,9 +132,10 @@ _QUAD_OPTS: Final[dict[str, Any]] = {"epsabs": 0.0, "epsrel": 1e-12, "limit": 20
 class PSD(Protocol):
     """A particle size distribution of disk radii with bounded support.
 
-    Implemented by :class:`WeightedNormalPSD` and :class:`TruncatedNormalPSD`; build one by
-    name with :func:`make_psd`. ``pdf``, ``cdf`` and ``ppf`` take a scalar (and return a
-    Python float) or an array (and return a float64 array of the same shape).
+    Implemented by :class:`WeightedNormalPSD`, :class:`TruncatedNormalPSD`,
+    :class:`WeightedLognormalPSD` and :class:`porepack.sieve.SievePSD`; build one of the
+    first three by name with :func:`make_psd`. ``pdf``, ``cdf`` and ``ppf`` take a scalar
+    (and return a Python float) or an array (and return a float64 array of the same shape).
 
     Examples
     --------
@@ -138,22 +151,22 @@ class PSD(Protocol):
 
     @property
     def mu(self) -> float:
-        """Mean radius of the underlying normal distribution."""
+        """Mean radius of the underlying sieve (area-weighted) distribution."""
         ...
 
     @property
     def sigma(self) -> float:
-        """Standard deviation of the underlying normal distribution."""
+        """Standard deviation of the radius in the underlying sieve distribution."""
         ...
 
     @property
     def rmin(self) -> float:
-        """Smallest radius, ``mu - 2*sigma``."""
+        """Smallest radius (``mu - 2*sigma`` for the normal laws)."""
         ...
 
     @property
     def rmax(self) -> float:
-        """Largest radius, ``mu + 2*sigma``."""
+        """Largest radius (``mu + 2*sigma`` for the normal laws)."""
         ...
 
     @overload
@@ -199,7 +212,7 @@ class PSD(Protocol):
         ...
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-serialisable record ``{"law": ..., "mu": ..., "sigma": ...}``."""
+        """JSON-serialisable record, ``{"law": ..., "mu": ..., "sigma": ...}`` and more."""
         ...
 
 
@@ -268,6 +281,39 @@ def _as_float_array(x: npt.ArrayLike, name: str) -> FloatArray:
 def _reject_nan(arr: FloatArray, name: str) -> None:
     if np.isnan(arr).any():
         raise InputError(f"{name} must not contain NaN; pass real radii")
+
+
+def _probabilities(u: npt.ArrayLike) -> FloatArray:
+    """``u`` as a float array of probabilities in [0, 1], or raise :class:`InputError`."""
+    arr = _as_float_array(u, "u")
+    if arr.size:
+        lo, hi = float(arr.min()), float(arr.max())
+        if not (lo >= 0.0 and hi <= 1.0):
+            got = "NaN" if math.isnan(lo) else f"values in [{_fmt(lo)}, {_fmt(hi)}]"
+            raise InputError(
+                f"u must lie in [0, 1] (got {got}); pass uniforms such as rng.random(n)"
+            )
+    return arr
+
+
+def _sample(psd: PSD, rng: object, size: object) -> FloatArray:
+    """``psd.ppf(rng.random(size))`` after checking ``rng`` and ``size``."""
+    if not isinstance(rng, np.random.Generator):
+        raise InputError(
+            f"rng must be a numpy.random.Generator (got {type(rng).__name__}); "
+            "create one with numpy.random.default_rng(seed)"
+        )
+    if isinstance(size, bool | np.bool_) or not isinstance(size, numbers.Integral):
+        raise InputError(
+            f"size must be an integer >= 0 (got {type(size).__name__} {size!r}); "
+            "pass a count such as size=1000"
+        )
+    n = int(size)
+    if n < 0:
+        raise InputError(f"size must be an integer >= 0 (got size={n}); pass a count >= 0")
+    out = psd.ppf(rng.random(n))
+    assert isinstance(out, np.ndarray)
+    return out
 
 
 def _result(out: FloatArray, arr: FloatArray) -> float | FloatArray:
@@ -544,14 +590,7 @@ class _NormalFamilyPSD:
         >>> np.allclose(psd.cdf(r), [0.1, 0.5, 0.9], rtol=0, atol=1e-10)
         True
         """
-        arr = _as_float_array(u, "u")
-        if arr.size:
-            lo, hi = float(arr.min()), float(arr.max())
-            if not (lo >= 0.0 and hi <= 1.0):
-                got = "NaN" if math.isnan(lo) else f"values in [{_fmt(lo)}, {_fmt(hi)}]"
-                raise InputError(
-                    f"u must lie in [0, 1] (got {got}); pass uniforms such as rng.random(n)"
-                )
+        arr = _probabilities(u)
         if self.sigma == 0.0:
             return _result(np.full(arr.shape, self.mu), arr)
         table = self._ppf_table
@@ -615,22 +654,7 @@ class _NormalFamilyPSD:
         >>> psd.sample(np.random.default_rng(7), 3)
         array([20., 20., 20.])
         """
-        if not isinstance(rng, np.random.Generator):
-            raise InputError(
-                f"rng must be a numpy.random.Generator (got {type(rng).__name__}); "
-                "create one with numpy.random.default_rng(seed)"
-            )
-        if isinstance(size, bool | np.bool_) or not isinstance(size, numbers.Integral):
-            raise InputError(
-                f"size must be an integer >= 0 (got {type(size).__name__} {size!r}); "
-                "pass a count such as size=1000"
-            )
-        n = int(size)
-        if n < 0:
-            raise InputError(f"size must be an integer >= 0 (got size={n}); pass a count >= 0")
-        out = self.ppf(rng.random(n))
-        assert isinstance(out, np.ndarray)
-        return out
+        return _sample(self, rng, size)
 
     # -- inverse-CDF table --------------------------------------------------------------
 
@@ -854,11 +878,297 @@ class TruncatedNormalPSD(_NormalFamilyPSD):
         return 0.0, 1.0 - 2.0 * edge / _TRUNC_MASS
 
 
+@dataclasses.dataclass(frozen=True)
+class WeightedLognormalPSD:
+    """The weighted-corrected lognormal PSD (law ``"lognormal"``), common for sediments.
+
+    ``mu`` and ``sigma`` are the mean and the standard deviation of the radius in the
+    *underlying sieve (area) distribution*, a lognormal, exactly as ``mu`` and ``sigma`` of
+    :class:`WeightedNormalPSD` are those of its underlying normal: with
+    ``s**2 = log(1 + (sigma/mu)**2)`` and ``m = log(mu) - s**2/2``, ``log r`` of that
+    distribution is normal with mean ``m`` and standard deviation ``s``. It is truncated
+    like the normal, at ``+-2 s`` in log space, so the support is
+    ``[exp(m - 2 s), exp(m + 2 s)]`` and the smallest radius is always positive (any
+    ``sigma >= 0`` is allowed). The number density is the area density times ``1/r**2``,
+    normalised; a lognormal times a power of ``r`` is again a lognormal, so the number law
+    is ``log r ~ N(m - 2 s**2, s)`` truncated to the same interval, and ``pdf``, ``cdf``,
+    ``ppf``, ``mean`` are closed form (``var`` by quadrature, to avoid cancellation).
+
+    Parameters
+    ----------
+    mu : float
+        Mean radius of the underlying (area-weighted) lognormal, > 0.
+    sigma : float
+        Its standard deviation, >= 0. ``sigma = 0`` makes every radius equal to ``mu``.
+
+    Raises
+    ------
+    porepack.errors.InputError
+        If a parameter is not a finite real number or violates a constraint.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from porepack.psd import WeightedLognormalPSD
+    >>> psd = WeightedLognormalPSD(mu=20, sigma=6)
+    >>> round(psd.rmin, 4), round(psd.rmax, 4)
+    (10.6496, 34.4588)
+    >>> psd.mean() < psd.mu
+    True
+    >>> r = psd.ppf(np.array([0.1, 0.5, 0.9]))
+    >>> np.allclose(psd.cdf(r), [0.1, 0.5, 0.9], rtol=0, atol=1e-14)
+    True
+    >>> psd.to_dict()
+    {'law': 'lognormal', 'mu': 20.0, 'sigma': 6.0}
+    """
+
+    mu: float
+    sigma: float
+    _law: ClassVar[str] = "lognormal"
+
+    def __post_init__(self) -> None:
+        m = _real_parameter("mu", self.mu)
+        s = _real_parameter("sigma", self.sigma)
+        if m <= 0.0:
+            raise InputError(
+                f"mu must satisfy mu > 0 (got mu={_fmt(m)}); pass a positive mean radius"
+            )
+        if s < 0.0:
+            raise InputError(
+                f"sigma must satisfy sigma >= 0 (got sigma={_fmt(s)}); pass a non-negative "
+                "standard deviation (sigma=0 gives equal radii)"
+            )
+        object.__setattr__(self, "mu", m)
+        object.__setattr__(self, "sigma", s)
+        if not self.m + _HALF_WIDTH * self.s < _LOG_FLOAT_MAX:
+            raise InputError(
+                f"the largest radius exp(m + 2 s) must be finite (got mu={_fmt(m)}, "
+                f"sigma={_fmt(s)}); pass a smaller sigma/mu"
+            )
+
+    def __getstate__(self) -> dict[str, float]:
+        # Pickle the parameters only; the cached log-space constants are rebuilt on demand.
+        return {"mu": self.mu, "sigma": self.sigma}
+
+    # -- parameters in log space ----------------------------------------------------------
+
+    @property
+    def s(self) -> float:
+        """Standard deviation of ``log r``: ``sqrt(log(1 + (sigma/mu)**2))``."""
+        c = self.sigma / self.mu
+        return math.sqrt(math.log1p(c * c))  # c * c: inf rather than OverflowError
+
+    @property
+    def m(self) -> float:
+        """Mean of ``log r`` of the underlying area distribution: ``log(mu) - s**2/2``."""
+        return math.log(self.mu) - 0.5 * self.s**2
+
+    @cached_property
+    def _log_law(self) -> tuple[float, float, float, float, float, float]:
+        """``(m', s, za, zb, Q(za), Q(za) - Q(zb))`` of the number law in log space.
+
+        ``log r = m' + s z`` with ``z`` standard normal truncated to ``[za, zb]``;
+        ``Q(z) = 1 - Phi(z)`` (the upper tail keeps full precision where ``za > 0``).
+        """
+        from scipy import special  # deferred: keeps `import porepack` light
+
+        s = self.s
+        za, zb = _HALF_WIDTH * s - _HALF_WIDTH, _HALF_WIDTH * s + _HALF_WIDTH
+        qa, qb = float(special.ndtr(-za)), float(special.ndtr(-zb))
+        return self.m - 2.0 * s * s, s, za, zb, qa, qa - qb
+
+    # -- description ----------------------------------------------------------------------
+
+    @property
+    def law(self) -> str:
+        """Name of the law, ``"lognormal"``."""
+        return self._law
+
+    @property
+    def rmin(self) -> float:
+        """Smallest radius, ``exp(m - 2 s)`` (``mu`` when ``sigma = 0``)."""
+        if self.sigma == 0.0:
+            return self.mu
+        return math.exp(self.m - _HALF_WIDTH * self.s)
+
+    @property
+    def rmax(self) -> float:
+        """Largest radius, ``exp(m + 2 s)`` (``mu`` when ``sigma = 0``)."""
+        if self.sigma == 0.0:
+            return self.mu
+        return math.exp(self.m + _HALF_WIDTH * self.s)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record ``{"law": "lognormal", "mu": ..., "sigma": ...}``."""
+        return {"law": self.law, "mu": self.mu, "sigma": self.sigma}
+
+    # -- distribution functions -----------------------------------------------------------
+
+    @overload
+    def pdf(self, r: float) -> float: ...
+    @overload
+    def pdf(self, r: npt.NDArray[Any]) -> FloatArray: ...
+    @overload
+    def pdf(self, r: npt.ArrayLike) -> float | FloatArray: ...
+    def pdf(self, r: npt.ArrayLike) -> float | FloatArray:
+        """Probability density of the radius; 0 outside ``[rmin, rmax]``.
+
+        Examples
+        --------
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> psd = WeightedLognormalPSD(20, 6)
+        >>> psd.pdf(5.0), round(psd.pdf(15.0), 6)
+        (0.0, 0.095924)
+        """
+        arr = _as_float_array(r, "r")
+        _reject_nan(arr, "r")
+        if self.sigma == 0.0:
+            out = np.where(arr == self.mu, np.inf, 0.0)
+        else:
+            m1, s, _, _, _, mass = self._log_law
+            out = np.zeros(arr.shape)
+            inside = (arr >= self.rmin) & (arr <= self.rmax)
+            ri = arr[inside]
+            z = (np.log(ri) - m1) / s
+            out[inside] = _phi(z) / (s * ri * mass)
+        return _result(out, arr)
+
+    @overload
+    def cdf(self, r: float) -> float: ...
+    @overload
+    def cdf(self, r: npt.NDArray[Any]) -> FloatArray: ...
+    @overload
+    def cdf(self, r: npt.ArrayLike) -> float | FloatArray: ...
+    def cdf(self, r: npt.ArrayLike) -> float | FloatArray:
+        """Fraction of disks with radius <= ``r``, closed form, accurate to rounding.
+
+        Examples
+        --------
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> psd = WeightedLognormalPSD(20, 6)
+        >>> psd.cdf(psd.rmin), psd.cdf(psd.rmax)
+        (0.0, 1.0)
+        """
+        from scipy import special
+
+        arr = _as_float_array(r, "r")
+        _reject_nan(arr, "r")
+        if self.sigma == 0.0:
+            out = np.where(arr >= self.mu, 1.0, 0.0)
+        else:
+            m1, s, za, zb, qa, mass = self._log_law
+            flat = arr.ravel()
+            with np.errstate(divide="ignore", invalid="ignore"):
+                z = np.clip((np.log(np.maximum(flat, self.rmin)) - m1) / s, za, zb)
+            out = np.clip((qa - special.ndtr(-z)) / mass, 0.0, 1.0)
+            out[flat <= self.rmin] = 0.0
+            out[flat >= self.rmax] = 1.0
+            out = out.reshape(arr.shape)
+        return _result(out, arr)
+
+    @overload
+    def ppf(self, u: float) -> float: ...
+    @overload
+    def ppf(self, u: npt.NDArray[Any]) -> FloatArray: ...
+    @overload
+    def ppf(self, u: npt.ArrayLike) -> float | FloatArray: ...
+    def ppf(self, u: npt.ArrayLike) -> float | FloatArray:
+        """Inverse CDF, closed form: ``exp(m' - s ndtri(Q(za) - u (Q(za) - Q(zb))))``.
+
+        Deterministic elementwise, monotone non-decreasing in ``u``, within
+        ``[rmin, rmax]``, ``ppf(0) = rmin`` and ``ppf(1) = rmax``.
+
+        Examples
+        --------
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> psd = WeightedLognormalPSD(20, 6)
+        >>> psd.ppf(0.0) == psd.rmin, psd.ppf(1.0) == psd.rmax
+        (True, True)
+        """
+        from scipy import special
+
+        arr = _probabilities(u)
+        if self.sigma == 0.0:
+            return _result(np.full(arr.shape, self.mu), arr)
+        m1, s, za, zb, qa, mass = self._log_law
+        z = -special.ndtri(qa - arr.ravel() * mass)
+        np.clip(z, za, zb, out=z)
+        out = np.exp(m1 + s * z)
+        np.clip(out, self.rmin, self.rmax, out=out)
+        flat = arr.ravel()
+        out[flat == 0.0] = self.rmin
+        out[flat == 1.0] = self.rmax
+        return _result(out.reshape(arr.shape), arr)
+
+    # -- moments and sampling -------------------------------------------------------------
+
+    def _raw_moment(self, k: int) -> float:
+        """``E[r**k]`` of the number law, closed form."""
+        from scipy import special
+
+        m1, s, za, zb, _, mass = self._log_law
+        tail = float(special.ndtr(-(za - k * s)) - special.ndtr(-(zb - k * s)))
+        return math.exp(k * m1 + 0.5 * (k * s) ** 2) * tail / mass
+
+    def mean(self) -> float:
+        """Mean radius of the disks (``mu`` when ``sigma = 0``), closed form.
+
+        Examples
+        --------
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> round(WeightedLognormalPSD(20, 6).mean(), 6)
+        17.362935
+        """
+        if self.sigma == 0.0:
+            return self.mu
+        return self._raw_moment(1)
+
+    @cached_property
+    def _variance(self) -> float:
+        from scipy import integrate
+
+        m1, s, za, zb, _, mass = self._log_law
+        centre = self.mean()
+
+        def spread(z: float) -> float:
+            d = math.exp(m1 + s * z) - centre
+            return d * d * math.exp(-0.5 * z * z)
+
+        total = integrate.quad(spread, za, zb, **_QUAD_OPTS)[0]
+        return float(total * _INV_SQRT_2PI / mass)
+
+    def var(self) -> float:
+        """Variance of the radius of the disks (``0.0`` when ``sigma = 0``), by quadrature.
+
+        Examples
+        --------
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> round(WeightedLognormalPSD(20, 6).var(), 6)
+        20.273158
+        """
+        if self.sigma == 0.0:
+            return 0.0
+        return self._variance
+
+    def sample(self, rng: np.random.Generator, size: int) -> FloatArray:
+        """Draw ``size`` independent radii: exactly ``ppf(rng.random(size))``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> WeightedLognormalPSD(20, 0).sample(np.random.default_rng(7), 2)
+        array([20., 20.])
+        """
+        return _sample(self, rng, size)
+
+
 # --------------------------------------------------------------------------- by name
 
-_LAW_CLASSES: Final[dict[str, type[_NormalFamilyPSD]]] = {
+_LAW_CLASSES: Final[dict[str, Callable[[float, float], PSD]]] = {
     WeightedNormalPSD._law: WeightedNormalPSD,
     TruncatedNormalPSD._law: TruncatedNormalPSD,
+    WeightedLognormalPSD._law: WeightedLognormalPSD,
 }
 
 LAWS: Final[tuple[str, ...]] = tuple(_LAW_CLASSES)
@@ -873,10 +1183,11 @@ def make_psd(law: str, mu: float, sigma: float) -> PSD:
     Parameters
     ----------
     law : str
-        ``"weighted-normal"`` (:data:`DEFAULT_LAW`, the method note's law) or
-        ``"truncated-normal"``.
+        ``"weighted-normal"`` (:data:`DEFAULT_LAW`, the method note's law),
+        ``"truncated-normal"`` or ``"lognormal"``.
     mu, sigma : float
-        Parameters of the underlying normal; see :class:`WeightedNormalPSD`.
+        Mean and standard deviation of the underlying (sieve) distribution; see
+        :class:`WeightedNormalPSD` and :class:`WeightedLognormalPSD`.
 
     Returns
     -------
@@ -908,7 +1219,8 @@ def psd_from_dict(d: Mapping[str, Any]) -> PSD:
     Parameters
     ----------
     d : mapping
-        Exactly the keys ``"law"``, ``"mu"`` and ``"sigma"``.
+        Exactly the keys ``"law"``, ``"mu"`` and ``"sigma"``; for the law ``"sieve"`` the
+        keys of :meth:`porepack.sieve.SievePSD.to_dict` (the table itself).
 
     Returns
     -------
@@ -931,6 +1243,10 @@ def psd_from_dict(d: Mapping[str, Any]) -> PSD:
             f"a PSD record must be a mapping with keys 'law', 'mu', 'sigma' "
             f"(got {type(d).__name__}); pass the dict written by to_dict()"
         )
+    if d.get("law") == "sieve":
+        from porepack.sieve import sieve_from_dict  # the sieve module builds on this one
+
+        return sieve_from_dict(d)
     for key in _RECORD_KEYS:
         if key not in d:
             raise InputError(

@@ -227,7 +227,7 @@ BAD = [
     ({"height": "0"}, "argument --height: must be > 0"),
     ({"height": "-3"}, "argument --height: must be > 0"),
     ({"boundary": "circle"}, "invalid choice: 'circle' (choose from 'periodic', 'walls')"),
-    ({"law": "lognormal"}, "invalid choice: 'lognormal'"),
+    ({"law": "gamma"}, "invalid choice: 'gamma'"),
     ({"window": "5"}, "expected Y0,Y1"),
     ({"window": "20,5"}, "needs Y0 < Y1"),
     ({"window": "5,nan"}, "finite"),

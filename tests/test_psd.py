@@ -344,7 +344,7 @@ def test_smallest_radius_message(cls):
 
 
 def test_unknown_law_lists_the_known_laws():
-    for law in ("lognormal", "Weighted-Normal", None, 3):
+    for law in ("gamma", "Weighted-Normal", None, 3):
         with pytest.raises(InputError, match="law must be one of") as info:
             make_psd(law, 20.0, 2.0)
         assert "'weighted-normal'" in str(info.value)
@@ -426,7 +426,7 @@ def test_scalars_in_floats_out_arrays_keep_their_shape(cls):
 
 def test_laws_and_default():
     assert DEFAULT_LAW == "weighted-normal"
-    assert LAWS == ("weighted-normal", "truncated-normal")
+    assert LAWS == ("weighted-normal", "truncated-normal", "lognormal")
     assert type(make_psd(DEFAULT_LAW, 20, 2)) is WeightedNormalPSD
 
 
