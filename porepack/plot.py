@@ -110,6 +110,8 @@ def draw_packing(
             linewidths=0.2,
         )
         disks.set_array(r)
+        # thousands of vector circles make huge SVG/PDF files: embed them as an image
+        disks.set_rasterized(packing.n > 2000)
         rmin, rmax = float(np.min(r)), float(np.max(r))
         if rmax > rmin:
             disks.set_clim(rmin, rmax)

@@ -221,13 +221,22 @@ def add_fit(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[typ
         default="periodic",
         help="which scenes to fit (default periodic)",
     )
+    p.add_argument(
+        "--s-min",
+        type=cli.nonnegative_float,
+        default=0.0,
+        help="fit only scenes with sigma/mu >= this (e.g. 0.01 leaves out equal disks)",
+    )
+    p.add_argument(
+        "--out", type=Path, metavar="FILE", help="where to write the fit (default DIR/fit.json)"
+    )
     p.add_argument("--json", action="store_true", help="print fit.json to stdout, no table")
     cli._add_debug(p)
     p.set_defaults(func=cmd_fit)
 
 
-def fit_study(rows: list[dict[str, Any]], boundary: str) -> dict[str, Any]:
-    """The content of ``fit.json`` for the sweep rows of one boundary."""
+def fit_study(rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0) -> dict[str, Any]:
+    """The content of ``fit.json`` for the sweep rows of one boundary with s >= s_min."""
     import numpy as np
 
     from porepack import fit as pfit
@@ -235,6 +244,9 @@ def fit_study(rows: list[dict[str, Any]], boundary: str) -> dict[str, Any]:
     rows = [r for r in rows if r.get("boundary", "periodic") == boundary]
     if not rows:
         raise InputError(f"the sweep has no {boundary} scenes; choose --boundary")
+    rows = [r for r in rows if r["sigma"] / r["mu"] >= s_min]
+    if not rows:
+        raise InputError(f"no scene has sigma/mu >= {s_min:g}; lower --s-min")
     mu = np.array([r["mu"] for r in rows], dtype=float)
     sigma = np.array([r["sigma"] for r in rows], dtype=float)
     phi = np.array([r["porosity"] for r in rows], dtype=float)
@@ -242,6 +254,7 @@ def fit_study(rows: list[dict[str, Any]], boundary: str) -> dict[str, Any]:
     scenes = pfit.fit_quadratic(s, phi)
     out: dict[str, Any] = {
         "boundary": boundary,
+        "s_min": s_min,
         "scenes": len(rows),
         "combinations": int(np.unique(np.column_stack([mu, sigma]), axis=0).shape[0]),
         "fit": scenes.to_dict(),
@@ -307,8 +320,8 @@ def cmd_fit(args: argparse.Namespace) -> int:
     from porepack.store import read_results
 
     _, rows = read_results(args.dir)
-    result = fit_study(rows, args.boundary)
-    target = (args.dir if args.dir.is_dir() else args.dir.parent) / FIT_JSON
+    result = fit_study(rows, args.boundary, s_min=args.s_min)
+    target = args.out or (args.dir if args.dir.is_dir() else args.dir.parent) / FIT_JSON
     write_json(target, result)
     if args.json:
         print(json.dumps(result, indent=2))

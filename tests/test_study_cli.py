@@ -74,6 +74,19 @@ def test_fit_json_option_prints_machine_readable_output(tmp_path, capsys):
     assert data["boundary"] == "periodic"
 
 
+def test_fit_can_leave_out_small_s_and_write_elsewhere(tmp_path, capsys):
+    out = tmp_path / "s"
+    main(["sweep", *GRID, "--out", str(out), "--no-progress", "--executor", "serial"])
+    target = tmp_path / "fit-s.json"
+    assert main(["fit", str(out), "--s-min", "0.01", "--out", str(target)]) == 0
+    data = json.loads(target.read_text())
+    assert data["s_min"] == 0.01 and data["scenes"] == 9  # the 3 equal-disk scenes left out
+    assert not (out / "fit.json").exists()
+    capsys.readouterr()
+    assert main(["fit", str(out), "--s-min", "0.9"]) == 2
+    assert "no scene has sigma/mu >= 0.9" in capsys.readouterr().err
+
+
 def test_walls_and_both_boundaries(tmp_path, capsys):
     out = tmp_path / "both"
     assert main(["sweep", *GRID, "--boundary", "both", "--out", str(out), "--no-progress"]) == 0
