@@ -122,7 +122,8 @@ def _check_sweep_folder(out: Path) -> None:
         raise InputError(f"--out {out} is a file; give a folder")
     if out.is_dir():
         foreign = sorted(p.name for p in out.iterdir() if p.name not in _SWEEP_FILES)
-        if foreign and not (out / "results.sqlite").exists():
+        known = (out / "results.sqlite").exists() or (out / RESULTS_CSV).exists()
+        if foreign and not known:
             raise InputError(
                 f"--out {out} is not empty and holds no sweep ({foreign[0]!r}, ...); "
                 "choose another --out"
