@@ -32,7 +32,7 @@ def add_bench(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[t
     p.add_argument("part", choices=(*PARTS, "all"), help="which part ('all' runs every part)")
     p.add_argument("--size", choices=SIZES, default="quick", help="quick (default) or full")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
-    cli._add_debug(p)
+    cli.add_common_options(p)
     p.set_defaults(func=cmd_bench)
 
 
@@ -62,6 +62,7 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
 
 def cmd_bench(args: argparse.Namespace) -> int:
     """Run ``porepack bench``."""
+    from porepack import cli
     from porepack.bench import PARTS, machine, run_part
     from porepack.bench_plots import plot_result
     from porepack.io import atomic_write_text, write_json
@@ -70,10 +71,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     info = machine()
     command = "porepack " + shlex.join(getattr(args, "argv", None) or sys.argv[1:])
-    print(
-        f"machine: {info['cores']} cores, {info['cpu']}; python {info['python']}, "
-        f"numpy {info['numpy']}, numba {info['numba']}, porepack {info['porepack']}"
-    )
+    text = not (getattr(args, "quiet", False) or getattr(args, "json", False))
+    if text:
+        print(
+            f"machine: {info['cores']} cores, {info['cpu']}; python {info['python']}, "
+            f"numpy {info['numpy']}, numba {info['numba']}, porepack {info['porepack']}"
+        )
+    records = {}
     for part in parts:
         res = run_part(part, args.size)
         buf = io.StringIO()
@@ -82,17 +86,19 @@ def cmd_bench(args: argparse.Namespace) -> int:
         writer.writeheader()
         writer.writerows(res.rows)
         atomic_write_text(args.out / f"{part}.csv", buf.getvalue())
-        write_json(
-            args.out / f"{part}.json",
-            {"part": part, "size": args.size, "command": command, "machine": info,
-             "summary": res.summary, "rows": res.rows, "tables": res.tables},
-        )  # fmt: skip
+        record = {"part": part, "size": args.size, "command": command, "machine": info,
+                  "summary": res.summary, "rows": res.rows, "tables": res.tables}  # fmt: skip
+        write_json(args.out / f"{part}.json", record)
         plot_result(res, args.out / f"{part}.png")
-        print(f"\n## {part} ({args.size})\n")
-        print(markdown_table(res.rows))
-        for name, table in res.tables.items():
-            print(f"\n{name}:\n")
-            print(markdown_table(table))
-        print(f"\nsummary: {json.dumps(res.summary, default=str)}")
-        print(f"-> {args.out / part}.csv, .json, .png")
+        records[part] = record
+        if text:  # each part as soon as it is done: a full run takes minutes
+            print(f"\n## {part} ({args.size})\n")
+            print(markdown_table(res.rows))
+            for name, table in res.tables.items():
+                print(f"\n{name}:\n")
+                print(markdown_table(table))
+            print(f"\nsummary: {json.dumps(res.summary, default=str)}")
+            print(f"-> {args.out / part}.csv, .json, .png")
+    if getattr(args, "json", False):
+        cli.emit(args, "", records)
     return 0

@@ -20,11 +20,12 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from porepack.bench_cli import add_bench
 from porepack.errors import InputError
 from porepack.export_cli import add_export
+from porepack.psd import LAWS
 from porepack.stress_cli import add_stress
 from porepack.study_cli import add_fit, add_plot, add_sweep
 from porepack.validation.cli import add_validate
@@ -44,7 +45,7 @@ EXIT_INPUT = 2
 
 PROG = "porepack"
 _BOUNDARIES = ("periodic", "walls")
-_LAWS = ("weighted-normal", "truncated-normal", "lognormal")
+_LAWS = LAWS
 _MANAGED = ("packing.csv", "packing.json", "packing.png")
 
 
@@ -188,7 +189,7 @@ def _add_simulate(subparsers: argparse._SubParsersAction[_Parser]) -> None:
     out.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     out.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
     out.add_argument("--no-plot", action="store_true", help="do not write packing.png")
-    _add_debug(p)
+    add_common_options(p)
     p.set_defaults(func=cmd_simulate)
 
 
@@ -274,39 +275,35 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         }
 
     with pio.OutputFolder(args.out, force=args.force, managed=_MANAGED) as stage:
-        from porepack.deposit import deposit_sequence, simulate, simulate_psd
+        from tqdm import tqdm
+
+        from porepack.deposit import deposit_sequence, simulate_psd
+        from porepack.psd import make_psd
 
         start = time.perf_counter()
-        if args.stream is not None:
-            packing = deposit_sequence(
-                x,
-                r,
-                tie,
-                width=args.width,
-                height=args.height,
-                boundary=args.boundary,
-                max_disks=args.max_disks,
-            )
-        elif args.psd_file is not None:
-            packing = simulate_psd(
-                measured,
-                width=args.width,
-                height=args.height,
-                seed=0 if args.seed is None else args.seed,
-                boundary=args.boundary,
-                max_disks=args.max_disks,
-            )
-        else:
-            packing = simulate(
-                mu=args.mu,
-                sigma=args.sigma,
-                width=args.width,
-                height=args.height,
-                seed=0 if args.seed is None else args.seed,
-                boundary=args.boundary,
-                max_disks=args.max_disks,
-                law=args.law or "weighted-normal",
-            )
+        bar = tqdm(desc="deposit", unit=" disks", unit_scale=True, delay=1.0, file=sys.stderr,
+                   disable=progress_disabled(args))  # fmt: skip
+
+        def progress(n: int) -> None:
+            bar.update(n - bar.n)
+
+        with bar:
+            if args.stream is not None:
+                packing = deposit_sequence(
+                    x, r, tie, width=args.width, height=args.height,
+                    boundary=args.boundary, max_disks=args.max_disks, progress=progress,
+                )  # fmt: skip
+            else:
+                psd = (
+                    measured
+                    if args.psd_file is not None
+                    else make_psd(args.law or "weighted-normal", args.mu, args.sigma)
+                )
+                packing = simulate_psd(
+                    psd, width=args.width, height=args.height,
+                    seed=0 if args.seed is None else args.seed, boundary=args.boundary,
+                    max_disks=args.max_disks, progress=progress,
+                )  # fmt: skip
         seconds = time.perf_counter() - start
 
         window = args.window if args.window is not None else _default_window(packing)
@@ -340,10 +337,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             f"  mean radius {stats['mean_radius']:.4g} {stats['unit']}  "
             f"sigma/mu {stats['sorting']:.4f}"
         )
-    print(
+    text = (
         f"disks {packing.n}  porosity {porosity:.5f}{measured_stats}  window [{window[0]:.4g}, "
         f"{window[1]:.4g}]  stop {packing.stop}  time {seconds:.2f} s  -> {args.out}"
     )
+    emit(args, text, {**meta, "out": str(args.out)})
     return EXIT_OK
 
 
@@ -362,13 +360,60 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[_Parser]], None], ...] =
 )
 
 
-def _add_debug(parser: argparse.ArgumentParser, *, default: object = argparse.SUPPRESS) -> None:
-    parser.add_argument(
-        "--debug",
-        action="store_true",
-        default=default,
-        help="show the full traceback of an error",
+def add_common_options(
+    parser: argparse.ArgumentParser, *, default: object = argparse.SUPPRESS
+) -> None:
+    """The options every command takes: --debug, --quiet, --json, --no-progress.
+
+    They are accepted before or after the command name (the subcommand's copies default to
+    SUPPRESS so they do not overwrite a value given before it).
+    """
+    common = parser.add_argument_group("common options")
+    common.add_argument(
+        "--debug", action="store_true", default=default, help="show the traceback of an error"
     )
+    common.add_argument(
+        "-q", "--quiet", action="store_true", default=default,
+        help="print nothing on success (errors still go to stderr)",
+    )  # fmt: skip
+    common.add_argument(
+        "--json", action="store_true", default=default,
+        help="print a machine-readable summary (JSON) on stdout instead of the text",
+    )  # fmt: skip
+    common.add_argument(
+        "--no-progress", action="store_true", default=default,
+        help="no progress bar (bars show on a terminal only, after a second)",
+    )  # fmt: skip
+
+
+def emit(args: argparse.Namespace, text: str, data: Any) -> None:
+    """Print a command's result: ``data`` as JSON with --json, nothing with --quiet."""
+    if getattr(args, "json", False):
+        import json
+
+        print(json.dumps(data, indent=2, default=_jsonable, allow_nan=False))
+    elif not getattr(args, "quiet", False):
+        print(text)
+
+
+def _jsonable(obj: object) -> object:
+    import numpy as np
+
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"{type(obj).__name__} is not JSON serialisable")
+
+
+def progress_disabled(args: argparse.Namespace) -> bool | None:
+    """tqdm's ``disable``: True when --quiet, --json or --no-progress, else None (a bar
+    on a terminal only)."""
+    if any(getattr(args, name, False) for name in ("quiet", "json", "no_progress")):
+        return True
+    return None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -380,7 +425,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Sequential deposition of disks and the porosity of granular packs.",
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {porepack_version()}")
-    _add_debug(parser, default=False)
+    add_common_options(parser, default=False)
     subparsers = parser.add_subparsers(
         title="commands", dest="command", metavar="COMMAND", required=True
     )

@@ -21,6 +21,8 @@ __all__ = ["deposit_sequence", "deposit_stream", "simulate", "simulate_psd"]
 CHUNK = BLOCK_SIZE
 
 ChunkSource = Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]]
+#: Called with the number of disks deposited so far after every chunk (for progress bars).
+Progress = Callable[[int], None]
 
 
 def _check_positive(name: str, value: object) -> float:
@@ -99,6 +101,7 @@ def _run(
     height: float,
     max_disks: int,
     cell_width: float | None,
+    progress: Progress | None = None,
 ) -> tuple[int, StopReason, _State]:
     width = strip.width
     periodic = strip.periodic
@@ -131,6 +134,8 @@ def _run(
             max_disks,
         )  # fmt: skip
         taken += consumed
+        if progress is not None:
+            progress(n)
         if status == kernel.STATUS_HEIGHT:
             return n, "height", state
         if status == kernel.STATUS_MAX_DISKS:
@@ -180,6 +185,7 @@ def deposit_stream(
     boundary: str = "periodic",
     max_disks: int | None = None,
     cell_width: float | None = None,
+    progress: Progress | None = None,
 ) -> Packing:
     """Deposit a particle stream until a disk ends above ``height`` (or ``max_disks``).
 
@@ -196,6 +202,8 @@ def deposit_stream(
     cell_width : float, optional
         Neighbour-grid cell width (at least the largest diameter, which is the default);
         it changes only the speed, never the pack.
+    progress : callable, optional
+        Called with the number of disks deposited so far after every block of 4096.
     """
     strip = Strip(stream.width, boundary)  # type: ignore[arg-type]
     height = _check_positive("height", height)
@@ -213,6 +221,7 @@ def deposit_stream(
         height=height,
         max_disks=limit,
         cell_width=cell_width,
+        progress=progress,
     )
     return _packing(n, stop, state, strip, height, psd, stream.seed)
 
@@ -251,6 +260,7 @@ def simulate_psd(
     seed: int = 0,
     boundary: str = "periodic",
     max_disks: int | None = None,
+    progress: Progress | None = None,
 ) -> Packing:
     """Deposit the stream of ``seed`` with radii from a given PSD object.
 
@@ -266,7 +276,9 @@ def simulate_psd(
     ('height', True)
     """
     stream = ParticleStream(seed=check_seed(seed), psd=psd, width=_check_positive("width", width))
-    return deposit_stream(stream, height=height, boundary=boundary, max_disks=max_disks)
+    return deposit_stream(
+        stream, height=height, boundary=boundary, max_disks=max_disks, progress=progress
+    )
 
 
 def deposit_sequence(
@@ -279,6 +291,7 @@ def deposit_sequence(
     boundary: str = "periodic",
     max_disks: int | None = None,
     cell_width: float | None = None,
+    progress: Progress | None = None,
 ) -> Packing:
     """Deposit a given sequence of drop positions ``x`` and radii ``r``.
 
@@ -339,5 +352,6 @@ def deposit_sequence(
         height=height,
         max_disks=limit,
         cell_width=cell_width,
+        progress=progress,
     )
     return _packing(n, stop, state, strip, height, None, None)

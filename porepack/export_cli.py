@@ -76,7 +76,7 @@ def add_export(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     p.add_argument(
         "--force", action="store_true", help="replace --out (and its FILE.json) if they exist"
     )
-    cli._add_debug(p)
+    cli.add_common_options(p)
     p.set_defaults(func=cmd_export)
 
 
@@ -129,16 +129,26 @@ def cmd_export(args: argparse.Namespace) -> int:
         )
         ny, nx = raster.image.shape
         y0, y1 = raster.window
-        print(
+        text = (
             f"image {ny} x {nx} pixels (pixel {raster.pixel_size:.4g}, "
             f"{raster.resolution:.3g} per mean radius), window [{y0:.4g}, {y1:.4g}], "
             f"porosity {raster.porosity():.5f} (exact {raster.exact_porosity:.5f}, "
             f"difference {raster.porosity() - raster.exact_porosity:+.1e})  -> {args.out}"
         )
+        data = {
+            "to": "image", "out": str(args.out), "shape": [ny, nx],
+            "pixel_size": raster.pixel_size, "resolution": raster.resolution,
+            "window": [y0, y1], "porosity_image": raster.porosity(),
+            "porosity_exact": raster.exact_porosity,
+        }  # fmt: skip
     elif args.to == "vtk":
         export.export_vtk(packing, args.out)
-        print(f"{packing.n} disks -> {args.out} (+ {sidecar_path(args.out).name})")
+        text = f"{packing.n} disks -> {args.out} (+ {sidecar_path(args.out).name})"
+        data = {"to": "vtk", "out": str(args.out), "disks": packing.n,
+                "sidecar": str(sidecar_path(args.out))}  # fmt: skip
     else:
         export.export_npz(packing, args.out)
-        print(f"{packing.n} disks -> {args.out}")
+        text = f"{packing.n} disks -> {args.out}"
+        data = {"to": "npz", "out": str(args.out), "disks": packing.n}
+    cli.emit(args, text, data)
     return cli.EXIT_OK

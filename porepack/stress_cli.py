@@ -52,21 +52,20 @@ def add_stress(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
         default=1e-9,
         help="relative overlap and support tolerance (default 1e-9)",
     )
-    p.add_argument("--json", type=Path, metavar="FILE", help="also write the report as JSON")
     p.add_argument(
-        "--progress", action="store_true", help="print progress to stderr every 5 %% of streams"
+        "--report", type=Path, metavar="FILE", help="also write the report as JSON to FILE"
     )
-    cli._add_debug(p)
+    cli.add_common_options(p)
     p.set_defaults(func=cmd_stress)
 
 
-def _check_json_target(path: Path) -> None:
-    """Refuse a --json target that cannot be written, before the campaign runs."""
+def _check_report_target(path: Path) -> None:
+    """Refuse a --report target that cannot be written, before the campaign runs."""
     if path.is_dir():
-        raise InputError(f"--json {path} is a folder; give a file name")
+        raise InputError(f"--report {path} is a folder; give a file name")
     parent = path.absolute().parent
     if not parent.is_dir():
-        raise InputError(f"--json {path}: the folder {parent} does not exist; create it first")
+        raise InputError(f"--report {path}: the folder {parent} does not exist; create it first")
 
 
 def format_report(report: object) -> str:
@@ -105,27 +104,29 @@ def format_report(report: object) -> str:
 
 def cmd_stress(args: argparse.Namespace) -> int:
     """Run ``porepack stress``."""
+    from porepack import cli
     from porepack.stress import StressConfig, run_campaign
 
     config = StressConfig(
         streams=args.streams, disks=args.disks, seed=args.seed, start=args.start, tol=args.tol
     )
-    if args.json is not None:
-        _check_json_target(args.json)
+    if args.report is not None:
+        _check_report_target(args.report)
+    from tqdm import tqdm
 
-    step = max(1, config.streams // 20)
+    from porepack import io as pio
 
-    def progress(done: int, total: int) -> None:
-        if done % step == 0 or done == total:
-            print(f"stress: {done}/{total} streams", file=sys.stderr, flush=True)
+    with tqdm(total=config.streams, desc="stress", unit="stream", delay=1.0, file=sys.stderr,
+              disable=cli.progress_disabled(args)) as bar:  # fmt: skip
 
-    report = run_campaign(config, progress=progress if args.progress else None)
-    if args.json is not None:
-        from porepack import io as pio
+        def progress(done: int, total: int) -> None:
+            bar.update(done - bar.n)
 
-        record = report.to_dict()
-        record["porepack_version"] = pio.porepack_version()
-        record["argv"] = getattr(args, "argv", None)
-        pio.write_json(args.json, record)
-    print(format_report(report))
+        report = run_campaign(config, progress=progress)
+    record = report.to_dict()
+    record["porepack_version"] = pio.porepack_version()
+    record["argv"] = getattr(args, "argv", None)
+    if args.report is not None:
+        pio.write_json(args.report, record)
+    cli.emit(args, format_report(report), record)
     return 0 if not report.failures else 1

@@ -82,8 +82,7 @@ def add_sweep(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[t
     )
     run.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address")
     run.add_argument("--out", type=Path, required=True, metavar="DIR", help="sweep folder")
-    run.add_argument("--no-progress", action="store_true", help="no progress bar")
-    cli._add_debug(p)
+    cli.add_common_options(p)
     p.set_defaults(func=cmd_sweep)
 
 
@@ -132,6 +131,7 @@ def _check_sweep_folder(out: Path) -> None:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Run ``porepack sweep``."""
+    from porepack import cli
     from porepack.executors import make_executor
     from porepack.store import STORE_NAME, ResultStore
     from porepack.sweep import SweepConfig, run_scene
@@ -149,7 +149,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         if todo and args.executor == "local":
             _warm_up()  # forked workers inherit the loaded kernel
         disks = 0
-        with _progress(len(todo), total, disable=args.no_progress) as bar:
+        with _progress(len(todo), total, disable=cli.progress_disabled(args)) as bar:
             for result in executor.map_unordered(run_scene, todo):
                 store.add(result)
                 disks += result.disks
@@ -171,10 +171,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
         atomic_write_text(args.out / SWEEP_JSON, json.dumps(summary, indent=2) + "\n")
     rate = f", {disks / seconds:,.0f} disks/s" if todo else ""
-    print(
+    text = (
         f"scenes {rows}/{total} stored ({len(todo)} computed now, {total - len(todo)} "
         f"already there)  time {seconds:.2f} s{rate}  -> {args.out / RESULTS_CSV}"
     )
+    cli.emit(args, text, {**summary, "results": str(args.out / RESULTS_CSV)})
     return 0
 
 
@@ -185,14 +186,15 @@ def _warm_up() -> None:
     simulate(mu=1.0, sigma=0.1, width=40.0, height=20.0, seed=0).porosity()
 
 
-def _progress(todo: int, total: int, *, disable: bool) -> Any:
+def _progress(todo: int, total: int, *, disable: bool | None) -> Any:
     from tqdm import tqdm
 
     return tqdm(
         total=todo,
         desc=f"scenes ({total - todo} of {total} already done)" if todo < total else "scenes",
         unit="scene",
-        disable=True if disable else None,  # None: only on a terminal
+        disable=disable,  # None: only on a terminal
+        delay=1.0,
         file=sys.stderr,
         dynamic_ncols=True,
     )
@@ -231,8 +233,7 @@ def add_fit(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[typ
     p.add_argument(
         "--out", type=Path, metavar="FILE", help="where to write the fit (default DIR/fit.json)"
     )
-    p.add_argument("--json", action="store_true", help="print fit.json to stdout, no table")
-    cli._add_debug(p)
+    cli.add_common_options(p)
     p.set_defaults(func=cmd_fit)
 
 
@@ -324,11 +325,9 @@ def cmd_fit(args: argparse.Namespace) -> int:
     result = fit_study(rows, args.boundary, s_min=args.s_min)
     target = args.out or (args.dir if args.dir.is_dir() else args.dir.parent) / FIT_JSON
     write_json(target, result)
-    if args.json:
-        print(json.dumps(result, indent=2))
-        return 0
-    print(_fit_table(result))
-    print(f"-> {target}")
+    from porepack import cli
+
+    cli.emit(args, f"{_fit_table(result)}\n-> {target}", result)
     return 0
 
 
@@ -412,7 +411,7 @@ def add_plot(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--width", type=cli.positive_float, default=4000.0, help="domain width")
     p.add_argument("--height", type=cli.positive_float, default=3000.0, help="domain height")
     p.add_argument("--seed", type=cli.nonnegative_int, default=1, help="stream seed")
-    cli._add_debug(p)
+    cli.add_common_options(p)
     p.set_defaults(func=cmd_plot)
 
 
@@ -423,23 +422,37 @@ def cmd_plot(args: argparse.Namespace) -> int:
     from porepack.sweep import parse_values
 
     _, rows = read_results(args.dir)
-    out = (args.dir if args.dir.is_dir() else args.dir.parent) / FIGURES
-    out.mkdir(parents=True, exist_ok=True)
     profile_s = parse_values(args.profile_s, name="--profile-s")
     for s in (args.s, *profile_s):
         if not s < 0.5:
             raise InputError(f"sigma/mu = {s:g} is not below 0.5; the PSD needs mu - 2 sigma > 0")
-    written = []
-    written += figures.porosity_against_s(rows, out / "porosity_vs_s")
-    written += figures.porosity_against_mu(rows, out / "porosity_vs_mu")
-    written += figures.boundary_effect(
-        mu=args.mu, sigma=args.s * args.mu, width=args.width, height=args.height,
-        seed=args.seed, stem=out / "boundary_effect",
-    )  # fmt: skip
-    written += figures.porosity_profiles(
-        mu=args.mu, s_values=profile_s, width=args.width, height=args.height,
-        seed=args.seed, stem=out / "profiles",
-    )  # fmt: skip
-    for path in written:
-        print(path)
+    periodic = [r for r in rows if r.get("boundary", "periodic") == "periodic"]
+    if len(periodic) < 4 or len({r["sigma"] / r["mu"] for r in periodic}) < 3:
+        raise InputError(
+            f"the sweep has {len(periodic)} periodic scenes; the figures need at least 4 at 3 "
+            "or more values of sigma/mu"
+        )
+    out = (args.dir if args.dir.is_dir() else args.dir.parent) / FIGURES
+    out.mkdir(parents=True, exist_ok=True)
+    from tqdm import tqdm
+
+    from porepack import cli
+
+    jobs = [
+        lambda: figures.porosity_against_s(rows, out / "porosity_vs_s"),
+        lambda: figures.porosity_against_mu(rows, out / "porosity_vs_mu"),
+        lambda: figures.boundary_effect(
+            mu=args.mu, sigma=args.s * args.mu, width=args.width, height=args.height,
+            seed=args.seed, stem=out / "boundary_effect",
+        ),
+        lambda: figures.porosity_profiles(
+            mu=args.mu, s_values=profile_s, width=args.width, height=args.height,
+            seed=args.seed, stem=out / "profiles",
+        ),
+    ]  # fmt: skip
+    written: list[Path] = []
+    for job in tqdm(jobs, desc="figures", unit="figure", delay=1.0, file=sys.stderr,
+                    disable=cli.progress_disabled(args)):  # fmt: skip
+        written += job()
+    cli.emit(args, "\n".join(str(p) for p in written), {"figures": [str(p) for p in written]})
     return 0

@@ -244,11 +244,11 @@ def test_a_failed_stress_report_keeps_the_previous_json(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     report = tmp_path / "stress.json"
-    assert cli.main(["stress", "--streams", "3", "--disks", "60", "--json", str(report)]) == 0
+    assert cli.main(["stress", "--streams", "3", "--disks", "60", "--report", str(report)]) == 0
     before = report.read_bytes()
     assert json.loads(before)["streams"] == 3
     fail_after_half(monkeypatch)
-    assert cli.main(["stress", "--streams", "4", "--disks", "60", "--json", str(report)]) == 1
+    assert cli.main(["stress", "--streams", "4", "--disks", "60", "--report", str(report)]) == 1
     assert report.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["stress.json"]
     capsys.readouterr()

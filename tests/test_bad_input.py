@@ -62,6 +62,39 @@ def fixed(args: list[str]) -> Callable[[Path], list[str]]:
     return lambda tmp: list(args)
 
 
+def with_file(
+    name: str, text: str, args: Callable[[Path], list[str]]
+) -> Callable[[Path], list[str]]:
+    """Write ``text`` to ``name`` in the scratch folder, then build the arguments."""
+
+    def make(tmp: Path) -> list[str]:
+        (tmp / name).write_text(text)
+        return args(tmp)
+
+    return make
+
+
+def out_of(tmp: Path) -> str:
+    """An output path beside the scratch folder (it must not be created)."""
+    return str(tmp.parent / "out")
+
+
+SWEEP = ["sweep", "--mu", "1", "--sigma", "0,0.2", "--width", "40", "--height", "30"]
+CSV4 = "mu,sigma,porosity\n1,0,0.18\n1,0.1,0.19\n1,0.2,0.19\n"
+VALIDATE = [
+    "validate",
+    "--engine",
+    "pymunk",
+    "--mu",
+    "30",
+    "--sigma",
+    "6",
+    "--width",
+    "1200",
+    "--height",
+    "900",
+]
+
 STRESS = ["stress", "--streams", "2", "--disks", "50"]
 
 #: (id, arguments given the scratch folder, fragment of the one-line message)
@@ -137,13 +170,249 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
     ("stress-start-negative", fixed([*STRESS, "--start", "-1"]), "--start: must be >= 0"),
     ("stress-tol-zero", fixed([*STRESS, "--tol", "0"]), "--tol: must be > 0"),
     ("stress-tol-nan", fixed([*STRESS, "--tol", "nan"]), "--tol: must be a finite number"),
-    ("stress-json-folder", lambda tmp: [*STRESS, "--json", str(tmp)], "is a folder"),
+    ("stress-report-folder", lambda tmp: [*STRESS, "--report", str(tmp)], "is a folder"),
     (
-        "stress-json-missing-folder",
-        lambda tmp: [*STRESS, "--json", str(tmp / "no" / "r.json")],
+        "stress-report-missing-folder",
+        lambda tmp: [*STRESS, "--report", str(tmp / "no" / "r.json")],
         "does not exist",
     ),
     ("stress-unknown-option", fixed([*STRESS, "--fast"]), "unrecognized arguments: --fast"),
+    # sweep
+    ("sweep-empty-grid", lambda tmp: ["sweep", "--out", out_of(tmp)], "the grid is empty"),
+    (
+        "sweep-sigma-too-large",
+        lambda tmp: [
+            "sweep",
+            "--mu",
+            "20",
+            "--sigma",
+            "10",
+            "--width",
+            "4000",
+            "--height",
+            "3000",
+            "--out",
+            out_of(tmp),
+        ],
+        "sigma=10 is too large for mu=20",
+    ),
+    (
+        "sweep-width-narrow",
+        lambda tmp: [*replace(SWEEP, "--width", "5"), "--out", out_of(tmp)],
+        "less than 4 largest diameters",
+    ),
+    (
+        "sweep-mu-range-reversed",
+        lambda tmp: [*replace(SWEEP, "--mu", "3:1:1"), "--out", out_of(tmp)],
+        "needs step > 0 and stop >= start",
+    ),
+    (
+        "sweep-mu-text",
+        lambda tmp: [*replace(SWEEP, "--mu", "abc"), "--out", out_of(tmp)],
+        "cannot read mu values",
+    ),
+    (
+        "sweep-mu-nan",
+        lambda tmp: [*replace(SWEEP, "--mu", "nan"), "--out", out_of(tmp)],
+        "mu values must be finite",
+    ),
+    (
+        "sweep-repeats-zero",
+        lambda tmp: [*SWEEP, "--repeats", "0", "--out", out_of(tmp)],
+        "--repeats: must be >= 1",
+    ),
+    (
+        "sweep-height-nan",
+        lambda tmp: [*replace(SWEEP, "--height", "nan"), "--out", out_of(tmp)],
+        "--height: must be a finite number",
+    ),
+    (
+        "sweep-both-domains",
+        lambda tmp: [*SWEEP, "--width-per-mu", "100", "--out", out_of(tmp)],
+        "not both",
+    ),
+    (
+        "sweep-grid-missing",
+        lambda tmp: ["sweep", "--grid", str(tmp / "none.toml"), "--out", out_of(tmp)],
+        "no such grid file",
+    ),
+    (
+        "sweep-grid-unreadable",
+        with_file(
+            "grid.toml",
+            "mu = [20, 21\n",
+            lambda tmp: ["sweep", "--grid", str(tmp / "grid.toml"), "--out", out_of(tmp)],
+        ),
+        "cannot read the TOML grid",
+    ),
+    (
+        "sweep-grid-unknown-key",
+        with_file(
+            "grid.toml",
+            'mu = "1"\nsigma = "0"\nwidht = 40\nheight = 30\n',
+            lambda tmp: ["sweep", "--grid", str(tmp / "grid.toml"), "--out", out_of(tmp)],
+        ),
+        "unknown sweep key 'widht'",
+    ),
+    (
+        "sweep-executor-unknown",
+        lambda tmp: [*SWEEP, "--executor", "mpi", "--out", out_of(tmp)],
+        "invalid choice: 'mpi'",
+    ),
+    (
+        "sweep-scheduler-without-dask",
+        lambda tmp: [*SWEEP, "--scheduler", "tcp://h:1", "--out", out_of(tmp)],
+        "goes with --executor dask",
+    ),
+    (
+        "sweep-dask-without-scheduler",
+        lambda tmp: [*SWEEP, "--executor", "dask", "--out", out_of(tmp)],
+        "needs --scheduler",
+    ),
+    (
+        "sweep-out-is-a-file",
+        with_file("taken", "x", lambda tmp: [*SWEEP, "--out", str(tmp / "taken")]),
+        "is a file",
+    ),
+    (
+        "sweep-out-foreign-folder",
+        with_file("notes.txt", "mine", lambda tmp: [*SWEEP, "--out", str(tmp)]),
+        "holds no sweep",
+    ),
+    # fit
+    ("fit-no-results", lambda tmp: ["fit", str(tmp)], "holds no sweep results"),
+    (
+        "fit-missing-folder",
+        lambda tmp: ["fit", str(tmp / "none")],
+        "no such results file or folder",
+    ),
+    (
+        "fit-csv-no-porosity",
+        with_file("results.csv", "mu,sigma\n1,0\n", lambda tmp: ["fit", str(tmp / "results.csv")]),
+        "lacks the column 'porosity'",
+    ),
+    (
+        "fit-csv-not-a-number",
+        with_file(
+            "results.csv",
+            "mu,sigma,porosity\n1,0,abc\n",
+            lambda tmp: ["fit", str(tmp / "results.csv")],
+        ),
+        "porosity = 'abc' is not a number",
+    ),
+    (
+        "fit-csv-ragged",
+        with_file(
+            "results.csv",
+            "mu,sigma,porosity\n1,0\n",
+            lambda tmp: ["fit", str(tmp / "results.csv")],
+        ),
+        "wrong number of fields",
+    ),
+    (
+        "fit-too-few-points",
+        with_file("results.csv", CSV4, lambda tmp: ["fit", str(tmp / "results.csv")]),
+        "at least 4 points",
+    ),
+    (
+        "fit-s-min-nan",
+        with_file(
+            "results.csv", CSV4, lambda tmp: ["fit", str(tmp / "results.csv"), "--s-min", "nan"]
+        ),
+        "--s-min: must be a finite",
+    ),
+    (
+        "fit-boundary-unknown",
+        lambda tmp: ["fit", str(tmp), "--boundary", "round"],
+        "invalid choice: 'round'",
+    ),
+    # plot
+    ("plot-no-results", lambda tmp: ["plot", str(tmp)], "holds no sweep results"),
+    (
+        "plot-too-few-scenes",
+        with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp)]),
+        "the figures need at least 4",
+    ),
+    (
+        "plot-s-too-large",
+        with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp), "--s", "0.6"]),
+        "sigma/mu = 0.6 is not below 0.5",
+    ),
+    (
+        "plot-profile-s-text",
+        with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp), "--profile-s", "a,b"]),
+        "cannot read --profile-s values",
+    ),
+    # bench
+    (
+        "bench-unknown-part",
+        lambda tmp: ["bench", "gpu", "--out", out_of(tmp)],
+        "invalid choice: 'gpu'",
+    ),
+    (
+        "bench-size-unknown",
+        lambda tmp: ["bench", "native", "--size", "huge", "--out", out_of(tmp)],
+        "invalid choice: 'huge'",
+    ),
+    # validate
+    (
+        "validate-engine-unknown",
+        lambda tmp: [*replace(VALIDATE, "--engine", "box2d"), "--out", out_of(tmp)],
+        "box2d",
+    ),
+    ("validate-dt-zero", lambda tmp: [*VALIDATE, "--dt", "0", "--out", out_of(tmp)], "dt"),
+    (
+        "validate-friction-negative",
+        lambda tmp: [*VALIDATE, "--friction", "-1", "--out", out_of(tmp)],
+        "friction",
+    ),
+    (
+        "validate-seeds-reversed",
+        lambda tmp: [*VALIDATE, "--seeds", "5-2", "--out", out_of(tmp)],
+        "5-2",
+    ),
+    (
+        "validate-width-narrow",
+        lambda tmp: [*replace(VALIDATE, "--width", "100"), "--out", out_of(tmp)],
+        "4 largest diameters",
+    ),
+    # export
+    (
+        "export-missing-pack",
+        lambda tmp: [
+            "export",
+            str(tmp / "none"),
+            "--to",
+            "vtk",
+            "--out",
+            str(tmp.parent / "p.vtu"),
+        ],
+        "none",
+    ),
+    (
+        "export-unknown-format",
+        lambda tmp: ["export", str(tmp), "--to", "gif", "--out", str(tmp.parent / "p.gif")],
+        "invalid choice: 'gif'",
+    ),
+    (
+        "export-resolution-zero",
+        lambda tmp: [
+            "export",
+            str(tmp),
+            "--to",
+            "image",
+            "--resolution",
+            "0",
+            "--out",
+            str(tmp.parent / "p.png"),
+        ],
+        "--resolution",
+    ),
+    (
+        "export-extension-mismatch",
+        lambda tmp: ["export", str(tmp), "--to", "vtk", "--out", str(tmp.parent / "p.png")],
+        ".png",
+    ),
 ]
 
 
@@ -183,8 +452,20 @@ def test_cli_bad_input_after_depositing_keeps_the_old_folder(
     (out / "packing.csv").write_text("x,y,r\n1,1,1\n")
     stream = tmp_path / "s.csv"
     stream.write_text("x,r\n10,5\n30,5\n")
-    args = ["simulate", "--stream", str(stream), "--width", "100", "--height", "50",
-            "--window", "0,45", "--out", str(out), "--force"]  # fmt: skip
+    args = [
+        "simulate",
+        "--stream",
+        str(stream),
+        "--width",
+        "100",
+        "--height",
+        "50",
+        "--window",
+        "0,45",
+        "--out",
+        str(out),
+        "--force",
+    ]
     assert cli.main(args) == 2
     assert "reaches above the pack" in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == ["packing.csv"]
@@ -248,13 +529,21 @@ API_CASES: list[tuple[str, Callable[[], object], str]] = [
     ("api-sequence-cell-width-nan", seq([1.0], [1.0], cell_width=NAN), "cell_width"),
     ("api-sequence-cell-width-negative", seq([1.0], [1.0], cell_width=-2.0), "cell_width"),
     ("api-stream-height-nan", lambda: porepack.deposit_stream(STREAM, height=NAN), "height"),
-    ("api-stream-boundary", lambda: porepack.deposit_stream(STREAM, height=5.0,
-                                                            boundary="x"), "unknown boundary"),
-    ("api-particle-stream-width-nan",
-     lambda: ParticleStream(seed=1, psd=WeightedNormalPSD(1.0, 0.2), width=NAN),
-     "width must be a finite number"),
-    ("api-particle-stream-seed", lambda: ParticleStream(seed=-2, psd=STREAM.psd, width=40.0),
-     "seed must be a non-negative integer"),
+    (
+        "api-stream-boundary",
+        lambda: porepack.deposit_stream(STREAM, height=5.0, boundary="x"),
+        "unknown boundary",
+    ),
+    (
+        "api-particle-stream-width-nan",
+        lambda: ParticleStream(seed=1, psd=WeightedNormalPSD(1.0, 0.2), width=NAN),
+        "width must be a finite number",
+    ),
+    (
+        "api-particle-stream-seed",
+        lambda: ParticleStream(seed=-2, psd=STREAM.psd, width=40.0),
+        "seed must be a non-negative integer",
+    ),
     ("api-particle-stream-take", lambda: STREAM.take(-1, 5), "start and count must be >= 0"),
     ("api-psd-weighted-impossible", lambda: WeightedNormalPSD(20.0, 10.0), "mu - 2*sigma > 0"),
     ("api-psd-truncated-nan", lambda: TruncatedNormalPSD(NAN, 1.0), "mu must be finite"),
@@ -263,20 +552,34 @@ API_CASES: list[tuple[str, Callable[[], object], str]] = [
     ("api-strip-boundary", lambda: Strip(10.0, "x"), "unknown boundary"),  # type: ignore[arg-type]
     ("api-porosity-window-nan", lambda: small_pack().porosity((NAN, 5.0)), "must be finite"),
     ("api-porosity-window-reversed", lambda: small_pack().porosity((9.0, 5.0)), "y0 < y1"),
-    ("api-porosity-window-below-floor", lambda: small_pack().porosity((-1.0, 5.0)),
-     "below the floor"),
-    ("api-porosity-window-above-pack", lambda: small_pack().porosity((5.0, 1e3)),
-     "reaches above the pack"),
-    ("api-porosity-window-malformed", lambda: small_pack().porosity((5.0,)),  # type: ignore[arg-type]
-     "window must be two numbers"),
-    ("api-porosity-too-shallow", lambda: porepack.simulate(mu=1.0, sigma=0.0, width=40.0,
-                                                           height=3.0).porosity(),
-     "too shallow"),
-    ("api-profile-thickness-zero", lambda: small_pack().porosity_profile(0.0),
-     "slice thickness must be a positive number"),
+    (
+        "api-porosity-window-below-floor",
+        lambda: small_pack().porosity((-1.0, 5.0)),
+        "below the floor",
+    ),
+    (
+        "api-porosity-window-above-pack",
+        lambda: small_pack().porosity((5.0, 1e3)),
+        "reaches above the pack",
+    ),
+    (
+        "api-porosity-window-malformed",
+        lambda: small_pack().porosity((5.0,)),  # type: ignore[arg-type]
+        "window must be two numbers",
+    ),
+    (
+        "api-porosity-too-shallow",
+        lambda: porepack.simulate(mu=1.0, sigma=0.0, width=40.0, height=3.0).porosity(),
+        "too shallow",
+    ),
+    (
+        "api-profile-thickness-zero",
+        lambda: small_pack().porosity_profile(0.0),
+        "slice thickness must be a positive number",
+    ),
     ("api-stress-config-streams", lambda: StressConfig(streams=0), "streams must be at least 1"),
     ("api-stress-config-tol", lambda: StressConfig(tol=NAN), "tol must be a positive number"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize(("case", "call", "fragment"), API_CASES, ids=[c[0] for c in API_CASES])
@@ -305,8 +608,14 @@ def write_pack(folder: Path, packing: Packing) -> Path:
 
 def hand_pack(x: list[float], y: list[float], r: list[float]) -> Packing:
     n = len(x)
-    return Packing(x=np.array(x), y=np.array(y), r=np.array(r),
-                   support=np.full((n, 2), NONE), width=40.0, height=30.0)  # fmt: skip
+    return Packing(
+        x=np.array(x),
+        y=np.array(y),
+        r=np.array(r),
+        support=np.full((n, 2), NONE),
+        width=40.0,
+        height=30.0,
+    )
 
 
 def mangle_csv(edit: Callable[[list[str]], list[str]]) -> Callable[[Path], None]:
@@ -350,61 +659,142 @@ def text(folder: Path, name: str, content: str) -> None:
 
 #: (id, how to damage a sound pack folder, fragment of the message, check=True needed)
 FILE_CASES: list[tuple[str, Callable[[Path], None], str, bool]] = [
-    ("file-csv-truncated-row", mangle_csv(lambda ls: [*ls[:-1], ls[-1].rsplit(",", 1)[0]]),
-     "values, expected 3", False),
+    (
+        "file-csv-truncated-row",
+        mangle_csv(lambda ls: [*ls[:-1], ls[-1].rsplit(",", 1)[0]]),
+        "values, expected 3",
+        False,
+    ),
     ("file-csv-truncated-rows", mangle_csv(lambda ls: ls[:-3]), "the files are truncated", False),
-    ("file-csv-cut-mid-number", lambda f: (f / pio.CSV_NAME).write_text(
-        (f / pio.CSV_NAME).read_text()[:-7] + "\n"), "does not match the checksum", False),
-    ("file-csv-edited-value", mangle_csv(lambda ls: [*ls[:2], "1.5," + ls[2].split(",", 1)[1],
-                                                    *ls[3:]]), "does not match the checksum",
-     False),
-    ("file-csv-from-another-run", lambda f: pio.write_packing_csv(
-        f / pio.CSV_NAME, porepack.simulate(mu=1.0, sigma=0.2, width=40.0, height=30.0,
-                                            seed=2, max_disks=small_pack().n)),
-     "does not match the checksum", False),
-    ("file-json-checksum-not-text", mangle_json(setting("csv_sha256", 12)),
-     "'csv_sha256' must be a string", False),
-    ("file-csv-nan", mangle_csv(lambda ls: [ls[0], "nan" + ls[1][ls[1].index(","):], *ls[2:]]),
-     ":2: x is 'nan'", False),
-    ("file-csv-inf-radius", mangle_csv(lambda ls: [*ls[:2], ls[2].rsplit(",", 1)[0] + ",inf",
-                                                  *ls[3:]]), ":3: r is 'inf'", False),
-    ("file-csv-negative-radius", mangle_csv(lambda ls: [*ls[:2],
-                                                       ls[2].rsplit(",", 1)[0] + ",-1",
-                                                       *ls[3:]]), "is not positive", False),
+    (
+        "file-csv-cut-mid-number",
+        lambda f: (f / pio.CSV_NAME).write_text((f / pio.CSV_NAME).read_text()[:-7] + "\n"),
+        "does not match the checksum",
+        False,
+    ),
+    (
+        "file-csv-edited-value",
+        mangle_csv(lambda ls: [*ls[:2], "1.5," + ls[2].split(",", 1)[1], *ls[3:]]),
+        "does not match the checksum",
+        False,
+    ),
+    (
+        "file-csv-from-another-run",
+        lambda f: pio.write_packing_csv(
+            f / pio.CSV_NAME,
+            porepack.simulate(
+                mu=1.0, sigma=0.2, width=40.0, height=30.0, seed=2, max_disks=small_pack().n
+            ),
+        ),
+        "does not match the checksum",
+        False,
+    ),
+    (
+        "file-json-checksum-not-text",
+        mangle_json(setting("csv_sha256", 12)),
+        "'csv_sha256' must be a string",
+        False,
+    ),
+    (
+        "file-csv-nan",
+        mangle_csv(lambda ls: [ls[0], "nan" + ls[1][ls[1].index(",") :], *ls[2:]]),
+        ":2: x is 'nan'",
+        False,
+    ),
+    (
+        "file-csv-inf-radius",
+        mangle_csv(lambda ls: [*ls[:2], ls[2].rsplit(",", 1)[0] + ",inf", *ls[3:]]),
+        ":3: r is 'inf'",
+        False,
+    ),
+    (
+        "file-csv-negative-radius",
+        mangle_csv(lambda ls: [*ls[:2], ls[2].rsplit(",", 1)[0] + ",-1", *ls[3:]]),
+        "is not positive",
+        False,
+    ),
     ("file-csv-wrong-header", mangle_csv(lambda ls: ["x,y", *ls[1:]]), ":1: header", False),
     ("file-csv-empty", lambda f: text(f, pio.CSV_NAME, ""), "is empty", False),
     ("file-csv-missing", lambda f: (f / pio.CSV_NAME).unlink(), "does not exist", False),
     ("file-json-missing", lambda f: (f / pio.JSON_NAME).unlink(), "does not exist", False),
-    ("file-json-invalid", lambda f: text(f, pio.JSON_NAME, '{"width": 40,'), "not valid JSON",
-     False),
-    ("file-json-not-object", lambda f: text(f, pio.JSON_NAME, "[]"), "expected a JSON object",
-     False),
-    *[(f"file-json-missing-{key}", mangle_json(drop(key)), f"missing key '{key}'", False)
-      for key in ("width", "height", "boundary", "seed", "stop", "n_disks", "psd")],
-    ("file-json-width-nan", lambda f: text(f, pio.JSON_NAME, (f / pio.JSON_NAME).read_text()
-                                           .replace('"width": 40.0', '"width": NaN')),
-     "'width' must be a finite number", False),
+    (
+        "file-json-invalid",
+        lambda f: text(f, pio.JSON_NAME, '{"width": 40,'),
+        "not valid JSON",
+        False,
+    ),
+    (
+        "file-json-not-object",
+        lambda f: text(f, pio.JSON_NAME, "[]"),
+        "expected a JSON object",
+        False,
+    ),
+    *[
+        (f"file-json-missing-{key}", mangle_json(drop(key)), f"missing key '{key}'", False)
+        for key in ("width", "height", "boundary", "seed", "stop", "n_disks", "psd")
+    ],
+    (
+        "file-json-width-nan",
+        lambda f: text(
+            f,
+            pio.JSON_NAME,
+            (f / pio.JSON_NAME).read_text().replace('"width": 40.0', '"width": NaN'),
+        ),
+        "'width' must be a finite number",
+        False,
+    ),
     ("file-json-width-zero", mangle_json(setting("width", 0)), "'width' must be positive", False),
-    ("file-json-height-negative", mangle_json(setting("height", -3.0)),
-     "'height' must be positive", False),
-    ("file-json-boundary-unknown", mangle_json(setting("boundary", "circle")),
-     "unknown boundary", False),
-    ("file-json-stop-unknown", mangle_json(setting("stop", "tired")), "unknown stop reason",
-     False),
-    ("file-json-n-disks-text", mangle_json(setting("n_disks", "many")), "'n_disks' must be",
-     False),
-    ("file-json-bad-psd", mangle_json(setting("psd", {"law": "weighted-normal", "mu": 1.0,
-                                                      "sigma": 0.7})), "bad 'psd'", False),
-    ("file-overlapping-disks", edit_unchecked(lambda ls: [*ls[:2], ls[1], *ls[3:]]),
-     "disks 0 and 1 (lines 2 and 3) overlap", True),
-    ("file-disk-outside-strip", edit_unchecked(lambda ls: [ls[0],
-                                                          "45.0" + ls[1][ls[1].index(","):],
-                                                          *ls[2:]]),
-     ":2: x = 45.0 is outside", True),
-    ("file-disk-below-floor", edit_unchecked(lambda ls: [ls[0], ls[1].split(",")[0] + ",0.5,"
-                                                        + ls[1].split(",")[2], *ls[2:]]),
-     "reaches below the floor", True),
-]  # fmt: skip
+    (
+        "file-json-height-negative",
+        mangle_json(setting("height", -3.0)),
+        "'height' must be positive",
+        False,
+    ),
+    (
+        "file-json-boundary-unknown",
+        mangle_json(setting("boundary", "circle")),
+        "unknown boundary",
+        False,
+    ),
+    (
+        "file-json-stop-unknown",
+        mangle_json(setting("stop", "tired")),
+        "unknown stop reason",
+        False,
+    ),
+    (
+        "file-json-n-disks-text",
+        mangle_json(setting("n_disks", "many")),
+        "'n_disks' must be",
+        False,
+    ),
+    (
+        "file-json-bad-psd",
+        mangle_json(setting("psd", {"law": "weighted-normal", "mu": 1.0, "sigma": 0.7})),
+        "bad 'psd'",
+        False,
+    ),
+    (
+        "file-overlapping-disks",
+        edit_unchecked(lambda ls: [*ls[:2], ls[1], *ls[3:]]),
+        "disks 0 and 1 (lines 2 and 3) overlap",
+        True,
+    ),
+    (
+        "file-disk-outside-strip",
+        edit_unchecked(lambda ls: [ls[0], "45.0" + ls[1][ls[1].index(",") :], *ls[2:]]),
+        ":2: x = 45.0 is outside",
+        True,
+    ),
+    (
+        "file-disk-below-floor",
+        edit_unchecked(
+            lambda ls: [ls[0], ls[1].split(",")[0] + ",0.5," + ls[1].split(",")[2], *ls[2:]]
+        ),
+        "reaches below the floor",
+        True,
+    ),
+]
 
 
 @pytest.mark.parametrize(

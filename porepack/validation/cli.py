@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from porepack.errors import InputError
+from porepack.psd import LAWS
 
 __all__ = ["ENGINE_OPTIONS", "add_validate", "cmd_validate", "parse_seeds"]
 
@@ -34,7 +35,7 @@ ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
     "--band-depth": ("band_depth", "float", "keep settled disks this many d_max deep"),
 }
 
-_LAWS = ("weighted-normal", "truncated-normal")
+_LAWS = LAWS
 _SEED_LIMIT = 10_000
 
 
@@ -139,13 +140,9 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     run.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     run.add_argument("--force", action="store_true", help="write into a non-empty --out")
     run.add_argument("--no-plot", action="store_true", help="do not draw comparison.png")
-    run.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument(
-        "--debug",
-        action="store_true",
-        default=argparse.SUPPRESS,
-        help="show the full traceback of an error",
-    )
+    from porepack.cli import add_common_options
+
+    add_common_options(p)
     p.set_defaults(func=cmd_validate)
 
 
@@ -181,6 +178,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     from tqdm import tqdm
 
+    from porepack.cli import emit, progress_disabled
     from porepack.io import porepack_version, write_json
     from porepack.validation.compare import aggregate, compare_runs
     from porepack.validation.report import (
@@ -195,8 +193,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
     first: tuple[Any, Any] | None = None
     with ResultsFolder(args.out, force=args.force) as stage:
         bar = tqdm(
-            args.seeds, desc=f"validate {engine.name}", unit="seed", disable=args.no_progress,
-            file=sys.stderr,
+            args.seeds, desc=f"validate {engine.name}", unit="seed",
+            disable=progress_disabled(args), file=sys.stderr,
         )  # fmt: skip
         from porepack.engines import NativeEngine
 
@@ -244,6 +242,5 @@ def cmd_validate(args: argparse.Namespace) -> int:
         if not args.no_plot and first is not None:
             plot_comparison(stage / "comparison.png", first[0], first[1], rows)
         write_json(stage / "comparison.json", record)
-    print(format_table(rows, agg))
-    print(f"-> {args.out}")
+    emit(args, f"{format_table(rows, agg)}\n-> {args.out}", {**record, "out": str(args.out)})
     return 0
