@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from porepack import kernel
+from porepack.checks import check_max_disks, check_positive
 from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD, make_psd
@@ -23,29 +24,6 @@ CHUNK = BLOCK_SIZE
 ChunkSource = Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]]
 #: Called with the number of disks deposited so far after every chunk (for progress bars).
 Progress = Callable[[int], None]
-
-
-def _check_positive(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise InputError(f"{name} must be a number (got {value!r})")
-    v = float(value)
-    if not math.isfinite(v):
-        raise InputError(f"{name} must be finite (got {v!r}); give a positive number")
-    if v <= 0:
-        raise InputError(f"{name} must be positive (got {v:g}); give a number > 0")
-    return v
-
-
-def _check_max_disks(max_disks: object) -> int:
-    if max_disks is None:
-        return np.iinfo(np.int32).max - 1
-    if isinstance(max_disks, bool) or not isinstance(max_disks, int | np.integer):
-        raise InputError(f"max_disks must be a positive integer or None (got {max_disks!r})")
-    if max_disks < 1:
-        raise InputError(f"max_disks must be at least 1 (got {max_disks})")
-    if max_disks >= np.iinfo(np.int32).max:
-        raise InputError(f"max_disks must be below 2**31 - 1 (got {max_disks})")
-    return int(max_disks)
 
 
 @dataclass
@@ -106,7 +84,7 @@ def _run(
     width = strip.width
     periodic = strip.periodic
     if cell_width is not None:
-        cell_width = _check_positive("cell_width", cell_width)
+        cell_width = check_positive("cell_width", cell_width)
     cw_min = 2.0 * rmax if cell_width is None else max(cell_width, 2.0 * rmax)
     ncols = max(1, int(width // cw_min))
     cw = width / ncols
@@ -206,8 +184,8 @@ def deposit_stream(
         Called with the number of disks deposited so far after every block of 4096.
     """
     strip = Strip(stream.width, boundary)  # type: ignore[arg-type]
-    height = _check_positive("height", height)
-    limit = _check_max_disks(max_disks)
+    height = check_positive("height", height)
+    limit = check_max_disks(max_disks)
     psd = stream.psd
     strip.check_width(2.0 * psd.rmax)
     # E[r^2] from 256 quantiles: only sizes the first allocation, needs no quadrature
@@ -275,7 +253,7 @@ def simulate_psd(
     >>> p.stop, p.psd is psd
     ('height', True)
     """
-    stream = ParticleStream(seed=check_seed(seed), psd=psd, width=_check_positive("width", width))
+    stream = ParticleStream(seed=check_seed(seed), psd=psd, width=check_positive("width", width))
     return deposit_stream(
         stream, height=height, boundary=boundary, max_disks=max_disks, progress=progress
     )
@@ -306,9 +284,9 @@ def deposit_sequence(
     >>> p.stop, p.y.tolist()
     ('stream_end', [1.0, 1.0])
     """
-    strip = Strip(_check_positive("width", width), boundary)  # type: ignore[arg-type]
-    height = _check_positive("height", height)
-    limit = _check_max_disks(max_disks)
+    strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
+    height = check_positive("height", height)
+    limit = check_max_disks(max_disks)
     try:
         xs = np.ascontiguousarray(x, dtype=np.float64)
         rs = np.ascontiguousarray(r, dtype=np.float64)

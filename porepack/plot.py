@@ -25,18 +25,6 @@ __all__ = ["PLOT_FORMATS", "draw_packing", "new_figure", "plot_packing", "save_f
 PLOT_FORMATS: dict[str, str] = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
 
 
-def _periodic_copies(
-    x: np.ndarray, y: np.ndarray, r: np.ndarray, width: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The disks plus ghost copies, shifted by -+width, of those crossing x = 0 or x = L."""
-    left = x - r < 0.0
-    right = x + r > width
-    xs = np.concatenate([x, x[left] + width, x[right] - width])
-    ys = np.concatenate([y, y[left], y[right]])
-    rs = np.concatenate([r, r[left], r[right]])
-    return xs, ys, rs
-
-
 def _figure_size(aspect: float) -> tuple[float, float]:
     """Figure size (inches) for a pack of height/width ``aspect``, room for labels added."""
     if aspect <= 1.0:
@@ -96,7 +84,7 @@ def draw_packing(
     periodic = packing.boundary == "periodic"
     x, y, r = packing.x, packing.y, packing.r
     if periodic:
-        x, y, r = _periodic_copies(x, y, r, width)
+        x, y, r = packing.strip.ghost_copies(x, y, r)
     if r.size:
         disks = EllipseCollection(
             2.0 * r,

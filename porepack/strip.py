@@ -111,6 +111,30 @@ class Strip:
         w = np.mod(x, self.width)
         return np.where(w >= self.width, 0.0, w)
 
+    def ghost_copies(
+        self, x: np.ndarray, y: np.ndarray, r: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The disks plus copies shifted by ``+-L`` of those crossing ``x = 0`` or ``x = L``.
+
+        With walls nothing crosses, so the disks come back unchanged.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> xs, ys, rs = Strip(10.0).ghost_copies(np.array([0.5, 5.0]), np.ones(2), np.ones(2))
+        >>> xs.tolist()
+        [0.5, 5.0, 10.5]
+        """
+        x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
+        if not self.periodic:
+            return x, y, r
+        left = x - r < 0.0
+        right = x + r > self.width
+        xs = np.concatenate([x, x[left] + self.width, x[right] - self.width])
+        ys = np.concatenate([y, y[left], y[right]])
+        rs = np.concatenate([r, r[left], r[right]])
+        return xs, ys, rs
+
     def check_width(self, d_max: float) -> None:
         """Raise `InputError` unless the strip is at least four largest diameters wide."""
         if self.width < 4.0 * d_max:

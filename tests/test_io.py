@@ -474,12 +474,12 @@ def test_plot_unknown_extension(tmp_path: Path) -> None:
 
 
 def test_periodic_ghost_copies() -> None:
-    from porepack.plot import _periodic_copies
+    from porepack.strip import Strip
 
     x = np.array([0.5, 20.0, 39.8])
     y = np.array([1.0, 2.0, 3.0])
     r = np.array([1.0, 1.0, 1.0])
-    xs, ys, rs = _periodic_copies(x, y, r, 40.0)
+    xs, ys, rs = Strip(40.0).ghost_copies(x, y, r)
     assert xs.tolist() == [0.5, 20.0, 39.8, 40.5, 39.8 - 40.0]
     assert ys.tolist() == [1.0, 2.0, 3.0, 1.0, 3.0]
     assert rs.size == 5

@@ -44,6 +44,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from porepack.errors import InputError
+from porepack.strip import Strip
 from porepack.validation._require import require
 
 if TYPE_CHECKING:
@@ -98,13 +99,11 @@ def quad_segs_for(area_tol: float) -> int:
 def with_ghosts(
     x: np.ndarray, y: np.ndarray, r: np.ndarray, width: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The disks plus copies shifted by ``+-width`` of those crossing ``x = 0`` or ``x = L``."""
-    left = x - r < 0.0
-    right = x + r > width
-    xs = np.concatenate([x, x[left] + width, x[right] - width])
-    ys = np.concatenate([y, y[left], y[right]])
-    rs = np.concatenate([r, r[left], r[right]])
-    return xs, ys, rs
+    """The disks plus copies shifted by ``+-width`` of those crossing ``x = 0`` or ``x = L``.
+
+    The periodic strip's own `porepack.strip.Strip.ghost_copies`.
+    """
+    return Strip(width).ghost_copies(x, y, r)
 
 
 def _triangles(pairs: np.ndarray) -> np.ndarray:

@@ -1,0 +1,45 @@
+"""Checks of scalar arguments shared by the engines: one message for one mistake."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from porepack.errors import InputError
+
+__all__ = ["NO_LIMIT", "check_max_disks", "check_positive"]
+
+#: The disk limit that stands for "no limit" (disk indices are 32-bit in the kernel).
+NO_LIMIT = int(np.iinfo(np.int32).max) - 1
+
+
+def check_positive(name: str, value: object) -> float:
+    """``value`` as a float, or `InputError` unless it is a finite number > 0.
+
+    Examples
+    --------
+    >>> check_positive("height", 3)
+    3.0
+    """
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InputError(f"{name} must be a number (got {value!r})")
+    v = float(value)
+    if not math.isfinite(v):
+        raise InputError(f"{name} must be finite (got {v!r}); give a positive number")
+    if v <= 0:
+        raise InputError(f"{name} must be positive (got {v:g}); give a number > 0")
+    return v
+
+
+def check_max_disks(max_disks: object) -> int:
+    """The disk limit: ``max_disks`` as an int >= 1, or `NO_LIMIT` for None."""
+    if max_disks is None:
+        return NO_LIMIT
+    if isinstance(max_disks, bool) or not isinstance(max_disks, int | np.integer):
+        raise InputError(f"max_disks must be a positive integer or None (got {max_disks!r})")
+    if max_disks < 1:
+        raise InputError(f"max_disks must be at least 1 (got {max_disks})")
+    if max_disks > NO_LIMIT:
+        raise InputError(f"max_disks must be at most {NO_LIMIT} (got {max_disks})")
+    return int(max_disks)
