@@ -7,11 +7,12 @@ nothing; `porepack.io`, `porepack.plot` and `porepack.cli` sit on top of it.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from porepack.deposit import deposit_sequence, deposit_stream, simulate
+from porepack.deposit import deposit_sequence, deposit_stream, simulate, simulate_psd
 from porepack.errors import DepositionError, InputError
 from porepack.io import read_packing
 from porepack.packing import Packing
-from porepack.psd import TruncatedNormalPSD, WeightedNormalPSD, make_psd
+from porepack.psd import TruncatedNormalPSD, WeightedLognormalPSD, WeightedNormalPSD, make_psd
+from porepack.sieve import SievePSD, read_sieve_csv
 from porepack.stream import ParticleStream
 
 try:
@@ -24,12 +25,16 @@ __all__ = [
     "InputError",
     "Packing",
     "ParticleStream",
+    "SievePSD",
     "TruncatedNormalPSD",
+    "WeightedLognormalPSD",
     "WeightedNormalPSD",
     "__version__",
     "deposit_sequence",
     "deposit_stream",
     "make_psd",
     "read_packing",
+    "read_sieve_csv",
     "simulate",
+    "simulate_psd",
 ]
