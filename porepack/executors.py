@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Protocol, TypeVar
@@ -22,6 +25,7 @@ __all__ = [
     "Executor",
     "LocalExecutor",
     "SerialExecutor",
+    "die_with_parent",
     "make_executor",
 ]
 
@@ -74,7 +78,9 @@ class LocalExecutor:
             yield from SerialExecutor().map_unordered(fn, items)
             return
         context = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=self.workers, mp_context=context) as pool:
+        with ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=context, initializer=die_with_parent
+        ) as pool:
             pending: set[Future[R]] = set()
             queue = iter(items)
             try:
@@ -89,6 +95,34 @@ class LocalExecutor:
             finally:
                 for future in pending:
                     future.cancel()
+
+
+def die_with_parent() -> None:
+    """Make this (worker) process end when its parent does, even by SIGKILL.
+
+    A worker of a killed sweep would otherwise wait for work forever. On Linux the kernel
+    sends SIGKILL on the parent's death (``prctl(PR_SET_PDEATHSIG)``); elsewhere a daemon
+    thread checks once a second whether the parent is gone.
+    """
+    parent = os.getppid()
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(1, signal.SIGKILL, 0, 0, 0) == 0:  # 1 = PR_SET_PDEATHSIG
+            if os.getppid() != parent:  # the parent died before prctl took effect
+                os._exit(1)
+            return
+    except (OSError, AttributeError):
+        pass
+
+    def watch() -> None:
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="die-with-parent").start()
 
 
 def _take(it: Iterator[T], n: int) -> list[T]:

@@ -161,6 +161,20 @@ def test_fit_and_plot_bad_input(tmp_path, capsys):
     assert "at least 4 points" in capsys.readouterr().err
 
 
+def orphans(out: Path) -> list[int]:
+    """Processes still running with ``out`` on their command line."""
+    found = []
+    for proc_dir in Path("/proc").glob("[0-9]*"):
+        try:
+            cmdline = (proc_dir / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+        except OSError:
+            continue
+        if str(out) in cmdline and "sweep" in cmdline:
+            found.append(int(proc_dir.name))
+    return found
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc to find the workers")
 def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
     """SIGKILL a real sweep process part-way, rerun it, compare with a clean run."""
     grid = ["--mu", "1:1.4:0.1", "--sigma", "0,0.1,0.2,0.3", "--width", "60", "--height", "60",
@@ -188,6 +202,11 @@ def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
         os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL, "the sweep finished before it could be killed"
+    # its worker processes end with it instead of waiting for work forever
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and orphans(killed):
+        time.sleep(0.05)
+    assert orphans(killed) == []
     with sqlite3.connect(store) as db:
         partial = db.execute("SELECT COUNT(*) FROM scenes").fetchone()[0]
     assert 3 <= partial < 20
