@@ -12,6 +12,7 @@ import pytest
 import porepack
 from porepack import cli
 from porepack.validation.cli import parse_seeds
+from porepack.validation.pymunk_engine import PymunkConfig
 
 pytest.importorskip("pymunk")
 pytest.importorskip("shapely")
@@ -46,7 +47,7 @@ def test_validate_writes_the_table_the_files_and_the_figure(
     assert (out / "comparison.png").read_bytes().startswith(PNG_MAGIC)
     record = json.loads((out / "comparison.json").read_text())
     assert record["engine"] == "pymunk" and record["seeds"] == [0, 1]
-    assert record["engine_config"]["dt"] == 0.1 and record["quad_segs"] == 65
+    assert record["engine_config"]["dt"] == PymunkConfig().dt and record["quad_segs"] == 65
     agg = record["aggregate"]
     assert agg["n_seeds"] == 2 and agg["ci_low"] <= agg["difference_mean"] <= agg["ci_high"]
     csv_lines = (out / "comparison.csv").read_text().splitlines()

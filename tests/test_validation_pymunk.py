@@ -3,11 +3,13 @@
 The tolerances come from ``python benchmarks/engine_tolerances.py`` (default parameters,
 24 seeds of the streams below: mu = 1, sigma = 0.2, width 40, height 30), which printed::
 
-    mean diff -0.00044  sd 0.00384  95% CI [-0.00206, +0.00118]  |diff| max 0.01044
-    mean of seeds 0-3 -0.00090  prefix min 1 (seeds 0-3: 5)  overlap max 5.63e-03
+    mean diff -0.00118  sd 0.00434  95% CI [-0.00302, +0.00065]  |diff| max 0.01608
+    mean of seeds 0-3 -0.00090  prefix min 1 (seeds 0-3: 5)  overlap max 1.09e-02
     unsettled 0  union bias max 8.0e-05
 
-and from the campaign in ``validation/engine/`` (README there).
+and from the campaign in ``validation/engine/`` (README there). The default time step
+dt = 0.2 (pymunk step 0.1) lets disks sink deeper into each other and into the floor than
+dt = 0.1 did (overlap max 5.63e-03, sd 0.00384 then), which the tolerances below follow.
 """
 
 from __future__ import annotations
@@ -31,16 +33,17 @@ pytest.importorskip("shapely")
 PSD = WeightedNormalPSD(1.0, 0.2)
 WIDTH, HEIGHT = 40.0, 30.0
 SEEDS = (0, 1, 2, 3)
-#: 3 standard errors of the mean of 4 seeds: 3 * 0.00384 / sqrt(4), rounded up
-POROSITY_TOL = 0.006
-#: seeds 0-3 agree on their first 5, 7, 7, 14 disks
+#: 3 standard errors of the mean of 4 seeds: 3 * 0.00434 / sqrt(4), rounded up
+POROSITY_TOL = 0.007
+#: seeds 0-3 agree on their first 9, 7, 7, 5 disks
 PREFIX_MIN = 3
-#: measured worst overlap 5.6e-3 of the smaller radius (slop 1e-3 of the mean radius
+#: measured worst overlap 1.09e-2 of the smaller radius (slop 1e-3 of the mean radius
 #: plus impact penetration); twice the measurement, rounded
-OVERLAP_MAX = 0.012
-#: deepest a disk sinks into the floor or a wall: measured 2.1e-3 (mean radius 0.96, slop
-#: 1e-3 of it, plus impact); 3 slops
-FLOOR_DEPTH = 3e-3
+OVERLAP_MAX = 0.022
+#: deepest a disk sinks into the floor or a wall: measured 4.4e-3 on seeds 0-3, 8.6e-3 on
+#: 24 seeds, 3.1e-3 in the walls test (slop 1e-3 of the mean radius, plus impact and the
+#: resting penetration of a pymunk step 0.1); rounded up from the 24-seed worst
+FLOOR_DEPTH = 1e-2
 
 
 @pytest.fixture(scope="module")
@@ -103,7 +106,7 @@ def test_the_same_stream_in_other_units_gives_the_same_pack() -> None:
         p = run.packing
         phis.append(union_porosity(p, (4.8 * scale, 10.0 * scale)))
         assert run.unsettled.size == 0
-    # measured: equal to 1e-14 (the scene runs in units of the mean radius)
+    # measured: equal to 6e-11 (the scene runs in units of the mean radius)
     assert max(phis) - min(phis) < 1e-9
 
 
@@ -114,7 +117,7 @@ def test_keeping_only_the_reachable_band_does_not_change_the_pack() -> None:
     assert banded.info["removed_statics"] > 100  # the band really was trimmed
     assert banded.info["max_statics"] < 0.4 * full.info["max_statics"]
     a, b = banded.packing, full.packing
-    # measured: identical up to disk 93, then 1.3e-5 radii apart at most (the spatial
+    # measured: identical up to disk 93, then 5.8e-4 radii apart at most (the spatial
     # index orders the contacts differently, which changes the last bits)
     prefix, _, _ = prefix_agreement(a, b, tol=1e-3)
     assert a.n == b.n and prefix == a.n
@@ -138,7 +141,8 @@ def test_a_lone_disk_rests_on_the_floor() -> None:
                                          height=9.0)  # fmt: skip
     p = run.packing
     assert p.stop == "stream_end" and run.unsettled.size == 0
-    assert p.x[0] == pytest.approx(5.0, abs=1e-6) and p.y[0] == pytest.approx(1.0, abs=2e-3)
+    # measured: 3.3e-3 below the floor contact (resting penetration of a pymunk step 0.1)
+    assert p.x[0] == pytest.approx(5.0, abs=1e-6) and p.y[0] == pytest.approx(1.0, abs=5e-3)
     assert run.contacts is not None and run.contacts.tolist() == [1]
 
 

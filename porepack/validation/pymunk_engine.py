@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from porepack.checks import check_max_disks, check_positive
 from porepack.engines import EngineRun
 from porepack.errors import InputError
 from porepack.packing import NONE, Packing
@@ -78,7 +79,10 @@ class PymunkConfig:
         ``exp(-gamma t)`` (pymunk's ``Space.damping`` is ``exp(-gamma)`` per time unit).
         It stops a disk that reaches the flat floor from rolling on forever.
     dt : float
-        Time between two rest checks; it is split into ``substeps`` pymunk steps.
+        Time between two rest checks; it is split into ``substeps`` pymunk steps. The
+        default 0.2 is on the Pareto front of time per disk against porosity difference to
+        the rule (``porepack bench engine --size full``: dt 0.1 took 911 us a disk for a
+        mean difference of -0.00145, dt 0.2 took 417 us for -0.00115).
     substeps : int
         pymunk steps per ``dt``.
     iterations : int
@@ -106,7 +110,7 @@ class PymunkConfig:
     friction: float = 100.0
     elasticity: float = 0.0
     damping: float = 3.0
-    dt: float = 0.1
+    dt: float = 0.2
     substeps: int = 2
     iterations: int = 10
     slop: float = 1e-3
@@ -391,8 +395,8 @@ class PymunkEngine:
             stream.take,
             length=None,
             strip=strip,
-            height=_positive("height", height),
-            max_disks=_max_disks(max_disks),
+            height=check_positive("height", height),
+            max_disks=check_max_disks(max_disks),
             unit=float(psd.mean()),
             rmax=float(psd.rmax),
             psd=psd,
@@ -410,7 +414,7 @@ class PymunkEngine:
         max_disks: int | None = None,
     ) -> EngineRun:
         """Replay a given sequence of drop positions and radii (unit: the mean radius)."""
-        strip = Strip(_positive("width", width), boundary)  # type: ignore[arg-type]
+        strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
         xs = np.ascontiguousarray(x, dtype=np.float64)
         rs = np.ascontiguousarray(r, dtype=np.float64)
         if xs.ndim != 1 or rs.shape != xs.shape or xs.size == 0:
@@ -429,8 +433,8 @@ class PymunkEngine:
             source,
             length=xs.size,
             strip=strip,
-            height=_positive("height", height),
-            max_disks=_max_disks(max_disks),
+            height=check_positive("height", height),
+            max_disks=check_max_disks(max_disks),
             unit=float(rs.mean()),
             rmax=float(rs.max()),
             psd=None,
@@ -543,22 +547,3 @@ class PymunkEngine:
                 "clock": clock,
             },
         )
-
-
-def _positive(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.number):
-        raise InputError(f"{name} must be a number (got {value!r})")
-    v = float(value)  # type: ignore[arg-type]
-    if not math.isfinite(v) or v <= 0:
-        raise InputError(f"{name} must be a finite number > 0 (got {v!r})")
-    return v
-
-
-def _max_disks(max_disks: object) -> int:
-    if max_disks is None:
-        return np.iinfo(np.int32).max - 1
-    if isinstance(max_disks, bool) or not isinstance(max_disks, int | np.integer):
-        raise InputError(f"max_disks must be a positive integer or None (got {max_disks!r})")
-    if max_disks < 1:
-        raise InputError(f"max_disks must be at least 1 (got {max_disks})")
-    return int(max_disks)

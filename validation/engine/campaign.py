@@ -10,7 +10,7 @@ rates and a low friction. Writes, next to this file:
     difference.png  mean porosity difference engine - native with its CI against s
     porosity.png    porosity native against engine, every seed
 
-Regenerate (about 15 minutes on one core of the development machine)::
+Regenerate (about 4 minutes on one core of the development machine)::
 
     python validation/engine/campaign.py
 """
