@@ -294,12 +294,15 @@ def _window_row(
 # ---------------------------------------------------------------------------- engine
 
 
-ENGINE_VARIANTS: dict[str, tuple[Any, ...]] = {
-    "dt": (0.05, 0.2),
-    "iterations": (5, 20),
-    "damping": (1.0, 6.0),
-    "friction": (1.0, 10.0),
-    "slop": (1e-4, 1e-2),
+#: The engine part's variants, one parameter at a time: ``PymunkConfig`` field -> factors
+#: applied to its default. Relative to the defaults, so a variant never repeats the
+#: default row when a default moves; `engine` computes the values (integers rounded).
+ENGINE_VARIANTS: dict[str, tuple[float, ...]] = {
+    "dt": (0.5, 2.0),
+    "iterations": (0.5, 2.0),
+    "damping": (1.0 / 3.0, 2.0),
+    "friction": (0.01, 0.1),
+    "slop": (0.1, 10.0),
 }
 
 
@@ -314,9 +317,15 @@ def engine(size: str) -> BenchResult:
     seeds = _pick(size, 3, 10)
     width, height = _pick(size, (40 * mu, 30 * mu), (100 * mu, 60 * mu))
     psd = make_psd("weighted-normal", mu, s * mu)
-    configs = [("default", None, PymunkConfig())]
-    for name, values in ENGINE_VARIANTS.items():
-        for value in values:
+    base = PymunkConfig()
+    configs: list[tuple[str, Any, PymunkConfig]] = [("default", None, base)]
+    for name, factors in ENGINE_VARIANTS.items():
+        default = getattr(base, name)
+        for factor in factors:
+            # 12 significant digits: 1e-3 * 0.1 is 1e-4, not 1.0000000000000002e-4
+            value = float(f"{default * factor:.12g}")
+            if isinstance(default, int):
+                value = max(1, round(value))
             configs.append((name, value, PymunkConfig(**{name: value})))
     rows = []
     for name, value, config in configs:
@@ -333,41 +342,73 @@ def engine(size: str) -> BenchResult:
         rows.append({"parameter": name, "value": value, "seeds": seeds,
                      "us_per_disk": 1e6 * seconds / disks, "disks_per_second": disks / seconds,
                      "difference_mean": float(diffs.mean()),
+                     "difference_se": float(diffs.std(ddof=1) / math.sqrt(diffs.size)),
                      "abs_difference_mean": float(np.abs(diffs).mean()),
                      "ci_low": agg.ci_low, "ci_high": agg.ci_high,
                      "unsettled": int(sum(c.unsettled for c in comps)),
                      "overlap_max": float(max(c.overlap_max for c in comps))})  # fmt: skip
-    front = pareto_front(
-        [row["us_per_disk"] for row in rows], [abs(row["difference_mean"]) for row in rows]
+    # a configuration that leaves disks unsettled is not an answer: off the front
+    eligible = [row["unsettled"] == 0 for row in rows]
+    cost = [row["us_per_disk"] for row in rows]
+    err = [abs(row["difference_mean"]) for row in rows]
+    plain = pareto_front(cost, err)
+    noisy = pareto_front(
+        cost, err, cost_noise=TIMING_NOISE, err_se=[row["difference_se"] for row in rows]
     )
-    for row, on in zip(rows, front, strict=True):
-        row["pareto"] = bool(on)
+    for row, ok, on, on_noise in zip(rows, eligible, plain, noisy, strict=True):
+        row["pareto"] = bool(ok and on)
+        row["pareto_within_noise"] = bool(ok and on_noise)
     summary = {
         "mu": mu,
         "s": s,
         "seeds": seeds,
         "domain": f"{width / mu:g} mu x {height / mu:g} mu periodic",
         "default_on_front": bool(rows[0]["pareto"]),
+        "default_on_front_within_noise": bool(rows[0]["pareto_within_noise"]),
+        "timing_noise": TIMING_NOISE,
         "default": PymunkConfig().to_dict(),
     }
     return BenchResult("engine", size, rows, summary)
 
 
-def pareto_front(cost: list[float], err: list[float]) -> list[bool]:
-    """Which points no other point beats in both cost and error.
+#: A relative cost difference below this is never taken as real: repeated runs of the same
+#: pymunk configuration on this machine differed by 5 % to 40 % in time per disk.
+TIMING_NOISE = 0.10
+
+
+def pareto_front(
+    cost: list[float],
+    err: list[float],
+    *,
+    cost_noise: float = 0.0,
+    err_se: list[float] | None = None,
+) -> list[bool]:
+    """Which points no other point beats: no worse in cost and error, better in one.
+
+    With ``cost_noise`` (relative) and ``err_se`` (standard errors of the errors), "better"
+    must be significant: a cost lower by more than ``cost_noise``, or an error lower by
+    more than twice the combined standard error. Without them this is the plain front.
 
     Examples
     --------
     >>> pareto_front([1, 2, 3], [3, 1, 2])
     [True, True, False]
+    >>> pareto_front([1.0, 1.05], [0.5, 0.4], cost_noise=0.1, err_se=[0.1, 0.1])
+    [True, True]
     """
+    se = [0.0] * len(cost) if err_se is None else list(err_se)
     out = []
-    for i, (c, e) in enumerate(zip(cost, err, strict=True)):
-        dominated = any(
-            (c2 <= c and e2 <= e) and (c2 < c or e2 < e)
-            for j, (c2, e2) in enumerate(zip(cost, err, strict=True))
-            if j != i
-        )
+    for i in range(len(cost)):
+        dominated = False
+        for j in range(len(cost)):
+            if j == i or cost[j] > cost[i] or err[j] > err[i]:
+                continue
+            cheaper = cost[j] < (1.0 - cost_noise) * cost[i] if cost_noise else cost[j] < cost[i]
+            margin = 2.0 * math.hypot(se[i], se[j])
+            closer = err[j] < err[i] - margin if err_se is not None else err[j] < err[i]
+            if cheaper or closer:
+                dominated = True
+                break
         out.append(not dominated)
     return out
 

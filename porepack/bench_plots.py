@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from porepack.bench import BenchResult, pareto_front
+from porepack.bench import BenchResult
 from porepack.plot import new_figure, save_figure
 
 __all__ = ["plot_result"]
@@ -81,10 +81,14 @@ def _engine(res: BenchResult, fig: Any) -> None:
     ax = fig.add_subplot()
     cost = np.array([r["us_per_disk"] for r in res.rows])
     err = np.array([max(abs(r["difference_mean"]), 1e-6) for r in res.rows])
-    front = np.array(pareto_front(list(cost), list(err)))
-    ax.loglog(cost[~front], err[~front], "o", color="tab:gray", label="dominated")
+    front = np.array([r["pareto_within_noise"] for r in res.rows])
+    unsettled = np.array([r["unsettled"] > 0 for r in res.rows])
+    off = ~front & ~unsettled
+    ax.loglog(cost[off], err[off], "o", color="tab:gray", label="dominated (beyond noise)")
+    ax.loglog(cost[unsettled], err[unsettled], "x", color="tab:gray", label="unsettled disks")
     order = np.argsort(cost[front])
-    ax.loglog(cost[front][order], err[front][order], "o-", color="tab:blue", label="Pareto front")
+    ax.loglog(cost[front][order], err[front][order], "o-", color="tab:blue",
+              label="Pareto front (within noise)")  # fmt: skip
     ax.loglog(cost[:1], err[:1], "*", ms=16, color="tab:red", label="default")
     for r, c, e in zip(res.rows, cost, err, strict=True):
         text = "default" if r["parameter"] == "default" else f"{r['parameter']}={r['value']:g}"
