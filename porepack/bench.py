@@ -323,10 +323,10 @@ def engine(size: str) -> BenchResult:
         default = getattr(base, name)
         for factor in factors:
             # 12 significant digits: 1e-3 * 0.1 is 1e-4, not 1.0000000000000002e-4
-            value = float(f"{default * factor:.12g}")
+            value: float | int = float(f"{default * factor:.12g}")
             if isinstance(default, int):
                 value = max(1, round(value))
-            configs.append((name, value, PymunkConfig(**{name: value})))
+            configs.append((name, value, PymunkConfig(**{name: value})))  # type: ignore[arg-type]
     rows = []
     for name, value, config in configs:
         comps = []
@@ -456,7 +456,7 @@ def sweep(size: str) -> BenchResult:
     from porepack.sweep import PAPER, run_scene, with_overrides
 
     runs = _pick(size, 1, 3)
-    rows = []
+    rows: list[dict[str, Any]] = []
     with tempfile.TemporaryDirectory() as tmp:
         _paper_process(Path(tmp) / "warm", 2)
         for workers in (1, 2):
@@ -478,7 +478,9 @@ def sweep(size: str) -> BenchResult:
             pfit.fit_quadratic(sigma[g] / mu[g], phi[g]).coef
             for g in (((rep >= j) & (rep < j + k)) for j in range(0, repeats - k + 1, k))
         ]
-        spread = np.std(groups, axis=0, ddof=1) if len(groups) > 1 else [None] * 3
+        spread: list[float | None] = (
+            np.std(groups, axis=0, ddof=1).tolist() if len(groups) > 1 else [None, None, None]
+        )
         rows.append({"kind": "repeats", "repeats": k, "scenes": int(sel.sum()),
                      "a": f.coef[0], "b": f.coef[1], "c": f.coef[2],
                      "se_a": f.se[0], "se_b": f.se[1], "se_c": f.se[2],

@@ -255,7 +255,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from porepack import io as pio
 
     stream_record = None
-    psd_file_record = None
+    psd_file_record: dict[str, Any] | None = None
     if args.psd_file is not None:
         from porepack.sieve import read_sieve_csv
 

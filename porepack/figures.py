@@ -169,11 +169,11 @@ def boundary_effect(
     ax = fig.add_subplot(grid[1, :])
     slice_width = 2.0 * mu
     for b, p in packs.items():
-        edges, phi = column_profile(
+        edges, slices = column_profile(
             p.x, p.y, p.r, p.width, window, slice_width, periodic=b == "periodic"
         )
         centres = 0.5 * (edges[:-1] + edges[1:])
-        ax.plot(centres, phi, marker=".", ms=3, label=f"{b} (bulk {p.porosity(window):.4f})")
+        ax.plot(centres, slices, marker=".", ms=3, label=f"{b} (bulk {p.porosity(window):.4f})")
     ax.set_xlabel("x")
     ax.set_ylabel(f"porosity in slices {slice_width:g} wide")
     ax.set_title(

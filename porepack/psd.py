@@ -683,7 +683,7 @@ class _NormalFamilyPSD:
     @cached_property
     def _ppf_table(self) -> _PpfTable:
         """The inverse-CDF table in z, shared by every PSD of this law and sigma/mu."""
-        return _shared_ppf_table(type(self), self.sigma / self.mu)
+        return _shared_ppf_table(self.law, self.sigma / self.mu)
 
     def _build_ppf_table(self) -> _PpfTable:
         """The inverse-CDF table, refined until the midpoint error is below _PPF_TOL."""
@@ -712,9 +712,11 @@ class _NormalFamilyPSD:
 
 
 @functools.lru_cache(maxsize=1024)
-def _shared_ppf_table(law: type[_NormalFamilyPSD], ratio: float) -> _PpfTable:
+def _shared_ppf_table(law: str, ratio: float) -> _PpfTable:
     """The table of ``law`` in z, which depends on sigma/mu only: built once per ratio."""
-    return law(1.0, ratio)._build_ppf_table()
+    psd = _LAW_CLASSES[law](1.0, ratio)
+    assert isinstance(psd, _NormalFamilyPSD), f"law {law!r} has no tabulated inverse CDF"
+    return psd._build_ppf_table()
 
 
 @dataclasses.dataclass(frozen=True)

@@ -406,7 +406,7 @@ def run_scenario(scenario: Scenario, *, tol: float = 1e-9) -> _Result:
         worst_overlap, worst_support = check.worst_overlap, check.worst_support
         if p.events is not None and n:
             events_sum, events_max = int(p.events.sum()), int(p.events.max())
-        if scenario.x is not None and not np.array_equal(p.r, scenario.r[:n]):
+        if scenario.r is not None and not np.array_equal(p.r, scenario.r[:n]):
             problems.append("the pack's radii are not the stream's")
         message = "; ".join(problems)
     except Exception as exc:  # a failure of any kind is the campaign's finding

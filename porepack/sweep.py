@@ -97,7 +97,7 @@ def parse_values(spec: str | float | int | Sequence[float], *, name: str) -> tup
             values = _floats([p for p in text.split(",") if p.strip()], spec, name)
     else:
         try:
-            values = [float(v) for v in spec]
+            values = [float(v) for v in spec]  # type: ignore[union-attr]
         except (TypeError, ValueError):
             raise InputError(f"{name} values must be numbers (got {spec!r})") from None
     if not values:
