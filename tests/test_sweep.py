@@ -188,3 +188,17 @@ def test_results_shape_sanity():
     assert r.y0 == pytest.approx(2 * 2 * (1.0 + 0.4))
     assert r.stop == "height" and r.disks > 100
     assert np.isfinite(r.seconds)
+
+
+def test_the_example_grid_file_is_a_valid_sweep():
+    import tomllib
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "grid.toml"
+    with path.open("rb") as f:
+        cfg = SweepConfig.from_mapping(tomllib.load(f))
+    mus = sorted({m for m, _ in cfg.combinations})
+    assert mus == [20.0, 25.0, 30.0, 35.0, 40.0]
+    assert len(cfg.combinations) == sum(paper_sigma_max(int(m)) + 1 for m in mus)
+    assert len(cfg.scenes()) == len(cfg.combinations) * 4 * 2
+    assert cfg.domain(30.0) == (3900.0, 3000.0)
