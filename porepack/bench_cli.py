@@ -77,8 +77,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"machine: {info['cores']} cores, {info['cpu']}; python {info['python']}, "
             f"numpy {info['numpy']}, numba {info['numba']}, porepack {info['porepack']}"
         )
+    from tqdm import tqdm
+
     records = {}
-    for part in parts:
+    bar = tqdm(parts, desc="bench", unit="part", delay=1.0, file=sys.stderr,
+               disable=cli.progress_disabled(args))  # fmt: skip
+    for part in bar:
+        bar.set_postfix_str(part)
         res = run_part(part, args.size)
         buf = io.StringIO()
         fields = list(dict.fromkeys(key for row in res.rows for key in row))
