@@ -18,56 +18,13 @@ import argparse
 import json
 import os
 import platform
-import time
-import tracemalloc
 
 import numpy as np
 
 import porepack
-from porepack import kernel
-from porepack.deposit import _State
+from porepack.bench import kernel_seconds, machine, working_bytes
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
-
-
-def kernel_seconds(
-    x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, rmax: float
-) -> float:
-    """Time one kernel call that deposits all of ``x, r, t`` onto an empty strip."""
-    n = x.size
-    ncols = int(width // (2.0 * rmax))
-    cw = width / ncols
-    state = _State.empty(n, ncols, 64)
-    start = time.perf_counter()
-    count, status, _, _ = kernel.deposit_chunk(
-        x, r, t, state.X, state.Y, state.R, state.support, state.events, state.link,
-        state.head, state.coltop, 0, width, True, cw, rmax, np.inf, n + 1,
-    )  # fmt: skip
-    elapsed = time.perf_counter() - start
-    assert count == n and status == kernel.STATUS_CONTINUE
-    return elapsed
-
-
-def working_bytes(n: int, width: float, mu: float, sigma: float) -> tuple[float, int]:
-    """Peak bytes of ``simulate`` beyond its output arrays, and the output bytes."""
-    tracemalloc.start()
-    p = porepack.simulate(mu=mu, sigma=sigma, width=width, height=1e15, max_disks=n, seed=1)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    out = p.x.nbytes + p.y.nbytes + p.r.nbytes + p.support.nbytes
-    out += p.events.nbytes if p.events is not None else 0
-    return (peak - out) / n, out
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def main() -> None:
@@ -91,21 +48,27 @@ def main() -> None:
     stream = ParticleStream(seed=1, psd=psd, width=args.width)
     x, r, t = stream.take(0, max(args.sizes))
     kernel_seconds(x[:1000], r[:1000], t[:1000], args.width, psd.rmax)  # compile / load
+    output_bytes = 3 * 8 + 2 * 4 + 4  # x, y, r (float64), support (2 x int32), events
 
     rows = []
     for n in args.sizes:
         best = min(
-            kernel_seconds(x[:n], r[:n], t[:n], args.width, psd.rmax) for _ in range(args.repeat)
+            kernel_seconds(x[:n], r[:n], t[:n], args.width, psd.rmax)[0]
+            for _ in range(args.repeat)
         )
-        extra, out = working_bytes(n, args.width, args.mu, args.sigma)
+        extra = working_bytes(stream, n)
+        out = output_bytes * n
         rows.append(
             {"disks": n, "seconds": best, "disks_per_second": n / best,
              "us_per_disk": 1e6 * best / n, "working_bytes_per_disk": extra,
              "output_bytes_per_disk": out / n}
         )  # fmt: skip
     base = rows[0]["us_per_disk"]
-    print(f"machine: {os.cpu_count()} cores, {cpu_model()}; python {platform.python_version()}, "
-          f"numpy {np.__version__}, porepack {porepack.__version__}")  # fmt: skip
+    cpu = machine()["cpu"]
+    print(
+        f"machine: {os.cpu_count()} cores, {cpu}; python {platform.python_version()}, "
+        f"numpy {np.__version__}, porepack {porepack.__version__}"
+    )
     print(f"mu={args.mu:g} sigma={args.sigma:g} width={args.width:g} periodic, "
           f"best of {args.repeat}")  # fmt: skip
     print()

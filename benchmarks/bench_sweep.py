@@ -19,20 +19,10 @@ import csv
 import os
 import platform
 import statistics
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
-
-def run_once(out: Path, workers: int) -> float:
-    """Wall seconds of one ``porepack sweep --preset paper`` process."""
-    cmd = [sys.executable, "-m", "porepack", "sweep", "--preset", "paper", "--no-progress",
-           "--workers", str(workers), "--out", str(out)]  # fmt: skip
-    start = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - start
+from porepack.bench import paper_sweep_seconds
 
 
 def main() -> None:
@@ -44,7 +34,7 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        run_once(root / "warm-up", 2)
+        paper_sweep_seconds(root / "warm-up", 2)
         with (root / "warm-up" / "results.csv").open() as f:
             rows = list(csv.DictReader(f))
         disks = sum(int(r["disks"]) for r in rows)
@@ -54,7 +44,9 @@ def main() -> None:
         print("| workers | best s | median s | disks/s (best) |")
         print("|---:|---:|---:|---:|")
         for workers in args.workers:
-            times = [run_once(root / f"w{workers}-{k}", workers) for k in range(args.repeat)]
+            times = [
+                paper_sweep_seconds(root / f"w{workers}-{k}", workers) for k in range(args.repeat)
+            ]
             best = min(times)
             print(
                 f"| {workers} | {best:.2f} | {statistics.median(times):.2f} | "

@@ -37,7 +37,16 @@ import numpy as np
 
 from porepack.errors import InputError
 
-__all__ = ["PARTS", "SIZES", "BenchResult", "machine", "run_part"]
+__all__ = [
+    "PARTS",
+    "SIZES",
+    "BenchResult",
+    "kernel_seconds",
+    "machine",
+    "paper_sweep_seconds",
+    "run_part",
+    "working_bytes",
+]
 
 SIZES: tuple[str, ...] = ("quick", "full")
 
@@ -95,8 +104,11 @@ def _pick(size: str, quick: Any, full: Any) -> Any:
 # ---------------------------------------------------------------------------- native
 
 
-def _kernel_seconds(x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, rmax: float):
-    """Seconds and per-disk events of one kernel call depositing ``x, r, t``."""
+def kernel_seconds(
+    x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, rmax: float
+) -> tuple[float, np.ndarray]:
+    """Seconds and per-disk events of one kernel call depositing ``x, r, t`` on an empty
+    periodic strip (the compiled kernel alone: no stream, no Packing)."""
     from porepack import kernel
     from porepack.deposit import _State
 
@@ -109,12 +121,25 @@ def _kernel_seconds(x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, r
         state.head, state.coltop, 0, width, True, width / ncols, rmax, np.inf, n + 1,
     )  # fmt: skip
     seconds = time.perf_counter() - start
+    assert count == n, f"the kernel deposited {count} of {n} disks"
     return seconds, state.events[:count].copy()
+
+
+def working_bytes(stream: Any, n: int) -> float:
+    """Peak bytes per disk of depositing ``n`` disks of ``stream`` beyond the output arrays
+    (tracemalloc, which sees numpy's allocations)."""
+    from porepack.deposit import deposit_stream
+
+    tracemalloc.start()
+    p = deposit_stream(stream, height=1e15, max_disks=n)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    out = p.x.nbytes * 3 + p.support.nbytes + (p.events.nbytes if p.events is not None else 0)
+    return (peak - out) / n
 
 
 def native(size: str) -> BenchResult:
     """Disks per second against the number of disks and against sigma/mu."""
-    from porepack.deposit import deposit_stream
     from porepack.psd import make_psd
     from porepack.stream import ParticleStream
 
@@ -125,27 +150,22 @@ def native(size: str) -> BenchResult:
     psd = make_psd("weighted-normal", mu, 6.0)
     stream = ParticleStream(seed=1, psd=psd, width=width)
     x, r, t = stream.take(0, max(sizes))
-    _kernel_seconds(x[:500], r[:500], t[:500], width, psd.rmax)  # compile or load
+    kernel_seconds(x[:500], r[:500], t[:500], width, psd.rmax)  # compile or load
     for n in sizes:
         best, events = min(
-            (_kernel_seconds(x[:n], r[:n], t[:n], width, psd.rmax) for _ in range(repeat)),
+            (kernel_seconds(x[:n], r[:n], t[:n], width, psd.rmax) for _ in range(repeat)),
             key=lambda item: item[0],
         )
-        tracemalloc.start()
-        p = deposit_stream(stream, height=1e15, max_disks=n)
-        _, peak = tracemalloc.get_traced_memory()
-        tracemalloc.stop()
-        out = p.x.nbytes * 3 + p.support.nbytes + (p.events.nbytes if p.events is not None else 0)
         rows.append({"scan": "disks", "disks": n, "s": 0.2, "seconds": best,
                      "disks_per_second": n / best, "us_per_disk": 1e6 * best / n,
                      "events_mean": float(events.mean()), "events_max": int(events.max()),
-                     "peak_working_bytes_per_disk": (peak - out) / n})  # fmt: skip
+                     "peak_working_bytes_per_disk": working_bytes(stream, n)})  # fmt: skip
     n_s = _pick(size, 20_000, 100_000)
     for s in np.round(np.arange(0.0, 0.351, 0.05), 2):
         psd_s = make_psd("weighted-normal", mu, float(s) * mu)
         xs, rs, ts = ParticleStream(seed=2, psd=psd_s, width=width).take(0, n_s)
         best, events = min(
-            (_kernel_seconds(xs, rs, ts, width, psd_s.rmax) for _ in range(repeat)),
+            (kernel_seconds(xs, rs, ts, width, psd_s.rmax) for _ in range(repeat)),
             key=lambda item: item[0],
         )
         rows.append({"scan": "s", "disks": n_s, "s": float(s), "seconds": best,
@@ -458,9 +478,11 @@ def sweep(size: str) -> BenchResult:
     runs = _pick(size, 1, 3)
     rows: list[dict[str, Any]] = []
     with tempfile.TemporaryDirectory() as tmp:
-        _paper_process(Path(tmp) / "warm", 2)
+        paper_sweep_seconds(Path(tmp) / "warm", 2)
         for workers in (1, 2):
-            times = [_paper_process(Path(tmp) / f"w{workers}-{k}", workers) for k in range(runs)]
+            times = [
+                paper_sweep_seconds(Path(tmp) / f"w{workers}-{k}", workers) for k in range(runs)
+            ]
             rows.append({"kind": "wall", "workers": workers, "best_seconds": min(times),
                          "median_seconds": float(np.median(times))})  # fmt: skip
     repeats = _pick(size, 4, 8)
@@ -492,7 +514,8 @@ def sweep(size: str) -> BenchResult:
     return BenchResult("sweep", size, rows, {"repeats": repeats})
 
 
-def _paper_process(out: Path, workers: int) -> float:
+def paper_sweep_seconds(out: Path, workers: int) -> float:
+    """Wall seconds of one ``porepack sweep --preset paper`` process writing to ``out``."""
     cmd = [sys.executable, "-m", "porepack", "sweep", "--preset", "paper", "--no-progress",
            "--workers", str(workers), "--out", str(out)]  # fmt: skip
     start = time.perf_counter()

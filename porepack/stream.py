@@ -17,6 +17,7 @@ import numpy as np
 
 from porepack.errors import InputError
 from porepack.psd import PSD, psd_from_dict
+from porepack.strip import Strip
 
 __all__ = ["BLOCK_SIZE", "ParticleStream", "check_seed"]
 
@@ -62,12 +63,7 @@ class ParticleStream:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))
-        w = self.width
-        if not isinstance(w, int | float | np.floating | np.integer) or not np.isfinite(w):
-            raise InputError(f"width must be a finite number (got {w!r})")
-        if w <= 0:
-            raise InputError(f"width must be positive (got {w!r})")
-        object.__setattr__(self, "width", float(w))
+        object.__setattr__(self, "width", Strip(self.width).width)  # the strip checks it
 
     def block(self, b: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Particles ``b * BLOCK_SIZE`` to ``(b + 1) * BLOCK_SIZE - 1``."""
