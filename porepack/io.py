@@ -615,9 +615,10 @@ class OutputFolder:
     Construction checks the target: an existing non-empty folder is refused unless
     ``force`` is true, a path that is a file is refused. Entering the context creates a
     temporary sibling folder (``.<name>.XXXX.tmp``; creating it is the writability test)
-    and returns its path; write every result file there. On a clean exit the files are
-    moved into the target (each with `os.replace`; ``*.json`` last, so a complete JSON
-    marks a complete set), or the temporary folder is renamed to the target when the
+    and returns its path; write every result file (or subfolder) there. On a clean exit
+    the entries are moved into the target (each with `os.replace`, a subfolder replacing
+    the old one of its name whole; ``*.json`` last, so a complete JSON marks a complete
+    set), or the temporary folder is renamed to the target when the
     target does not exist yet. On an exception (or Ctrl-C) the temporary folder is
     removed, and an existing target is left exactly as it was.
 
@@ -730,9 +731,6 @@ class OutputFolder:
     def _names(self) -> list[str]:
         assert self.staging is not None
         names = sorted(p.name for p in self.staging.iterdir())
-        for name in names:
-            if not (self.staging / name).is_file():
-                raise InputError(f"OutputFolder holds files only, {name!r} is not a file")
         # the JSON record goes last: a new JSON is the mark of a complete set of files
         return sorted(names, key=lambda n: (n.endswith(".json"), n))
 
@@ -747,7 +745,10 @@ class OutputFolder:
             _fsync_dir(target.absolute().parent)
             return
         for name in names:
-            os.replace(staging / name, target / name)
+            old = target / name
+            if (staging / name).is_dir() and old.is_dir() and not old.is_symlink():
+                shutil.rmtree(old)  # a subfolder is replaced whole
+            os.replace(staging / name, old)
         for name in self.managed:
             stale = target / name
             if name not in names and stale.is_file():

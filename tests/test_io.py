@@ -483,3 +483,19 @@ def test_periodic_ghost_copies() -> None:
     assert xs.tolist() == [0.5, 20.0, 39.8, 40.5, 39.8 - 40.0]
     assert ys.tolist() == [1.0, 2.0, 3.0, 1.0, 3.0]
     assert rs.size == 5
+
+
+def test_output_folder_replaces_a_subfolder_whole_or_not_at_all(tmp_path: Path) -> None:
+    target = tmp_path / "run"
+    (target / "seed-0").mkdir(parents=True)
+    (target / "seed-0" / "old.txt").write_text("old")
+    with pytest.raises(RuntimeError), pio.OutputFolder(target, force=True) as stage:
+        (stage / "seed-0").mkdir()
+        (stage / "seed-0" / "new.txt").write_text("new")
+        raise RuntimeError("crash before the commit")
+    assert sorted(p.name for p in (target / "seed-0").iterdir()) == ["old.txt"]
+    with pio.OutputFolder(target, force=True) as stage:
+        (stage / "seed-0").mkdir()
+        (stage / "seed-0" / "new.txt").write_text("new")
+    assert sorted(p.name for p in (target / "seed-0").iterdir()) == ["new.txt"]
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]

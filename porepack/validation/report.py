@@ -14,16 +14,12 @@ matplotlib is imported inside `plot_comparison` only.
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io as _io
 import math
 import os
-import shutil
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from types import TracebackType
 from typing import Any
 
 import numpy as np
@@ -145,58 +141,9 @@ def write_pack(
     write_json(folder / JSON_NAME, meta)
 
 
-class ResultsFolder:
-    """An output folder with subfolders, written completely or not at all.
-
-    The target is checked like `porepack.io.OutputFolder` (a non-empty folder needs
-    ``force``). Results are written into a temporary sibling; on success it is renamed to
-    the target, or (with ``force`` and an existing target) each top-level entry replaces
-    the one of the same name. On an error the temporary folder is removed and the target
-    is left as it was.
-    """
-
-    def __init__(self, path: str | os.PathLike[str], *, force: bool = False) -> None:
-        OutputFolder(path, force=force)  # the same checks and messages as `simulate`
-        self.path = Path(path)
-        self.staging: Path | None = None
-
-    def __enter__(self) -> Path:
-        parent = self.path.absolute().parent
-        parent.mkdir(parents=True, exist_ok=True)
-        self.staging = Path(
-            tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=parent)
-        )
-        return self.staging
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        staging = self.staging
-        assert staging is not None
-        self.staging = None
-        if exc_type is not None:
-            shutil.rmtree(staging, ignore_errors=True)
-            return
-        try:
-            os.chmod(staging, 0o755)
-            if not self.path.exists():
-                os.rename(staging, self.path)
-                return
-            names = sorted(p.name for p in staging.iterdir())
-            # JSON records last, so a new comparison.json marks a complete set
-            for name in sorted(names, key=lambda n: (n.endswith(".json"), n)):
-                target = self.path / name
-                if target.is_dir() and not target.is_symlink():
-                    shutil.rmtree(target)
-                os.replace(staging / name, target)
-            staging.rmdir()
-        finally:
-            with contextlib.suppress(OSError):
-                shutil.rmtree(staging)
-
+#: The output folder of ``porepack validate`` (files and one subfolder per seed), written
+#: completely or not at all.
+ResultsFolder = OutputFolder
 
 def plot_comparison(
     path: str | os.PathLike[str],
