@@ -1,13 +1,16 @@
-"""The periodic strip: the one place that knows how x coordinates wrap.
+"""Domains: the periodic strip (disks) and the periodic box (spheres), the one owner of wrapping.
 
 Convention: the strip is ``[0, L)`` in x, unbounded above the floor ``y = 0``. With
 periodic boundaries a coordinate is wrapped into ``[0, L)`` and differences are taken as
 the minimum image ``mod(dx + L/2, L) - L/2``, which lies in ``[-L/2, L/2)``. With hard
 walls nothing wraps and differences are plain.
 
+The box ``[0, L) x [0, L)`` (`Box`) is periodic in x and in y, with the same wrapping and
+minimum image in each of the two horizontal directions; the floor is ``z = 0``.
+
 A domain is described by a small record, ``{"kind": "strip", "width": L, "boundary":
-...}`` (`Strip.to_dict`), read back by `domain_from_dict`; ``kind`` and ``dim`` let a second
-domain (a periodic box for spheres) sit beside the strip.
+...}`` (`Strip.to_dict`) or ``{"kind": "box", "width": L, "boundary": "periodic"}``
+(`Box.to_dict`), read back by `domain_from_dict`; ``kind`` and ``dim`` tell them apart.
 
 The scalar helpers are compiled with numba so the deposition kernel can call them; they
 also run as plain Python through their ``py_func`` attribute.
@@ -28,6 +31,8 @@ __all__ = [
     "BOUNDARIES",
     "DOMAINS",
     "Boundary",
+    "Box",
+    "Domain",
     "Strip",
     "as_domain",
     "domain_from_dict",
@@ -187,11 +192,131 @@ class Strip:
             )
 
 
+@dataclass(frozen=True)
+class Box:
+    """The square box ``[0, L) x [0, L)`` of sphere packs, periodic in x and in y.
+
+    Parameters
+    ----------
+    width : float
+        Side ``L`` of the square box.
+    boundary : {"periodic"}
+        Only periodic sides: a pack of spheres is a sample of a bulk, and hard side walls
+        would add a container effect the study does not want.
+
+    Examples
+    --------
+    >>> box = Box(10.0)
+    >>> box.minimum_image([9.0, -6.0]).tolist()
+    [-1.0, 4.0]
+    >>> Box.from_dict(box.to_dict()) == box
+    True
+    """
+
+    #: Registry name of the domain, the ``"kind"`` of its record.
+    kind: ClassVar[str] = "box"
+    #: Dimension of the space the spheres live in.
+    dim: ClassVar[int] = 3
+
+    width: float
+    boundary: Boundary = "periodic"
+
+    def __post_init__(self) -> None:
+        if self.boundary != "periodic":
+            raise InputError(
+                f"a box of spheres is periodic in x and y (got boundary {self.boundary!r}); "
+                "drop the walls option for spheres"
+            )
+        w = self.width
+        if not isinstance(w, int | float | np.floating | np.integer) or not np.isfinite(w):
+            raise InputError(f"width must be a finite number (got {w!r})")
+        if w <= 0:
+            raise InputError(f"width must be positive (got {w!r}); give a width > 0")
+        object.__setattr__(self, "width", float(w))
+
+    @property
+    def periodic(self) -> bool:
+        """Always True: the box is periodic in x and y."""
+        return True
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record ``{"kind": "box", "width": L, "boundary": "periodic"}``."""
+        return {"kind": self.kind, "width": self.width, "boundary": self.boundary}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Box:
+        """Inverse of `to_dict`.
+
+        Raises
+        ------
+        InputError
+            If the record is of another kind or lacks the width.
+        """
+        if not isinstance(d, Mapping):
+            raise InputError(f"a domain record must be an object (got {d!r})")
+        if d.get("kind") != cls.kind:
+            raise InputError(f"domain record of kind {d.get('kind')!r} is not a {cls.kind!r}")
+        if "width" not in d:
+            raise InputError("box record lacks the key 'width'; give the side of the box")
+        return cls(d["width"], d.get("boundary", "periodic"))
+
+    def minimum_image(self, d: np.ndarray | float) -> np.ndarray:
+        """Minimum-image difference, in ``[-L/2, L/2)``, of x or y differences."""
+        d = np.asarray(d, dtype=float)
+        L = self.width
+        return np.mod(d + 0.5 * L, L) - 0.5 * L
+
+    def wrap(self, x: np.ndarray | float) -> np.ndarray:
+        """Wrap x or y coordinates into ``[0, L)``."""
+        w = np.mod(np.asarray(x, dtype=float), self.width)
+        return np.where(w >= self.width, 0.0, w)
+
+    def ghost_copies(
+        self, x: np.ndarray, y: np.ndarray, z: np.ndarray, r: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The spheres plus their copies shifted by ``+-L`` across the seams and corners.
+
+        A sphere crossing ``x = 0`` gets a copy at ``x + L``, one crossing ``y = L`` a copy at
+        ``y - L``, and one crossing both a copy across the corner too.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> one = np.ones(1)
+        >>> xs, ys, zs, rs = Box(10.0).ghost_copies(0.5 * one, 9.5 * one, one, one)
+        >>> sorted(zip(xs.tolist(), ys.tolist()))
+        [(0.5, -0.5), (0.5, 9.5), (10.5, -0.5), (10.5, 9.5)]
+        """
+        x, y, z, r = (np.asarray(a, dtype=float) for a in (x, y, z, r))
+        L = self.width
+        parts = []
+        for sx in (0.0, L, -L):
+            mx = np.ones(x.shape, bool) if sx == 0 else (x - r < 0) if sx > 0 else (x + r > L)
+            for sy in (0.0, L, -L):
+                my = np.ones(y.shape, bool) if sy == 0 else (y - r < 0) if sy > 0 else (y + r > L)
+                m = mx & my
+                parts.append((x[m] + sx, y[m] + sy, z[m], r[m]))
+        xs, ys, zs, rs = (np.concatenate([p[k] for p in parts]) for k in range(4))
+        return xs, ys, zs, rs
+
+    def check_width(self, d_max: float) -> None:
+        """Raise `InputError` unless the box side is at least four largest diameters."""
+        if self.width < 4.0 * d_max:
+            raise InputError(
+                f"width {self.width:g} is less than 4 largest diameters (4 * {d_max:g} = "
+                f"{4.0 * d_max:g}); use a box side of at least {4.0 * d_max:g} so periodic "
+                "images are unambiguous"
+            )
+
+
+#: A deposition domain: the strip of disks or the box of spheres.
+Domain = Strip | Box
+
 #: Domain classes by the ``kind`` of their record.
-DOMAINS: dict[str, type[Strip]] = {Strip.kind: Strip}
+DOMAINS: dict[str, type[Strip] | type[Box]] = {Strip.kind: Strip, Box.kind: Box}
 
 
-def domain_from_dict(d: Mapping[str, Any]) -> Strip:
+def domain_from_dict(d: Mapping[str, Any]) -> Strip | Box:
     """The domain a record (``to_dict`` of a domain) describes.
 
     Examples
@@ -207,7 +332,7 @@ def domain_from_dict(d: Mapping[str, Any]) -> Strip:
     return cls.from_dict(d)
 
 
-def as_domain(value: object) -> Strip:
+def as_domain(value: object) -> Strip | Box:
     """``value`` as a domain: a domain passes through, a number is a periodic strip's width.
 
     Examples
@@ -215,7 +340,7 @@ def as_domain(value: object) -> Strip:
     >>> as_domain(30)
     Strip(width=30.0, boundary='periodic')
     """
-    if isinstance(value, Strip):
+    if isinstance(value, Strip | Box):
         return value
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise InputError(

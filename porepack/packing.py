@@ -1,4 +1,4 @@
-"""The result of a deposition: a frozen pack of disks (measured by `porepack.measure`)."""
+"""The result of a deposition: a frozen pack of disks or spheres (measured by `porepack.measure`)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from porepack.domain import BOUNDARIES, Strip
+from porepack.domain import BOUNDARIES, Box, Strip
 from porepack.errors import InputError
 
 if TYPE_CHECKING:
@@ -38,20 +38,22 @@ def _frozen_array(a: np.ndarray, dtype: type, name: str, shape: tuple[int, ...])
 
 @dataclass(frozen=True, eq=False)
 class Packing:
-    """A deposited pack, in deposition order.
+    """A deposited pack, in deposition order: disks on a strip or spheres in a box.
 
     Parameters
     ----------
     x, y, r : numpy.ndarray
-        Disk centres and radii (read-only float arrays).
+        Centres and radii (read-only float arrays). For disks ``y`` is the height; for
+        spheres ``(x, y)`` is the horizontal position and ``z`` the height.
     support : numpy.ndarray
-        ``(n, 2)`` integer array of what holds each disk: ``(FLOOR, NONE)`` on the floor,
-        ``(j, WALL)`` against a wall resting on disk ``j``, ``(i, j)`` on disks ``i`` and
-        ``j``.
+        What holds each grain. Disks: ``(n, 2)``, ``(FLOOR, NONE)`` on the floor, ``(j,
+        WALL)`` against a wall resting on disk ``j``, ``(i, j)`` on disks ``i`` and ``j``.
+        Spheres: ``(n, 3)``, ``(FLOOR, NONE, NONE)`` on the floor, ``(i, j, NONE)`` at the
+        bottom of the groove of ``i`` and ``j``, ``(i, j, k)`` on three spheres.
     width, height : float
-        Strip width and target height of the deposition.
+        Strip width (box side for spheres) and target height of the deposition.
     boundary : {"periodic", "walls"}
-        Side boundary of the strip.
+        Side boundary of the strip (spheres: always periodic).
     psd : PSD, optional
         The size distribution the radii were drawn from (None for a given stream).
     seed : int, optional
@@ -59,7 +61,9 @@ class Packing:
     stop : {"height", "max_disks", "stream_end"}
         Why the deposition ended.
     events : numpy.ndarray, optional
-        Number of fall and roll events of each disk's descent.
+        Number of fall and roll events of each grain's descent.
+    z : numpy.ndarray, optional
+        Sphere heights; None for disks. A pack with ``z`` is three-dimensional.
     """
 
     x: np.ndarray
@@ -73,6 +77,7 @@ class Packing:
     seed: int | None = None
     stop: StopReason = "height"
     events: np.ndarray | None = field(default=None, repr=False)
+    z: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         n = int(np.asarray(self.x).shape[0]) if np.ndim(self.x) == 1 else -1
@@ -81,8 +86,14 @@ class Packing:
         object.__setattr__(self, "x", _frozen_array(self.x, np.float64, "x", (n,)))
         object.__setattr__(self, "y", _frozen_array(self.y, np.float64, "y", (n,)))
         object.__setattr__(self, "r", _frozen_array(self.r, np.float64, "r", (n,)))
+        if self.z is not None:
+            object.__setattr__(self, "z", _frozen_array(self.z, np.float64, "z", (n,)))
+            if self.boundary != "periodic":
+                raise InputError(
+                    f"a pack of spheres is periodic in x and y (got boundary {self.boundary!r})"
+                )
         object.__setattr__(
-            self, "support", _frozen_array(self.support, np.int32, "support", (n, 2))
+            self, "support", _frozen_array(self.support, np.int32, "support", (n, self.dim))
         )
         if self.events is not None:
             object.__setattr__(
@@ -99,15 +110,37 @@ class Packing:
 
     @property
     def n(self) -> int:
-        """Number of disks."""
+        """Number of grains."""
         return int(self.x.shape[0])
 
     def __len__(self) -> int:
         return self.n
 
     @property
+    def dim(self) -> int:
+        """2 for disks, 3 for spheres."""
+        return 2 if self.z is None else 3
+
+    @property
+    def heights(self) -> np.ndarray:
+        """Centre heights above the floor: ``y`` for disks, ``z`` for spheres."""
+        return self.y if self.z is None else self.z
+
+    @property
+    def domain(self) -> Strip | Box:
+        """The domain the pack lives in: its strip (disks) or box (spheres)."""
+        if self.z is not None:
+            return Box(self.width)
+        return Strip(self.width, self.boundary)  # type: ignore[arg-type]
+
+    @property
     def strip(self) -> Strip:
-        """The strip the pack lives on."""
+        """The strip a pack of disks lives on.
+
+        Raises `InputError` for spheres, which live in a box (`domain`).
+        """
+        if self.z is not None:
+            raise InputError("a pack of spheres lives in a box, not on a strip; use .domain")
         return Strip(self.width, self.boundary)  # type: ignore[arg-type]
 
     @property
@@ -119,5 +152,5 @@ class Packing:
 
     @property
     def top(self) -> float:
-        """Height of the highest disk top."""
-        return float(np.max(self.y + self.r)) if self.n else 0.0
+        """Height of the highest grain top."""
+        return float(np.max(self.heights + self.r)) if self.n else 0.0

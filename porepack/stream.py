@@ -1,9 +1,11 @@
-"""Particle streams: the reproducible sequence of disks a deposition consumes.
+"""Particle streams: the reproducible sequence of grains a deposition consumes.
 
-A stream is the sequence ``(x_i, r_i, t_i)``, ``i = 0, 1, 2, ...``: the drop position
-``x_i ~ U[0, L)``, the radius ``r_i`` drawn from the PSD by inverse transform, and the
-tie-break coin ``t_i`` in ``{-1, +1}`` (the roll direction of a disk that lands exactly on
-top of another). Particles come in blocks of `BLOCK_SIZE`; block ``b`` has its own
+On a strip (disks) a stream is the sequence ``(x_i, r_i, t_i)``, ``i = 0, 1, 2, ...``: the
+drop position ``x_i ~ U[0, L)``, the radius ``r_i`` drawn from the PSD by inverse
+transform, and the tie-break coin ``t_i`` in ``{-1, +1}`` (the roll direction of a disk
+that lands exactly on top of another). On a box (spheres) it is ``(x_i, y_i, r_i,
+theta_i)``: the drop point uniform on ``[0, L)^2``, the radius, and the tie-break direction
+``theta_i ~ U[0, 2 pi)`` (the way down of a sphere that lands exactly on top of another). Particles come in blocks of `BLOCK_SIZE`; block ``b`` has its own
 generator seeded by ``SeedSequence(seed, spawn_key=(b,))``, so particle ``i`` depends only
 on ``(seed, PSD, domain, i)``, never on how many particles a consumer has taken.
 
@@ -23,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from porepack.checks import check_seed
-from porepack.domain import Strip, as_domain, domain_from_dict
+from porepack.domain import Box, Strip, as_domain, domain_from_dict
 from porepack.errors import InputError
 from porepack.psd import PSD, SAMPLER, psd_from_dict
 
@@ -78,9 +80,10 @@ class ParticleStream:
         Non-negative stream seed.
     psd : PSD
         Size distribution of the radii.
-    domain : Strip or float
-        The strip the particles are dropped on (its width ``L`` and boundary); drop
-        positions are uniform on ``[0, L)``. A number is the width of a periodic strip.
+    domain : Strip, Box or float
+        The strip (disks) or box (spheres) the particles are dropped on; drop positions
+        are uniform on ``[0, L)`` (``[0, L)^2`` on a box). A number is the width of a
+        periodic strip.
 
     Examples
     --------
@@ -91,26 +94,49 @@ class ParticleStream:
     >>> x2, r2, t2 = stream.take(10, 90)
     >>> bool((x[10:] == x2).all() and (r[10:] == r2).all() and (t[10:] == t2).all())
     True
+    >>> from porepack.domain import Box
+    >>> psd3 = WeightedNormalPSD(1.0, 0.2, weight_exponent=3)
+    >>> x, y, r, theta = ParticleStream(1, psd3, Box(8.0)).take(0, 5)
+    >>> bool((0 <= theta).all() and (theta < 6.2832).all())
+    True
     """
 
     seed: int
     psd: PSD
-    domain: Strip
+    domain: Strip | Box
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))
         object.__setattr__(self, "domain", as_domain(self.domain))
+        k = getattr(self.psd, "weight_exponent", self.domain.dim)
+        if k != self.domain.dim:
+            grains = {2: "disks", 3: "spheres"}
+            raise InputError(
+                f"the PSD is weighted for {grains.get(k, k)} (weight 1/r^{k}) but the "
+                f"{self.domain.kind} holds {grains[self.domain.dim]}; build the PSD with "
+                f"weight_exponent={self.domain.dim}"
+            )
 
     @property
     def width(self) -> float:
         """Width ``L`` of the domain."""
         return self.domain.width
 
-    def block(self, b: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Particles ``b * BLOCK_SIZE`` to ``(b + 1) * BLOCK_SIZE - 1``."""
+    @property
+    def dim(self) -> int:
+        """2 on a strip (disks), 3 on a box (spheres)."""
+        return self.domain.dim
+
+    def block(self, b: int) -> tuple[np.ndarray, ...]:
+        """Particles ``b * BLOCK_SIZE`` to ``(b + 1) * BLOCK_SIZE - 1``.
+
+        ``(x, r, tie)`` on a strip, ``(x, y, r, theta)`` on a box.
+        """
         rng = np.random.Generator(
             np.random.PCG64(np.random.SeedSequence(self.seed, spawn_key=(b,)))
         )
+        if isinstance(self.domain, Box):
+            return self._sphere_block(rng)
         ux = rng.random(BLOCK_SIZE)
         ur = rng.random(BLOCK_SIZE)
         tie = np.where(rng.random(BLOCK_SIZE) < 0.5, -1, 1).astype(np.int8)
@@ -119,19 +145,30 @@ class ParticleStream:
         r = np.asarray(self.psd.ppf(ur), dtype=np.float64)
         return x, r, tie
 
-    def take(self, start: int, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Particles ``start`` to ``start + count - 1`` as arrays ``(x, r, tie)``."""
+    def _sphere_block(self, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+        below = np.nextafter(self.width, 0.0)
+        x = np.minimum(rng.random(BLOCK_SIZE) * self.width, below)
+        y = np.minimum(rng.random(BLOCK_SIZE) * self.width, below)
+        r = np.asarray(self.psd.ppf(rng.random(BLOCK_SIZE)), dtype=np.float64)
+        theta = rng.random(BLOCK_SIZE) * (2.0 * np.pi)
+        return x, y, r, theta
+
+    def take(self, start: int, count: int) -> tuple[np.ndarray, ...]:
+        """Particles ``start`` to ``start + count - 1``: ``(x, r, tie)`` or ``(x, y, r, theta)``."""
         if start < 0 or count < 0:
             raise InputError(f"start and count must be >= 0 (got {start}, {count})")
         if count == 0:
+            if self.dim == 3:
+                return np.empty(0), np.empty(0), np.empty(0), np.empty(0)
             return np.empty(0), np.empty(0), np.empty(0, dtype=np.int8)
         first, last = start // BLOCK_SIZE, (start + count - 1) // BLOCK_SIZE
         if first == last and start % BLOCK_SIZE == 0 and count == BLOCK_SIZE:
             return self.block(first)
         parts = [self.block(b) for b in range(first, last + 1)]
         lo = start - first * BLOCK_SIZE
-        x, r, t = (np.concatenate([p[k] for p in parts])[lo : lo + count] for k in range(3))
-        return x, r, t
+        return tuple(
+            np.concatenate([p[k] for p in parts])[lo : lo + count] for k in range(len(parts[0]))
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-serialisable record that fully describes the stream.

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from porepack.domain import DOMAINS, Strip, as_domain, domain_from_dict
+from porepack.domain import DOMAINS, Box, Strip, as_domain, domain_from_dict
 from porepack.errors import InputError
 
 
@@ -20,7 +20,7 @@ def test_a_strip_round_trips_through_its_record(boundary):
 
 def test_a_strip_is_a_two_dimensional_domain_registered_by_kind():
     assert Strip.kind == "strip" and Strip(3.0).dim == 2
-    assert {"strip": Strip} == DOMAINS
+    assert {"strip": Strip, "box": Box} == DOMAINS
 
 
 def test_the_kind_and_dimension_are_not_fields():
@@ -38,7 +38,7 @@ def test_a_strip_record_without_boundary_is_periodic():
     ("record", "message"),
     [
         ({"width": 4.0}, "needs a 'kind'"),
-        ({"kind": "box", "width": 4.0}, "unknown domain kind 'box'; known kinds: strip"),
+        ({"kind": "tube", "width": 4.0}, "unknown domain kind 'tube'; known kinds: strip, box"),
         ({"kind": "strip"}, "lacks the key 'width'"),
         ({"kind": "strip", "width": -1.0}, "width must be positive"),
         ({"kind": "strip", "width": 4.0, "boundary": "open"}, "unknown boundary 'open'"),
@@ -69,3 +69,50 @@ def test_wrapping_and_minimum_image_follow_the_boundary():
     assert float(periodic.wrap(-1.0)) == 9.0 and float(walls.wrap(-1.0)) == -1.0
     assert float(periodic.minimum_image(9.0)) == -1.0
     assert float(walls.minimum_image(9.0)) == 9.0
+
+
+def test_a_box_is_a_three_dimensional_periodic_domain_with_a_record():
+    box = Box(6.0)
+    assert box.kind == "box" and box.dim == 3 and box.periodic
+    assert box.to_dict() == {"kind": "box", "width": 6.0, "boundary": "periodic"}
+    assert domain_from_dict(box.to_dict()) == box
+    assert as_domain(box) is box
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: Box(4.0, "walls"), "periodic in x and y"),
+        (lambda: Box(-1.0), "width must be positive"),
+        (lambda: Box(float("nan")), "finite number"),
+        (lambda: Box.from_dict({"kind": "strip", "width": 4.0}), "is not a 'box'"),
+        (lambda: Box.from_dict({"kind": "box"}), "lacks the key 'width'"),
+    ],
+)
+def test_bad_boxes_are_refused_with_the_fix(call, message):
+    with pytest.raises(InputError, match=message):
+        call()
+
+
+def test_the_box_wraps_and_takes_minimum_images_in_both_directions():
+    box = Box(10.0)
+    assert box.wrap([-0.5, 10.0, 3.0]).tolist() == [9.5, 0.0, 3.0]
+    d = box.minimum_image(np.array([5.0, -5.0, 9.9, -9.9]))
+    assert np.allclose(d, [-5.0, -5.0, -0.1, 0.1])
+    assert ((d >= -5.0) & (d < 5.0)).all()
+
+
+def test_a_sphere_at_a_corner_has_three_ghosts_and_one_inside_none():
+    box = Box(10.0)
+    x, y, z, r = (np.array(v) for v in ([0.3, 5.0], [9.8, 5.0], [1.0, 2.0], [0.5, 1.0]))
+    xs, ys, zs, rs = box.ghost_copies(x, y, z, r)
+    assert len(xs) == 5  # the corner sphere and its 3 copies, the inner sphere alone
+    corner = sorted(zip(xs[rs == 0.5].tolist(), ys[rs == 0.5].tolist()))
+    assert np.allclose(corner, [(0.3, -0.2), (0.3, 9.8), (10.3, -0.2), (10.3, 9.8)])
+    assert (zs[rs == 0.5] == 1.0).all()
+
+
+def test_the_box_checks_its_side_against_four_largest_diameters():
+    Box(8.0).check_width(2.0)
+    with pytest.raises(InputError, match="at least 8.4"):
+        Box(8.0).check_width(2.1)
