@@ -1,4 +1,4 @@
-"""The result of a deposition: a frozen pack of disks or spheres (measured by `porepack.measure`)."""
+"""The result of a deposition: a frozen pack of disks or spheres (see `porepack.measure`)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,8 @@ drop position ``x_i ~ U[0, L)``, the radius ``r_i`` drawn from the PSD by invers
 transform, and the tie-break coin ``t_i`` in ``{-1, +1}`` (the roll direction of a disk
 that lands exactly on top of another). On a box (spheres) it is ``(x_i, y_i, r_i,
 theta_i)``: the drop point uniform on ``[0, L)^2``, the radius, and the tie-break direction
-``theta_i ~ U[0, 2 pi)`` (the way down of a sphere that lands exactly on top of another). Particles come in blocks of `BLOCK_SIZE`; block ``b`` has its own
+``theta_i ~ U[0, 2 pi)`` (the way down of a sphere that lands exactly on top of another).
+Particles come in blocks of `BLOCK_SIZE`; block ``b`` has its own
 generator seeded by ``SeedSequence(seed, spawn_key=(b,))``, so particle ``i`` depends only
 on ``(seed, PSD, domain, i)``, never on how many particles a consumer has taken.
 
@@ -154,7 +155,7 @@ class ParticleStream:
         return x, y, r, theta
 
     def take(self, start: int, count: int) -> tuple[np.ndarray, ...]:
-        """Particles ``start`` to ``start + count - 1``: ``(x, r, tie)`` or ``(x, y, r, theta)``."""
+        """Particles ``start`` on, ``count`` of them: ``(x, r, tie)`` or ``(x, y, r, theta)``."""
         if start < 0 or count < 0:
             raise InputError(f"start and count must be >= 0 (got {start}, {count})")
         if count == 0:

@@ -107,12 +107,12 @@ def test_a_sphere_at_a_corner_has_three_ghosts_and_one_inside_none():
     x, y, z, r = (np.array(v) for v in ([0.3, 5.0], [9.8, 5.0], [1.0, 2.0], [0.5, 1.0]))
     xs, ys, zs, rs = box.ghost_copies(x, y, z, r)
     assert len(xs) == 5  # the corner sphere and its 3 copies, the inner sphere alone
-    corner = sorted(zip(xs[rs == 0.5].tolist(), ys[rs == 0.5].tolist()))
+    corner = sorted(zip(xs[rs == 0.5].tolist(), ys[rs == 0.5].tolist(), strict=True))
     assert np.allclose(corner, [(0.3, -0.2), (0.3, 9.8), (10.3, -0.2), (10.3, 9.8)])
     assert (zs[rs == 0.5] == 1.0).all()
 
 
 def test_the_box_checks_its_side_against_four_largest_diameters():
     Box(8.0).check_width(2.0)
-    with pytest.raises(InputError, match="at least 8.4"):
+    with pytest.raises(InputError, match=r"at least 8\.4"):
         Box(8.0).check_width(2.1)
