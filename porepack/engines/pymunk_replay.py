@@ -405,10 +405,15 @@ class PymunkEngine:
     ) -> EngineRun:
         """Replay ``stream`` on its domain until a disk rests above ``height``."""
         strip = stream.domain
+        if not isinstance(strip, Strip):
+            raise InputError(
+                "pymunk is a 2D engine and replays disks on a strip, not spheres in a "
+                f"{strip.kind}; use a 3D engine for spheres"
+            )
         psd = stream.psd
         strip.check_width(2.0 * psd.rmax)
         return self._run(
-            stream.take,
+            stream.take,  # type: ignore[arg-type]
             length=None,
             strip=strip,
             height=check_positive("height", height),

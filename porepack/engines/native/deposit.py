@@ -11,7 +11,7 @@ import numpy as np
 from porepack.checks import check_max_disks, check_positive, check_seed, check_sequence
 from porepack.domain import Strip
 from porepack.engines.native import kernel as kernel
-from porepack.errors import DepositionError
+from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD, make_psd
 from porepack.stream import BLOCK_SIZE, ParticleStream
@@ -191,6 +191,8 @@ def deposit_stream(
         Called with the number of disks deposited so far after every block of 4096.
     """
     strip = stream.domain
+    if not isinstance(strip, Strip):
+        raise InputError(f"spheres in a {strip.kind} are not deposited by the disk rule")
     height = check_positive("height", height)
     limit = check_max_disks(max_disks)
     psd = stream.psd
