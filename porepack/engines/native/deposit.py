@@ -21,7 +21,7 @@ __all__ = ["deposit_sequence", "deposit_stream", "simulate", "simulate_psd"]
 #: Particles handed to the kernel per call: one stream block.
 CHUNK = BLOCK_SIZE
 
-ChunkSource = Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]]
+ChunkSource = Callable[[int, int], tuple[np.ndarray, ...]]
 #: Called with the number of disks deposited so far after every chunk (for progress bars).
 Progress = Callable[[int], None]
 
