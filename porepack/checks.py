@@ -16,6 +16,7 @@ __all__ = [
     "check_positive",
     "check_seed",
     "check_sequence",
+    "check_sphere_sequence",
 ]
 
 #: The disk limit that stands for "no limit" (disk indices are 32-bit in the kernel).
@@ -139,3 +140,54 @@ def check_sequence(
             "give drop positions inside the strip"
         )
     return xs, rs, ties
+
+
+def check_sphere_sequence(
+    x: object, y: object, r: object, theta: object = None, *, width: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A given sphere sequence as contiguous arrays ``(x, y, r, theta)``, or `InputError`.
+
+    ``x``, ``y`` and ``r`` must be non-empty 1-D arrays of one length of finite numbers,
+    every radius positive and every drop point in ``[0, width)^2``; ``theta`` holds the
+    tie-break direction of each sphere in radians (0, the +x direction, when None). The
+    message names the first offending sphere.
+
+    Examples
+    --------
+    >>> x, y, r, theta = check_sphere_sequence([1.0], [2.0], [0.5], width=10.0)
+    >>> y.tolist(), theta.tolist()
+    ([2.0], [0.0])
+    """
+    try:
+        xs, ys, rs = (np.ascontiguousarray(a, dtype=np.float64) for a in (x, y, r))
+        ths = None if theta is None else np.ascontiguousarray(theta, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"x, y, r and theta must be arrays of real numbers ({exc})") from None
+    if xs.ndim != 1 or ys.shape != xs.shape or rs.shape != xs.shape:
+        raise InputError(
+            f"x, y and r must be 1-D arrays of one length (got {xs.shape}, {ys.shape}, {rs.shape})"
+        )
+    if xs.size == 0:
+        raise InputError("the sequence is empty; give at least one sphere")
+    if ths is None:
+        ths = np.zeros(xs.size)
+    elif ths.shape != xs.shape:
+        raise InputError(f"theta must have one direction per sphere (got shape {ths.shape})")
+    bad = np.flatnonzero(~(np.isfinite(xs) & np.isfinite(ys) & np.isfinite(rs)))
+    if bad.size:
+        i = bad[0]
+        raise InputError(f"sphere {i} has a non-finite x, y or r ({xs[i]}, {ys[i]}, {rs[i]})")
+    bad = np.flatnonzero(~np.isfinite(ths))
+    if bad.size:
+        raise InputError(f"sphere {bad[0]} has a non-finite tie direction {ths[bad[0]]}")
+    bad = np.flatnonzero(rs <= 0)
+    if bad.size:
+        raise InputError(f"sphere {bad[0]} has radius {rs[bad[0]]:g}; radii must be positive")
+    bad = np.flatnonzero((xs < 0) | (xs >= width) | (ys < 0) | (ys >= width))
+    if bad.size:
+        i = bad[0]
+        raise InputError(
+            f"sphere {i} is dropped at (x, y) = ({xs[i]:g}, {ys[i]:g}), outside "
+            f"[0, {width:g})^2; give drop points inside the box"
+        )
+    return xs, ys, rs, ths

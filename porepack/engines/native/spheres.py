@@ -1,0 +1,265 @@
+"""Deposition of spheres: feed a particle stream through the sphere kernel into a `Packing`."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from porepack.checks import check_max_disks, check_positive, check_sphere_sequence
+from porepack.domain import Box
+from porepack.engines.native import sphere_kernel as kernel
+from porepack.errors import DepositionError, InputError
+from porepack.packing import Packing, StopReason
+from porepack.psd import PSD
+from porepack.stream import BLOCK_SIZE, ParticleStream
+
+__all__ = ["deposit_sphere_sequence", "deposit_sphere_stream"]
+
+#: Particles handed to the kernel per call: one stream block.
+CHUNK = BLOCK_SIZE
+
+ChunkSource = Callable[[int, int], tuple[np.ndarray, ...]]
+#: Called with the number of spheres deposited so far after every chunk.
+Progress = Callable[[int], None]
+
+
+@dataclass
+class _State:
+    """Growable kernel state: sphere arrays and the neighbour grid."""
+
+    X: np.ndarray
+    Y: np.ndarray
+    Z: np.ndarray
+    R: np.ndarray
+    support: np.ndarray
+    events: np.ndarray
+    link: np.ndarray
+    head: np.ndarray
+    coltop: np.ndarray
+
+    @classmethod
+    def empty(cls, capacity: int, ncols: int, nlayers: int) -> _State:
+        return cls(
+            X=np.empty(capacity),
+            Y=np.empty(capacity),
+            Z=np.empty(capacity),
+            R=np.empty(capacity),
+            support=np.empty((capacity, 3), dtype=np.int32),
+            events=np.empty(capacity, dtype=np.int32),
+            link=np.empty(capacity, dtype=np.int32),
+            head=np.full((nlayers, ncols, ncols), -1, dtype=np.int32),
+            coltop=np.full((ncols, ncols), -1, dtype=np.int64),
+        )
+
+    def grow_layers(self, layers: int) -> None:
+        """Give the grid at least ``layers`` layers (twice as many as now, or more)."""
+        old = self.head.shape[0]
+        grown = np.full((max(2 * old, layers), *self.head.shape[1:]), -1, dtype=self.head.dtype)
+        grown[:old] = self.head
+        self.head = grown
+
+    def reserve(self, n: int, capacity: int) -> None:
+        """Grow the sphere arrays to ``capacity`` keeping the first ``n`` entries."""
+        if capacity <= self.X.shape[0]:
+            return
+        for name in ("X", "Y", "Z", "R", "support", "events", "link"):
+            old = getattr(self, name)
+            new = np.empty((capacity, *old.shape[1:]), dtype=old.dtype)
+            new[:n] = old[:n]
+            setattr(self, name, new)
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    out = np.array(a, copy=True)
+    out.setflags(write=False)
+    return out
+
+
+def _run(
+    source: ChunkSource,
+    *,
+    length: int | None,
+    rmax: float,
+    mean_volume: float,
+    box: Box,
+    height: float,
+    max_spheres: int,
+    cell_width: float | None,
+    progress: Progress | None = None,
+) -> tuple[int, StopReason, _State]:
+    width = box.width
+    if cell_width is not None:
+        cell_width = check_positive("cell_width", cell_width)
+    cw_min = 2.0 * rmax if cell_width is None else max(cell_width, 2.0 * rmax)
+    ncols = max(1, int(width // cw_min))
+    cw = width / ncols
+    # a dense pack (packing fraction 0.74) of the target height bounds the sphere count
+    estimate = 0.75 * width * width * (height + 2.0 * rmax) / mean_volume + 16.0
+    limit = max_spheres if length is None else min(max_spheres, length)
+    capacity = max(16, int(min(float(limit), estimate)))
+    layers = (height + 2.0 * rmax) / cw + 1.0
+    nlayers = max(1, int(min(layers, float(capacity // (ncols * ncols) + 2))))
+    state = _State.empty(capacity, ncols, nlayers)
+    n = 0
+    taken = 0
+    while True:
+        count = CHUNK if length is None else min(CHUNK, length - taken)
+        count = min(count, max_spheres - n)
+        if count <= 0:
+            return n, ("stream_end" if taken == length else "max_disks"), state
+        xs, ys, rs, thetas = source(taken, count)
+        if n + count > state.X.shape[0]:
+            state.reserve(n, min(limit, max(2 * state.X.shape[0], n + count)))
+        n, status, consumed, need = kernel.deposit_spheres_chunk(
+            xs, ys, rs, thetas, state.X, state.Y, state.Z, state.R, state.support,
+            state.events, state.link, state.head, state.coltop, n, width, cw, rmax, height,
+            max_spheres,
+        )  # fmt: skip
+        taken += consumed
+        if status == kernel.STATUS_GRID:  # rare: a sphere above the grid; it goes again
+            state.grow_layers(need)
+            continue
+        if progress is not None:
+            progress(n)
+        if status == kernel.STATUS_HEIGHT:
+            return n, "height", state
+        if status == kernel.STATUS_MAX_DISKS:
+            return n, "max_disks", state
+        if status < 0:
+            i = taken - 1
+            j = consumed - 1
+            what = (
+                f"took more than {kernel.MAX_EVENTS} events"
+                if status == kernel.STATUS_EVENTS
+                else "met a degenerate contact or ended at a non-finite position"
+            )
+            raise DepositionError(
+                f"sphere {i} (x={float(xs[j])!r}, y={float(ys[j])!r}, r={float(rs[j])!r}) "
+                f"{what}; this is a bug: please report it with the stream that reproduces it"
+            )
+
+
+def _packing(
+    n: int,
+    stop: StopReason,
+    state: _State,
+    box: Box,
+    height: float,
+    psd: PSD | None,
+    seed: int | None,
+) -> Packing:
+    return Packing(
+        x=_frozen(state.X[:n]),
+        y=_frozen(state.Y[:n]),
+        z=_frozen(state.Z[:n]),
+        r=_frozen(state.R[:n]),
+        support=_frozen(state.support[:n]),
+        events=_frozen(state.events[:n]),
+        width=box.width,
+        height=height,
+        psd=psd,
+        seed=seed,
+        stop=stop,
+    )
+
+
+def deposit_sphere_stream(
+    stream: ParticleStream,
+    *,
+    height: float,
+    max_disks: int | None = None,
+    cell_width: float | None = None,
+    progress: Progress | None = None,
+) -> Packing:
+    """Deposit a stream of spheres in its box until a sphere ends above ``height``.
+
+    Parameters
+    ----------
+    stream : ParticleStream
+        The particles over a `porepack.domain.Box`, with a PSD weighted for spheres.
+    height : float
+        Target height: the first sphere whose centre ends above it is the last one.
+    max_disks : int, optional
+        Stop after this many spheres (the name is shared with the disk engine).
+    cell_width : float, optional
+        Neighbour-grid cell width (at least the largest diameter, the default); it
+        changes only the speed, never the pack.
+    progress : callable, optional
+        Called with the number of spheres deposited so far after every block of 4096.
+    """
+    box = stream.domain
+    if not isinstance(box, Box):
+        raise InputError(f"the sphere rule deposits in a box, not on a {box.kind}")
+    height = check_positive("height", height)
+    limit = check_max_disks(max_disks)
+    psd = stream.psd
+    box.check_width(2.0 * psd.rmax)
+    # E[r^3] from 256 quantiles: only sizes the first allocation
+    mean_volume = 4.0 / 3.0 * math.pi * float(np.mean(psd.ppf((np.arange(256) + 0.5) / 256) ** 3))
+    n, stop, state = _run(
+        stream.take,
+        length=None,
+        rmax=psd.rmax,
+        mean_volume=mean_volume,
+        box=box,
+        height=height,
+        max_spheres=limit,
+        cell_width=cell_width,
+        progress=progress,
+    )
+    return _packing(n, stop, state, box, height, psd, stream.seed)
+
+
+def deposit_sphere_sequence(
+    x: np.ndarray,
+    y: np.ndarray,
+    r: np.ndarray,
+    theta: np.ndarray | None = None,
+    *,
+    width: float,
+    height: float,
+    max_disks: int | None = None,
+    cell_width: float | None = None,
+    progress: Progress | None = None,
+) -> Packing:
+    """Deposit a given sequence of drop points ``(x, y)`` and radii ``r`` in a box.
+
+    Deposition ends at the first sphere above ``height``, after ``max_disks`` spheres, or
+    when the sequence runs out (``stop == "stream_end"``). ``theta`` (radians, 0 by
+    default) is the direction in which a sphere that lands exactly on top of another, or
+    on the top of a groove, leaves that balance.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p = deposit_sphere_sequence(np.array([4.0]), np.array([4.0]), np.array([1.0]),
+    ...                             width=10.0, height=5.0)
+    >>> p.stop, p.z.tolist(), p.support.tolist()
+    ('stream_end', [1.0], [[-1, -3, -3]])
+    """
+    box = Box(check_positive("width", width))
+    height = check_positive("height", height)
+    limit = check_max_disks(max_disks)
+    xs, ys, rs, ths = check_sphere_sequence(x, y, r, theta, width=box.width)
+    rmax = float(rs.max())
+    box.check_width(2.0 * rmax)
+
+    def source(start: int, count: int) -> tuple[np.ndarray, ...]:
+        end = start + count
+        return xs[start:end], ys[start:end], rs[start:end], ths[start:end]
+
+    n, stop, state = _run(
+        source,
+        length=xs.size,
+        rmax=rmax,
+        mean_volume=4.0 / 3.0 * math.pi * float(np.mean(rs**3)),
+        box=box,
+        height=height,
+        max_spheres=limit,
+        cell_width=cell_width,
+        progress=progress,
+    )
+    return _packing(n, stop, state, box, height, None, None)
