@@ -12,6 +12,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from porepack.engines.native.deposit import (
     deposit_sequence,
+    deposit_sphere_sequence,
     deposit_stream,
     simulate,
     simulate_psd,
@@ -47,6 +48,7 @@ __all__ = [
     "__version__",
     "default_window",
     "deposit_sequence",
+    "deposit_sphere_sequence",
     "deposit_stream",
     "make_psd",
     "porosity",

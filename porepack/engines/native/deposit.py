@@ -1,4 +1,9 @@
-"""Deposition: feed a particle stream through the compiled kernel into a `Packing`."""
+"""Deposition: feed a particle stream through the compiled kernel into a `Packing`.
+
+Disks on a strip go through the disk kernel here; spheres in a box through the sphere
+kernel (`porepack.engines.native.spheres`). `deposit_stream`, `simulate` and
+`simulate_psd` serve both, by the stream's domain or by ``dim``.
+"""
 
 from __future__ import annotations
 
@@ -9,14 +14,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from porepack.checks import check_max_disks, check_positive, check_seed, check_sequence
-from porepack.domain import Strip
+from porepack.domain import Box, Strip
 from porepack.engines.native import kernel as kernel
+from porepack.engines.native.spheres import deposit_sphere_sequence, deposit_sphere_stream
 from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD, make_psd
 from porepack.stream import BLOCK_SIZE, ParticleStream
 
-__all__ = ["deposit_sequence", "deposit_stream", "simulate", "simulate_psd"]
+__all__ = [
+    "deposit_sequence",
+    "deposit_sphere_sequence",
+    "deposit_stream",
+    "simulate",
+    "simulate_psd",
+]
 
 #: Particles handed to the kernel per call: one stream block.
 CHUNK = BLOCK_SIZE
@@ -174,12 +186,13 @@ def deposit_stream(
     cell_width: float | None = None,
     progress: Progress | None = None,
 ) -> Packing:
-    """Deposit a particle stream on its domain until a disk ends above ``height``.
+    """Deposit a particle stream on its domain until a grain ends above ``height``.
 
     Parameters
     ----------
     stream : ParticleStream
-        The particles, their PSD and the domain (strip width and side boundary).
+        The particles, their PSD and the domain: a strip (disks, its width and side
+        boundary) or a box (spheres, `porepack.engines.native.spheres`).
     height : float
         Target height: the first disk whose centre ends above it is the last one.
     max_disks : int, optional
@@ -192,7 +205,9 @@ def deposit_stream(
     """
     strip = stream.domain
     if not isinstance(strip, Strip):
-        raise InputError(f"spheres in a {strip.kind} are not deposited by the disk rule")
+        return deposit_sphere_stream(
+            stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
+        )
     height = check_positive("height", height)
     limit = check_max_disks(max_disks)
     psd = stream.psd
@@ -223,8 +238,12 @@ def simulate(
     boundary: str = "periodic",
     max_disks: int | None = None,
     law: str = "weighted-normal",
+    dim: int = 2,
 ) -> Packing:
     """Deposit the stream of ``seed`` with radii from the PSD ``law(mu, sigma)``.
+
+    ``dim=2`` deposits disks on a strip of the given width; ``dim=3`` deposits spheres in
+    the periodic box of side ``width``, with the PSD weighted for spheres (``1/r^3``).
 
     Examples
     --------
@@ -232,11 +251,26 @@ def simulate(
     >>> p = porepack.simulate(mu=30, sigma=6, width=4000, height=600, seed=1)
     >>> p.stop, bool(p.y[-1] > 600), bool(p.y[:-1].max() <= 600)
     ('height', True, True)
+    >>> s = porepack.simulate(mu=1, sigma=0.2, width=12, height=8, seed=1, dim=3)
+    >>> s.dim, s.support.shape[1], bool(s.z[-1] > 8)
+    (3, 3, True)
     """
-    psd = make_psd(law, mu, sigma)
+    psd = make_psd(law, mu, sigma, weight_exponent=_check_dim(dim))
     return simulate_psd(
-        psd, width=width, height=height, seed=seed, boundary=boundary, max_disks=max_disks
+        psd,
+        width=width,
+        height=height,
+        seed=seed,
+        boundary=boundary,
+        max_disks=max_disks,
+        dim=dim,
     )
+
+
+def _check_dim(dim: object) -> int:
+    if isinstance(dim, bool) or dim not in (2, 3):
+        raise InputError(f"dim must be 2 (disks) or 3 (spheres) (got {dim!r})")
+    return int(dim)  # type: ignore[call-overload]
 
 
 def simulate_psd(
@@ -248,11 +282,13 @@ def simulate_psd(
     boundary: str = "periodic",
     max_disks: int | None = None,
     progress: Progress | None = None,
+    dim: int = 2,
 ) -> Packing:
     """Deposit the stream of ``seed`` with radii from a given PSD object.
 
     Like `simulate`, for any `porepack.psd.PSD`, e.g. a measured sieve table
-    (`porepack.io.sieve.read_sieve_csv`).
+    (`porepack.io.sieve.read_sieve_csv`). With ``dim=3`` the PSD must be weighted for
+    spheres (``weight_exponent=3``) and the box is periodic.
 
     Examples
     --------
@@ -262,8 +298,18 @@ def simulate_psd(
     >>> p.stop, p.psd is psd
     ('height', True)
     """
-    strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
-    stream = ParticleStream(seed=check_seed(seed), psd=psd, domain=strip)
+    width = check_positive("width", width)
+    domain: Strip | Box
+    if _check_dim(dim) == 3:
+        if boundary != "periodic":
+            raise InputError(
+                f"a box of spheres is periodic in x and y (got boundary {boundary!r}); "
+                "drop the walls for spheres"
+            )
+        domain = Box(width)
+    else:
+        domain = Strip(width, boundary)  # type: ignore[arg-type]
+    stream = ParticleStream(seed=check_seed(seed), psd=psd, domain=domain)
     return deposit_stream(stream, height=height, max_disks=max_disks, progress=progress)
 
 

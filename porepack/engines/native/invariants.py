@@ -1,7 +1,11 @@
 """Geometric invariants every deposited pack satisfies (docs/method.md, the rule).
 
-`check_packing` measures, for any `Packing`, the worst overlap between two disks, the
-worst residual of a support contact, and lists the disks that break a rule. The tests and
+`check_packing` measures, for any `Packing` of disks or spheres, the worst overlap between
+two grains, the worst residual of a support contact, and lists the grains that break a
+rule. For spheres the rule is: on the floor at ``z = r``, or on three spheres whose contact
+forces balance gravity with no force negative (the centre's horizontal projection inside
+the triangle of the three support centres), or, where a fourth sphere blocks the way, on
+two with balanced forces. The tests and
 the stress campaign use it; it is also a cheap sanity check for packs read from files.
 """
 
@@ -48,12 +52,36 @@ class PackCheck:
         )
 
 
+def _sphere_overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
+    assert packing.z is not None
+    x, y, z, r = packing.x, packing.y, packing.z, packing.r
+    keep = np.flatnonzero(np.isfinite(x) & np.isfinite(y) & np.isfinite(z) & np.isfinite(r))
+    if keep.size < 2:
+        return np.empty((0, 2), dtype=np.int64), np.empty(0)
+    x, y, z, r = x[keep], y[keep], z[keep], r[keep]
+    box = packing.domain
+    rmax = float(np.max(r))
+    zmin = float(np.min(z - r))
+    span = float(np.max(z) - zmin) + 4.0 * rmax + 1.0
+    pts = np.c_[box.wrap(x), box.wrap(y), z - zmin + rmax]
+    tree = cKDTree(pts, boxsize=[packing.width, packing.width, 2.0 * span])
+    pairs = tree.query_pairs(2.0 * rmax, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    d = np.c_[box.minimum_image(x[i] - x[j]), box.minimum_image(y[i] - y[j]), z[i] - z[j]]
+    gap = np.linalg.norm(d, axis=1) - (r[i] + r[j])
+    rel = -gap / np.minimum(r[i], r[j])
+    hit = rel > 0
+    return keep[pairs[hit]], rel[hit]
+
+
 def overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
-    """Pairs of disks closer than the sum of their radii and their relative overlaps.
+    """Pairs of grains closer than the sum of their radii and their relative overlaps.
 
     Returns ``(pairs, overlap)``: an ``(m, 2)`` index array and the overlap of each pair
     divided by the smaller radius (positive values only).
     """
+    if packing.dim == 3:
+        return _sphere_overlaps(packing)
     x, y, r = packing.x, packing.y, packing.r
     # disks with a non-finite coordinate are `check_packing`'s "outside"; the tree needs
     # finite data, so they are left out here (and the pairs mapped back)
@@ -81,8 +109,66 @@ def overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
     return (keep[pairs] if keep.size < packing.n else pairs), rel[hit]
 
 
+def _normals(packing: Packing, ii: np.ndarray, aa: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit normals from spheres ``aa`` to spheres ``ii`` and the relative contact residuals."""
+    assert packing.z is not None
+    box = packing.domain
+    x, y, z, r = packing.x, packing.y, packing.z, packing.r
+    d = np.c_[box.minimum_image(x[ii] - x[aa]), box.minimum_image(y[ii] - y[aa]), z[ii] - z[aa]]
+    dist = np.linalg.norm(d, axis=1)
+    residual = np.abs(dist - r[ii] - r[aa]) / np.minimum(r[ii], r[aa])
+    return d / (r[ii] + r[aa])[:, None], residual
+
+
+def _check_spheres(packing: Packing) -> PackCheck:
+    assert packing.z is not None
+    n = packing.n
+    x, y, z, r = packing.x, packing.y, packing.z, packing.r
+    L = packing.width
+    finite = np.isfinite(x) & np.isfinite(y) & np.isfinite(z) & np.isfinite(r)
+    outside = np.flatnonzero(
+        ~finite | (x < 0) | (x >= L) | (y < 0) | (y >= L) | (z < r * (1.0 - 1e-12))
+    )
+    _, rel = overlaps(packing)
+    worst_overlap = float(rel.max()) if rel.size else 0.0
+    sup = packing.support
+    idx = np.arange(n)
+    bad = np.zeros(n, dtype=bool)
+    residual = np.zeros(n)
+    earlier = (sup >= 0) & (sup < idx[:, None])
+    floor = (sup[:, 0] == FLOOR) & (sup[:, 1] == NONE) & (sup[:, 2] == NONE)
+    residual[floor] = np.abs(z[floor] - r[floor]) / r[floor]
+    three = earlier.all(axis=1)
+    two = earlier[:, 0] & earlier[:, 1] & (sup[:, 2] == NONE)
+    for sel, k in ((three, 3), (two, 2)):
+        if not np.any(sel):
+            continue
+        ii = idx[sel]
+        normals = []
+        for c in range(k):
+            nrm, res = _normals(packing, ii, sup[sel, c])
+            normals.append(nrm)
+            residual[ii] = np.maximum(residual[ii], res)
+        N = np.stack(normals, axis=2)  # (m, 3, k): the normals as columns
+        # forces mu >= 0 with N mu = e_z (least squares for two supports)
+        ez = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (ii.size, 3))
+        gram = np.einsum("mdk,mdl->mkl", N, N)
+        mu = np.linalg.solve(gram, N[:, 2, :, None])[..., 0]
+        balance = np.linalg.norm(np.einsum("mdk,mk->md", N, mu) - ez, axis=1)
+        bad[ii[(mu.min(axis=1) < -1e-9) | (balance > 1e-9)]] = True
+    bad |= ~(floor | three | two)
+    return PackCheck(
+        worst_overlap=worst_overlap,
+        worst_support=float(residual.max()) if n else 0.0,
+        unsupported=np.flatnonzero(bad),
+        outside=outside,
+    )
+
+
 def check_packing(packing: Packing) -> PackCheck:
     """Measure overlaps, support residuals and rule violations of a pack."""
+    if packing.dim == 3:
+        return _check_spheres(packing)
     n = packing.n
     x, y, r = packing.x, packing.y, packing.r
     L = packing.width

@@ -59,7 +59,7 @@ HEIGHT_TOL = 1e-10
 #: radius holds nothing (the path only grazes it) and is passed.
 GRAZE_TOL = 1e-12
 #: A sphere within ``TOUCH_TOL`` of ``r + r_k`` of sphere ``k`` still touches it.
-TOUCH_TOL = 1e-9
+TOUCH_TOL = 1e-12
 _EPS = 2.220446049250313e-16
 _TWO_PI = 2.0 * math.pi
 
@@ -181,8 +181,8 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
 @njit(cache=True, error_model="numpy", inline="always")
 def _cells(lo: float, hi: float, cw: float, n: int) -> tuple[int, int]:
     """Cell index range ``[c0, c1]`` (unwrapped) covering ``[lo, hi]``, at most ``n`` cells."""
-    c0 = int(math.floor(lo / cw))
-    c1 = int(math.floor(hi / cw))
+    c0 = math.floor(lo / cw)
+    c1 = math.floor(hi / cw)
     if c1 - c0 + 1 > n:
         c1 = c0 + n - 1
     return c0, c1
@@ -344,7 +344,7 @@ def arc_contact(
                         M = math.sqrt(A * A + B * B)
                         small = min(r, R[k])
                         # an entering root needs min f = C - M < 0 beyond the graze
-                        if M > 0.0 and C - M < -2.0 * Rk * GRAZE_TOL * small and C + M > 0.0:
+                        if M > 0.0 and -2.0 * Rk * GRAZE_TOL * small > C - M and C + M > 0.0:
                             te = math.atan2(B, A) + math.acos(max(-1.0, min(1.0, -C / M)))
                             te -= _TWO_PI * math.floor((te - (t0 - ANGLE_TOL)) / _TWO_PI)
                             use = True
@@ -360,6 +360,78 @@ def arc_contact(
                                 bk = k
                     k = link[k]
     return bk, best
+
+
+@njit(cache=True, error_model="numpy")
+def settle_on_three(
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    i0: int,
+    i1: int,
+    i2: int,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    width: float,
+) -> tuple[float, float, float]:
+    """The centre touching spheres ``i0, i1, i2`` exactly, next to ``(px, py, pz)``.
+
+    Two Newton steps on ``|c - c_k|^2 = (r + r_k)^2`` from a point within rounding of the
+    answer; returns the point unchanged if the three centres are degenerate.
+    """
+    # coordinates relative to the current point
+    cx = np.empty(3)
+    cy = np.empty(3)
+    cz = np.empty(3)
+    rr = np.empty(3)
+    for c, k in enumerate((i0, i1, i2)):
+        cx[c] = minimum_image(X[k] - px, width, True)
+        cy[c] = minimum_image(Y[k] - py, width, True)
+        cz[c] = Z[k] - pz
+        rr[c] = r + R[k]
+    ux = 0.0
+    uy = 0.0
+    uz = 0.0
+    for _ in range(2):
+        # J d = F with rows J_k = 2 (u - c_k), F_k = |u - c_k|^2 - R_k^2
+        a = np.empty((3, 3))
+        f = np.empty(3)
+        for c in range(3):
+            a[c, 0] = 2.0 * (ux - cx[c])
+            a[c, 1] = 2.0 * (uy - cy[c])
+            a[c, 2] = 2.0 * (uz - cz[c])
+            f[c] = (ux - cx[c]) ** 2 + (uy - cy[c]) ** 2 + (uz - cz[c]) ** 2 - rr[c] ** 2
+        det = (
+            a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+            - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+            + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
+        )
+        if abs(det) <= 1e-30:
+            return px, py, pz
+        d0 = (
+            f[0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+            - a[0, 1] * (f[1] * a[2, 2] - a[1, 2] * f[2])
+            + a[0, 2] * (f[1] * a[2, 1] - a[1, 1] * f[2])
+        ) / det
+        d1 = (
+            a[0, 0] * (f[1] * a[2, 2] - a[1, 2] * f[2])
+            - f[0] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+            + a[0, 2] * (a[1, 0] * f[2] - f[1] * a[2, 0])
+        ) / det
+        d2 = (
+            a[0, 0] * (a[1, 1] * f[2] - f[1] * a[2, 1])
+            - a[0, 1] * (a[1, 0] * f[2] - f[1] * a[2, 0])
+            + f[0] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
+        ) / det
+        ux -= d0
+        uy -= d1
+        uz -= d2
+    if not (abs(ux) + abs(uy) + abs(uz) <= 1e-6 * r):
+        return px, py, pz
+    return wrap(px + ux, width, True), wrap(py + uy, width, True), pz + uz
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -483,6 +555,7 @@ def deposit_spheres_chunk(
                         else:
                             s2 = touch[i]
                         c += 1
+                px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, X, Y, Z, R, width)
                 break
             # the arc: origin at support a
             ax = X[a]
@@ -625,7 +698,7 @@ def deposit_spheres_chunk(
             nl = 0
             for i in range(nt):
                 k = touch[i]
-                if k == a or k == b:
+                if k in (a, b):
                     skip[ns] = k
                     ns += 1
                 else:

@@ -93,7 +93,7 @@ def _run(
     width = box.width
     if cell_width is not None:
         cell_width = check_positive("cell_width", cell_width)
-    cw_min = 2.0 * rmax if cell_width is None else max(cell_width, 2.0 * rmax)
+    cw_min = 2.0 * rmax if cell_width is None else cell_width
     ncols = max(1, int(width // cw_min))
     cw = width / ncols
     # a dense pack (packing fraction 0.74) of the target height bounds the sphere count
