@@ -244,7 +244,8 @@ def fall(
                     small = min(r, R[j])
                     if q > 2.0 * contact * GRAZE_TOL * small + 16.0 * _EPS * contact * contact:
                         zc = Z[j] + math.sqrt(q)
-                        if zc <= limit and zc > best:
+                        # ties go to the lower index, so the cell layout never matters
+                        if zc <= limit and (zc > best or (zc == best and j < bj)):
                             passed = False
                             for s in range(nskip):
                                 if skip[s] == j:
@@ -355,7 +356,7 @@ def arc_contact(
                                 for s in range(nlate):
                                     if late[s] == k and te <= t0 + ANGLE_TOL:
                                         use = False
-                            if use and te <= best:
+                            if use and (te < best or (te == best and (bk < 0 or k < bk))):
                                 best = te
                                 bk = k
                     k = link[k]
