@@ -1,5 +1,8 @@
 """``porepack stress``: run a randomized stress campaign of the native engine and print it.
 
+``--dim 3`` runs the sphere families (`porepack.study.stress.FAMILIES_3D`); the summary
+then counts spheres.
+
 The campaign itself is `porepack.study.stress`; this module parses the options, prints the
 summary (and optionally writes it as JSON, atomically) and sets the exit code: 0 when no
 stream failed, 1 otherwise. Bad options are `InputError` (exit code 2 from the CLI).
@@ -32,6 +35,11 @@ def add_stress(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
             "and walls), check every pack (overlaps, supports, x in [0, L), finite numbers, "
             "the stop rule, events per disk) and print the worst values and every failure. "
             "Stream i depends only on --seed and i: rerun one with --start i --streams 1. "
+            "--dim 3 runs spheres in periodic boxes instead (PSDs weighted 1/r^3, lognormal, "
+            "size ratios up to 100, stacks on one (x, y), the seams and the corner, perfect "
+            "square and hexagonal floor layers with drops exactly on top, on an edge or over "
+            "a pocket, drops exactly above a settled pack's features, scales 1e-6 to 1e6); "
+            "--disks then counts spheres. "
             "Exit code 0 when no stream failed, 1 otherwise."
         ),
     )
@@ -46,6 +54,13 @@ def add_stress(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     )
     p.add_argument(
         "--start", type=common.nonnegative_int, default=0, help="index of the first stream"
+    )
+    p.add_argument(
+        "--dim",
+        type=int,
+        choices=(2, 3),
+        default=2,
+        help="2: disks on strips (default); 3: spheres in boxes",
     )
     p.add_argument(
         "--tol",
@@ -77,25 +92,27 @@ def format_report(report: object) -> str:
     c = report.config
     wo = report.worst_overlap_stream
     ws = report.worst_support_stream
+    grains, grain = ("spheres", "sphere") if c.dim == 3 else ("disks", "disk")
     lines = [
         f"streams         {report.streams}  (seed {c.seed}, streams {c.start} to "
-        f"{c.start + c.streams - 1}, up to {c.disks} disks each)",
-        f"disks           {report.disks}",
+        f"{c.start + c.streams - 1}, up to {c.disks} {grains} each)",
+        f"{grains:<16}{report.disks}",
         f"worst overlap   {report.worst_overlap:.3e} of the smaller radius"
         + (f"  (stream {wo})" if wo >= 0 else ""),
         f"worst support   {report.worst_support:.3e} of the smaller radius"
         + (f"  (stream {ws})" if ws >= 0 else ""),
-        f"events per disk mean {report.events_mean:.3f}  max {report.events_max}",
+        f"events per {grain} mean {report.events_mean:.3f}  max {report.events_max}",
         f"failures        {len(report.failures)}",
         f"time            {report.seconds:.1f} s",
         "per family      "
         + ", ".join(f"{k} {n}/{d}" for k, (n, d) in report.per_family.items())
-        + "  (streams/disks)",
+        + f"  (streams/{grains})",
     ]
+    dim = " --dim 3" if c.dim == 3 else ""
     for f in report.failures[:_SHOWN_FAILURES]:
         lines.append(
             f"FAILED {f.description}: {f.message} "
-            f"[rerun: porepack stress --seed {c.seed} --start {f.index} --streams 1 "
+            f"[rerun: porepack stress{dim} --seed {c.seed} --start {f.index} --streams 1 "
             f"--disks {c.disks}]"
         )
     if len(report.failures) > _SHOWN_FAILURES:
@@ -108,7 +125,12 @@ def cmd_stress(args: argparse.Namespace) -> int:
     from porepack.study.stress import StressConfig, run_campaign
 
     config = StressConfig(
-        streams=args.streams, disks=args.disks, seed=args.seed, start=args.start, tol=args.tol
+        streams=args.streams,
+        disks=args.disks,
+        seed=args.seed,
+        start=args.start,
+        tol=args.tol,
+        dim=args.dim,
     )
     if args.report is not None:
         _check_report_target(args.report)

@@ -1,0 +1,237 @@
+"""The 3D stress campaign (``porepack stress --dim 3``) and what it found.
+
+The campaign's machinery is tested here: its families, reproducible streams, the exact
+floor lattices and drop sites, the checks on broken sphere packs, the command line. The
+failures the campaign found in the sphere kernel are kept below as reduced scenes,
+marked ``xfail(strict=True)``: each fails today and turns the suite red once the kernel
+is fixed, so that the mark is removed then.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from porepack.cli.app import main
+from porepack.engines.native.invariants import check_packing
+from porepack.engines.native.spheres import deposit_sphere_sequence
+from porepack.errors import DepositionError, InputError
+from porepack.packing import FLOOR, NONE, Packing
+from porepack.study.stress import (
+    EVENT_BOUND,
+    FAMILIES,
+    FAMILIES_3D,
+    StressConfig,
+    _floor_sites,
+    families,
+    make_scenario,
+    pack_problems,
+    run_campaign,
+)
+
+
+def test_a_sphere_campaign_draws_every_family_and_counts_spheres():
+    report = run_campaign(StressConfig(streams=60, disks=120, seed=3, dim=3))
+    assert set(report.per_family) == set(FAMILIES_3D)
+    assert sum(streams for streams, _ in report.per_family.values()) == 60
+    assert all(streams > 0 for streams, _ in report.per_family.values())
+    assert report.disks == sum(spheres for _, spheres in report.per_family.values()) > 60 * 50
+    assert 1.0 <= report.events_mean <= report.events_max <= EVENT_BOUND
+    assert report.to_dict()["config"]["dim"] == 3
+
+
+def test_families_and_the_dimension_check():
+    assert families(2) == FAMILIES and families(3) == FAMILIES_3D
+    with pytest.raises(InputError, match=r"dim must be 2 \(disks\) or 3 \(spheres\), not 4"):
+        StressConfig(dim=4)
+
+
+def test_sphere_streams_are_reproducible_and_differ_from_the_disk_streams():
+    a, b = make_scenario(5, 17, 200, dim=3), make_scenario(5, 17, 200, dim=3)
+    assert a.dim == 3 and a.describe() == b.describe()
+    pa, pb = a.deposit(), b.deposit()
+    assert pa.dim == 3
+    for u, v in ((pa.x, pb.x), (pa.y, pb.y), (pa.z, pb.z), (pa.support, pb.support)):
+        assert np.array_equal(u, v)
+    assert make_scenario(5, 18, 200, dim=3).describe() != a.describe()
+    # the disk campaign's stream 17 is what it was
+    disk = make_scenario(5, 17, 200)
+    assert disk.dim == 2 and disk.describe() != a.describe()
+
+
+@pytest.mark.parametrize("family", ["floor-square", "floor-hex"])
+@pytest.mark.parametrize("m", [4, 7])
+def test_the_floor_layers_touch_exactly_and_their_sites_sit_on_features(family, m):
+    fx, fy, sites, L = _floor_sites(family, m)
+    assert 2.0 * m == L and fx.size >= m * 2
+    p = deposit_sphere_sequence(fx, fy, np.ones(fx.size), width=L, height=1e9)
+    assert p.support.tolist() == [[FLOOR, NONE, NONE]] * fx.size  # nothing rolled
+    assert check_packing(p).ok()
+    # every floor sphere touches its two row neighbours exactly (distance 2)
+    dx = np.abs((fx[:, None] - fx[None, :] + 0.5 * L) % L - 0.5 * L)
+    dy = np.abs((fy[:, None] - fy[None, :] + 0.5 * L) % L - 0.5 * L)
+    dist = np.hypot(dx, dy)
+    np.fill_diagonal(dist, np.inf)
+    assert dist.min() == 2.0
+    assert (np.sum(dist == 2.0, axis=1) >= 2).all()
+    assert ((sites >= 0) & (sites < L)).all()
+    # each site is a floor centre, or equidistant from two or more floor spheres at the
+    # smallest distance (an edge midpoint or a pocket centre)
+    for sx, sy in sites:
+        ex = np.abs((fx - sx + 0.5 * L) % L - 0.5 * L)
+        ey = np.abs((fy - sy + 0.5 * L) % L - 0.5 * L)
+        d = np.sort(np.hypot(ex, ey))
+        assert d[0] == 0.0 or d[1] - d[0] <= 1e-12
+
+
+def test_pack_problems_names_spheres():
+    good = deposit_sphere_sequence(
+        np.array([4.0, 4.0]), np.array([4.0, 4.0]), np.ones(2), width=10.0, height=9.0
+    )
+    assert pack_problems(good, height=9.0, length=2) == []
+
+    def broken(**changes: object) -> Packing:
+        fields = {
+            "x": good.x, "y": good.y, "z": good.z, "r": good.r, "support": good.support,
+            "width": good.width, "height": good.height, "stop": good.stop,
+            "events": good.events,
+        } | changes  # fmt: skip
+        return Packing(**fields)  # type: ignore[arg-type]
+
+    cases = {
+        "overlap": broken(x=np.array([4.0, 5.0])),
+        "unsupported spheres": broken(support=np.array([[FLOOR, NONE, NONE], [0, NONE, NONE]])),
+        "spheres outside the box": broken(y=np.array([4.0, 10.5])),
+        "non-finite": broken(z=np.array([1.0, np.nan])),
+        "events per sphere": broken(events=np.array([1, EVENT_BOUND + 1])),
+    }
+    for what, p in cases.items():
+        problems = " ".join(pack_problems(p, height=9.0, length=2))
+        assert what in problems, (what, problems)
+    assert "with 2 of 3 spheres" in " ".join(pack_problems(good, height=9.0, length=3))
+    tall = broken(stop="height")
+    assert "the last sphere is not the only one above" in " ".join(
+        pack_problems(tall, height=9.0, length=2)
+    )
+
+
+def test_porepack_stress_dim_3_prints_spheres_and_writes_the_report(tmp_path, capsys):
+    report = tmp_path / "stress3d.json"
+    code = main(["stress", "--dim", "3", "--streams", "4", "--disks", "80", "--seed", "2",
+                 "--no-progress", "--report", str(report)])  # fmt: skip
+    out = capsys.readouterr().out
+    assert code == (0 if "failures        0" in out else 1)
+    assert "up to 80 spheres each" in out and "events per sphere mean" in out
+    assert "(streams/spheres)" in out and "floor-hex" in out
+    data = json.loads(report.read_text())
+    assert data["config"]["dim"] == 3 and data["streams"] == 4
+    assert all("--dim 3" in line for line in out.splitlines() if line.startswith("FAILED"))
+
+
+def test_porepack_stress_rejects_a_third_dimension(capsys):
+    assert main(["stress", "--dim", "4", "--streams", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "--dim: invalid choice: 4" in err and len(err.strip().splitlines()) == 1
+
+
+# ------------------------------------------------------------------------ findings
+#
+# Reduced from `porepack stress --dim 3 --streams 400 --disks 500 --seed 1` (streams 27,
+# 177, 103) by keeping the shortest failing prefix, then dropping spheres one at a time
+# while the failure stays. Reported to the lead; the kernel is theirs to fix.
+
+#: Stream 27 (floor-square, box 8 = 4 d_max): ten floor spheres of a square lattice,
+#: four in pockets, and a last sphere that ends overlapping floor sphere 4 by 0.55 r
+#: with supports (3, 4, 6). Shifted by exactly 2 in x and y (a lattice period, every
+#: coordinate exact) the scene deposits soundly; shifted by 4 it fails too (two spheres
+#: at one place): the kernel is not translation invariant here, so the failure depends
+#: on where the seams and the neighbour-grid cells (width 2, a diameter) fall.
+FLOOR_SQUARE = [
+    (5.0, 1.0, 5.819718916966545), (7.0, 1.0, 3.141592653589793),
+    (1.0, 3.0, 0.08762245885562968), (5.0, 3.0, 4.270904461758605),
+    (7.0, 3.0, 6.224365098645221), (1.0, 5.0, 5.19979420060412),
+    (7.0, 5.0, 1.5707963267948966), (1.0, 7.0, 0.0), (5.0, 7.0, 4.71238898038469),
+    (7.0, 7.0, 4.572694549074507),
+    (7.930282306305564, 5.096856157353763, 3.141592653589793),
+    (7.0, 7.0, 1.1967990132481734), (6.0, 0.0, 1.5707963267948966),
+    (1.0, 4.0, 4.71238898038469), (6.76757251046292, 2.89296954313018, 4.569247945070192),
+]  # fmt: skip
+
+
+def floor_square(shift: float) -> Packing:
+    s = np.array(FLOOR_SQUARE)
+    return deposit_sphere_sequence(
+        np.mod(s[:, 0] + shift, 8.0), np.mod(s[:, 1] + shift, 8.0), np.ones(len(s)), s[:, 2],
+        width=8.0, height=1e9,
+    )  # fmt: skip
+
+
+def test_the_floor_square_scene_is_sound_when_shifted_by_one_lattice_period():
+    check = check_packing(floor_square(2.0))
+    assert check.ok(), check
+
+
+@pytest.mark.xfail(strict=True, reason="kernel: overlaps on a square floor lattice")
+@pytest.mark.parametrize("shift", [0.0, 4.0])
+def test_reduced_floor_square_scene_deposits_soundly(shift):
+    check = check_packing(floor_square(shift))
+    assert check.ok(), check
+
+
+#: Stream 177 (seams, unit radius 1e-6, box 1.879e-5): ten equal spheres dropped on the
+#: seam x = 0 (at 0, 1e-12 L and just below L); the last ones end overlapping by 0.77 r.
+#: Multiplied by 2^20 (exact) the scene fails the same way at unit scale.
+SEAMS = [
+    (1.8790045851942375e-05, 9.395022925980583e-06, 1e-06, 0.0),
+    (1.8790045851942375e-05, 9.395022925980583e-06, 1e-06, 3.141592653589793),
+    (1.8790045851961165e-17, 9.395022925980583e-06, 1e-06, 0.0),
+    (7.302584957749761e-07, 9.395022925980583e-06, 1e-06, 4.342990007085725),
+    (1.7795928605310046e-05, 8.515391619446785e-06, 1e-06, 0.11641869411550249),
+    (1.8790045851961165e-17, 9.395022925980583e-06, 1e-06, 2.189436897187016),
+    (1.8790045851961162e-05, 9.879863809932032e-06, 1e-06, 0.0),
+    (0.0, 9.395022925980583e-06, 1e-06, 0.0),
+    (0.0, 9.818496495271852e-06, 1e-06, 3.141592653589793),
+    (1.8790045851961162e-05, 9.395022925980583e-06, 1e-06, 3.141592653589793),
+]
+SEAMS_WIDTH = 1.8790045851961166e-05
+
+
+@pytest.mark.xfail(strict=True, reason="kernel: overlap 0.77 r for drops on the seam x = 0")
+@pytest.mark.parametrize("k", [0, 20])
+def test_reduced_seam_scene_deposits_soundly(k):
+    s = np.array(SEAMS) * [2.0**k, 2.0**k, 2.0**k, 1.0]
+    p = deposit_sphere_sequence(
+        s[:, 0], s[:, 1], s[:, 2], s[:, 3], width=SEAMS_WIDTH * 2.0**k, height=1e9
+    )
+    check = check_packing(p)
+    assert check.ok(), check
+
+
+#: Stream 103 (stack, radii {1, 10} x 1e-6, box 8e-5): 24 spheres all dropped on the
+#: corner (0, 0); sphere 23 (radius 1e-6) takes more than MAX_EVENTS = 10000 events and
+#: the deposition stops with a DepositionError (the bound works; the descent should not
+#: need it: the stress bound is 1000 events, the disks never took more than 114).
+STACK_R = [10, 10, 10, 10, 10, 1, 1, 10, 10, 10, 10, 10, 1, 10, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
+STACK_THETA = [
+    0.3726395386939677, 1.5707963267948966, 0.9672429605031068, 1.5707963267948966,
+    1.4779395511402749, 0.6235520219223837, 0.0, 1.5707963267948966, 3.8395541024042954,
+    4.71238898038469, 1.5707963267948966, 3.141592653589793, 0.0, 0.0, 4.71238898038469,
+    3.141592653589793, 5.30394318148174, 4.057348703697206, 1.474938982272579,
+    0.5747023517322326, 4.594275416837941, 0.0, 4.71238898038469, 0.0,
+]  # fmt: skip
+
+
+@pytest.mark.xfail(strict=True, reason="kernel: > 10000 events on a stack at the corner")
+def test_reduced_corner_stack_deposits_within_the_event_bound():
+    n = len(STACK_R)
+    r = np.array(STACK_R, dtype=float) * 1e-6
+    try:
+        p = deposit_sphere_sequence(
+            np.zeros(n), np.zeros(n), r, np.array(STACK_THETA), width=80.0 * 1e-6, height=1.0
+        )
+    except DepositionError as exc:
+        pytest.fail(str(exc))
+    assert p.events is not None and p.events.max() <= EVENT_BOUND
+    assert check_packing(p).ok()
