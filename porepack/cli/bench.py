@@ -20,11 +20,14 @@ def add_bench(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[t
     p = subparsers.add_parser(
         "bench",
         help="measure run time against error (native kernel, domain size, window, engine, "
-        "polygons, sweep, first run)",
+        "polygons, sweep, first run; the sphere kernel: native3d, cells3d, first-run3d)",
         description=(
             "Rerun a part of the benchmark study at a chosen size (quick: about a minute, "
             "full: the numbers in docs/benchmarks.md), print its table and write "
-            "PART.csv, PART.json (with the machine and versions) and PART.png into --out."
+            "PART.csv, PART.json (with the machine and versions) and PART.png into --out. "
+            "The parts native3d (spheres per second for equal spheres and sigma/mu = 0.4, "
+            "working bytes per sphere), cells3d (the neighbour grid's cell width) and "
+            "first-run3d (compiling the sphere kernel) measure the 3D engine."
         ),
     )
     p.add_argument("part", choices=(*PARTS, "all"), help="which part ('all' runs every part)")

@@ -15,7 +15,10 @@ to a minute) or ``"full"`` (the numbers in ``docs/benchmarks.md``, minutes):
 - `sweep`: wall time of ``porepack sweep --preset paper`` on 1 and 2 cores and the error of
   the fitted coefficients against the repeats per combination;
 - `first-run`: wall time of the first ``porepack simulate`` after a fresh install (an empty
-  numba cache: the compilation) and of the next one, and what numba compiled.
+  numba cache: the compilation) and of the next one, and what numba compiled;
+- `native3d`, `cells3d`, `first-run3d`: the sphere kernel's spheres per second against the
+  number of spheres (equal and sigma/mu = 0.4) with its working memory, against the
+  neighbour grid's cell width, and its first run after a fresh install.
 
 Figures are drawn by `porepack.viz.bench`; the command is ``porepack bench``.
 """
@@ -41,15 +44,20 @@ from porepack.errors import InputError
 from porepack.measure import default_window, porosity
 
 __all__ = [
+    "CELL_FACTORS",
+    "FIRST_RUN_3D_CODE",
     "FIRST_RUN_ARGS",
     "PARTS",
     "SIZES",
+    "SPHERE_BOX",
     "BenchResult",
     "kernel_seconds",
     "machine",
     "paper_sweep_seconds",
+    "python_seconds",
     "run_part",
     "simulate_seconds",
+    "sphere_kernel_seconds",
     "working_bytes",
 ]
 
@@ -137,15 +145,17 @@ def kernel_seconds(
 
 
 def working_bytes(stream: Any, n: int) -> float:
-    """Peak bytes per disk of depositing ``n`` disks of ``stream`` beyond the output arrays
-    (tracemalloc, which sees numpy's allocations)."""
+    """Peak bytes per grain of depositing ``n`` grains of ``stream`` beyond the output
+    arrays (tracemalloc, which sees numpy's allocations); disks on a strip, spheres in a
+    box (the outputs then include z)."""
     from porepack.engines.native.deposit import deposit_stream
 
     tracemalloc.start()
     p = deposit_stream(stream, height=1e15, max_disks=n)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    out = p.x.nbytes * 3 + p.support.nbytes + (p.events.nbytes if p.events is not None else 0)
+    arrays = (p.x, p.y, p.z, p.r, p.support, p.events)
+    out = sum(a.nbytes for a in arrays if a is not None)
     return (peak - out) / n
 
 
@@ -608,6 +618,211 @@ def simulate_seconds(out: Path, numba_cache: Path) -> float:
     return time.perf_counter() - start
 
 
+# --------------------------------------------------------------------------- spheres
+
+#: Box side of the sphere benchmarks (mu = 1): 20 diameters of equal spheres, 11 largest
+#: diameters at sigma/mu = 0.4; about 400 equal spheres a layer, so that 10^4 spheres are
+#: already a bulk pack of some 25 layers, not a floor layer.
+SPHERE_BOX = 40.0
+
+
+def sphere_kernel_seconds(
+    x: np.ndarray,
+    y: np.ndarray,
+    r: np.ndarray,
+    theta: np.ndarray,
+    width: float,
+    rmax: float,
+    *,
+    cell_width: float | None = None,
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """Seconds, per-sphere events and the positions ``(n, 3)`` of one call of the sphere
+    kernel depositing ``x, y, r, theta`` in an empty box (the compiled kernel alone: no
+    stream, no Packing; the neighbour grid sized as `deposit_sphere_stream` sizes it)."""
+    from porepack.engines.native import sphere_kernel as kernel
+    from porepack.engines.native.spheres import _State
+
+    n = x.size
+    cw_min = 2.0 * rmax if cell_width is None else cell_width
+    ncols = max(1, int(width // cw_min))
+    cw = width / ncols
+    state = _State.empty(n, ncols, 64)
+    start = time.perf_counter()
+    count = taken = 0
+    while taken < n:  # the grid grows (rarely) between calls
+        count, status, consumed, layers = kernel.deposit_spheres_chunk(
+            x[taken:], y[taken:], r[taken:], theta[taken:], state.X, state.Y, state.Z,
+            state.R, state.support, state.events, state.link, state.head, state.coltop,
+            count, width, cw, rmax, np.inf, n + 1,
+        )  # fmt: skip
+        taken += consumed
+        if status == kernel.STATUS_GRID:
+            state.grow_layers(layers)
+        elif status != kernel.STATUS_CONTINUE:
+            raise RuntimeError(f"the sphere kernel stopped with status {status}")
+    seconds = time.perf_counter() - start
+    assert count == n, f"the kernel deposited {count} of {n} spheres"
+    xyz = np.c_[state.X[:count], state.Y[:count], state.Z[:count]]
+    return seconds, state.events[:count].copy(), xyz
+
+
+def _sphere_stream(s: float, seed: int = 1) -> Any:
+    from porepack.domain import Box
+    from porepack.psd import make_psd
+    from porepack.stream import ParticleStream
+
+    psd = make_psd("weighted-normal", 1.0, s, weight_exponent=3)
+    return ParticleStream(seed=seed, psd=psd, domain=Box(SPHERE_BOX))
+
+
+def native3d(size: str) -> BenchResult:
+    """Spheres per second against the number of spheres, equal and at sigma/mu = 0.4.
+
+    Rows per PSD and size: the best of some runs of the compiled kernel alone, events per
+    sphere, and the peak working memory of a whole deposition beyond its outputs; the
+    summary has the flatness (time per sphere at the largest size over that at 10^4).
+    """
+    sizes = _pick(size, [2_000, 10_000], [10_000, 100_000, 1_000_000])
+    repeat = _pick(size, 1, 3)
+    rows = []
+    for s in (0.0, 0.4):
+        stream = _sphere_stream(s)
+        rmax = stream.psd.rmax
+        x, y, r, theta = stream.take(0, max(sizes))
+        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX, rmax)
+        for n in sizes:
+            best, events, _ = min(
+                (
+                    sphere_kernel_seconds(x[:n], y[:n], r[:n], theta[:n], SPHERE_BOX, rmax)
+                    for _ in range(repeat)
+                ),
+                key=lambda item: item[0],
+            )
+            rows.append({"s": s, "spheres": n, "seconds": best,
+                         "spheres_per_second": n / best, "us_per_sphere": 1e6 * best / n,
+                         "events_mean": float(events.mean()), "events_max": int(events.max()),
+                         "peak_working_bytes_per_sphere": working_bytes(stream, n)})  # fmt: skip
+    flat = {}
+    for s in (0.0, 0.4):
+        sel = [row for row in rows if row["s"] == s]
+        base = next((row for row in sel if row["spheres"] == 10_000), None)
+        flat[str(s)] = sel[-1]["us_per_sphere"] / base["us_per_sphere"] if base else None
+    summary = {
+        "mu": 1.0, "box": SPHERE_BOX, "law": "weighted-normal (1/r^3)",
+        "flatness_largest_vs_10k": flat,
+        "spheres_per_second_equal": min(r["spheres_per_second"] for r in rows if r["s"] == 0),
+        "spheres_per_second_s04": min(r["spheres_per_second"] for r in rows if r["s"] == 0.4),
+        "max_working_bytes_per_sphere": max(
+            r["peak_working_bytes_per_sphere"] for r in rows if r["spheres"] >= 10_000
+        ) if max(sizes) >= 10_000 else None,
+        "targets": {"equal": 500_000, "s04": 250_000, "flatness": 1.25, "bytes": 200},
+    }  # fmt: skip
+    return BenchResult("native3d", size, rows, summary)
+
+
+#: Cell widths of the ``cells3d`` part, in largest diameters (the default is 1).
+CELL_FACTORS: tuple[float, ...] = (0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0)
+
+
+def cells3d(size: str) -> BenchResult:
+    """Spheres per second against the neighbour grid's cell width (``cell_width``).
+
+    The pack must not depend on the cell width: each row says whether its positions are
+    the default cell width's bit for bit.
+    """
+    n = _pick(size, 5_000, 100_000)
+    repeat = _pick(size, 1, 3)
+    rows = []
+    for s in (0.0, 0.4):
+        stream = _sphere_stream(s, seed=2)
+        rmax = stream.psd.rmax
+        x, y, r, theta = stream.take(0, n)
+        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX, rmax)
+        reference = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX, rmax)[2]
+        for factor in CELL_FACTORS:
+            cw = factor * 2.0 * rmax
+            best, _, xyz = min(
+                (
+                    sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX, rmax, cell_width=cw)
+                    for _ in range(repeat)
+                ),
+                key=lambda item: item[0],
+            )
+            rows.append({"s": s, "spheres": n, "cell_dmax": factor,
+                         "cells_per_side": max(1, int(SPHERE_BOX // cw)), "seconds": best,
+                         "spheres_per_second": n / best, "us_per_sphere": 1e6 * best / n,
+                         "same_pack": bool(np.array_equal(xyz, reference))})  # fmt: skip
+    summary = {"box": SPHERE_BOX, "default_cell_dmax": 1.0,
+               "all_packs_equal": all(row["same_pack"] for row in rows)}  # fmt: skip
+    return BenchResult("cells3d", size, rows, summary)
+
+
+#: Run in a fresh process: the first sphere deposition after a fresh install.
+FIRST_RUN_3D_CODE = (
+    "import porepack; porepack.simulate(mu=1.0, sigma=0.2, width=20.0, height=10.0, seed=0, dim=3)"
+)
+
+#: As `_COMPILE_PROBE`, for the sphere kernel.
+_COMPILE_PROBE_3D = """
+from numba.core import event
+import porepack
+with event.install_recorder("numba:compile") as recorder:
+    porepack.simulate(mu=1.0, sigma=0.2, width=20.0, height=10.0, seed=0, dim=3)
+starts = {}
+for stamp, ev in recorder.buffer:
+    func = ev.data["dispatcher"].py_func
+    name = func.__module__ + "." + func.__qualname__
+    if ev.is_start:
+        starts[name] = stamp
+    elif name.startswith("porepack."):
+        print(name, stamp - starts[name])
+"""
+
+
+def python_seconds(code: str, numba_cache: Path) -> float:
+    """Wall seconds of ``python -c code`` in a fresh process with the given numba cache
+    folder (an empty one: the first run after a fresh install)."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(numba_cache))
+    env.pop("NUMBA_DISABLE_JIT", None)
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL, env=env)
+    return time.perf_counter() - start
+
+
+def first_run3d(size: str) -> BenchResult:
+    """Seconds of the first sphere deposition after a fresh install, and of the next.
+
+    As `first_run`, with `FIRST_RUN_3D_CODE` (``porepack.simulate(..., dim=3)`` of about
+    a thousand spheres) in place of the command: cold on an empty numba cache, then warm.
+    """
+    runs = _pick(size, 1, 3)
+    rows: list[dict[str, Any]] = []
+    for k in range(runs):
+        with tempfile.TemporaryDirectory() as tmp:
+            cache = Path(tmp) / "numba-cache"
+            cold = python_seconds(FIRST_RUN_3D_CODE, cache)
+            warm = python_seconds(FIRST_RUN_3D_CODE, cache)
+        rows.append({"run": k, "cold_seconds": cold, "warm_seconds": warm,
+                     "compile_seconds": cold - warm})  # fmt: skip
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, NUMBA_CACHE_DIR=tmp)
+        env.pop("NUMBA_DISABLE_JIT", None)
+        out = subprocess.run([sys.executable, "-c", _COMPILE_PROBE_3D], env=env, check=True,
+                             capture_output=True, text=True).stdout  # fmt: skip
+    compiled = [
+        {"function": name, "seconds_with_callees": float(sec)}
+        for name, sec in (line.split() for line in out.splitlines() if line.strip())
+    ]
+    best_cold = min(r["cold_seconds"] for r in rows)
+    best_warm = min(r["warm_seconds"] for r in rows)
+    summary = {"command": f"python -c {FIRST_RUN_3D_CODE!r}",
+               "title": "First sphere deposition after a fresh install",
+               "best_cold_seconds": best_cold, "best_warm_seconds": best_warm,
+               "compile_seconds": best_cold - best_warm, "runs": runs,
+               "compiled_functions": len(compiled), "target_seconds": 5.0}  # fmt: skip
+    return BenchResult("first-run3d", size, rows, summary, {"compile": compiled})
+
+
 PARTS: dict[str, Callable[[str], BenchResult]] = {
     "native": native,
     "error": error,
@@ -616,6 +831,9 @@ PARTS: dict[str, Callable[[str], BenchResult]] = {
     "polygon": polygon,
     "sweep": sweep,
     "first-run": first_run,
+    "native3d": native3d,
+    "cells3d": cells3d,
+    "first-run3d": first_run3d,
 }
 
 

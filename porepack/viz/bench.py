@@ -142,13 +142,49 @@ def _first_run(res: BenchResult, fig: Any) -> None:
     left.bar(["empty cache", "cache filled"],
              [summary["best_cold_seconds"], summary["best_warm_seconds"]])  # fmt: skip
     left.set_ylabel("wall seconds (best of runs)")
-    left.set_title("First porepack simulate after a fresh install")
+    left.set_title(summary.get("title", "First porepack simulate after a fresh install"))
     compiled = sorted(res.tables["compile"], key=lambda r: r["seconds_with_callees"])
     names = [r["function"].removeprefix("porepack.") for r in compiled]
     right.barh(names, [r["seconds_with_callees"] for r in compiled])
     right.set_xlabel("compile seconds, including the functions called")
     right.set_title("What numba compiles")
     right.tick_params(axis="y", labelsize="small")
+
+
+def _native3d(res: BenchResult, fig: Any) -> None:
+    left, right = fig.subplots(1, 2)
+    targets = {0.0: 500_000, 0.4: 250_000}
+    for s, colour in ((0.0, "tab:blue"), (0.4, "tab:orange")):
+        rows = [r for r in res.rows if r["s"] == s]
+        n = [r["spheres"] for r in rows]
+        left.loglog(n, [r["spheres_per_second"] for r in rows], "o-", color=colour,
+                    label=f"sigma/mu = {s:g}")  # fmt: skip
+        left.axhline(targets[s], color=colour, linestyle="--", linewidth=0.8,
+                     label=f"target {targets[s]:,}")  # fmt: skip
+        right.semilogx(n, [r["peak_working_bytes_per_sphere"] for r in rows], "o-",
+                       color=colour, label=f"sigma/mu = {s:g}")  # fmt: skip
+    left.set_xlabel("spheres deposited")
+    left.set_ylabel("spheres per second (one core)")
+    left.set_title("Sphere kernel: throughput against pack size")
+    left.legend(fontsize="small")
+    right.axhline(200, color="gray", linestyle="--", label="target 200")
+    right.set_xlabel("spheres deposited")
+    right.set_ylabel("peak working bytes per sphere beyond the outputs")
+    right.set_title("Working memory")
+    right.legend(fontsize="small")
+
+
+def _cells3d(res: BenchResult, fig: Any) -> None:
+    ax = fig.add_subplot()
+    for s in sorted({r["s"] for r in res.rows}):
+        rows = [r for r in res.rows if r["s"] == s]
+        ax.plot([r["cell_dmax"] for r in rows], [r["spheres_per_second"] for r in rows], "o-",
+                label=f"sigma/mu = {s:g}")  # fmt: skip
+    ax.axvline(1.0, color="gray", linestyle="--", label="default (one largest diameter)")
+    ax.set_xlabel("cell width / largest diameter")
+    ax.set_ylabel("spheres per second (one core)")
+    ax.set_title(f"Sphere kernel against the cell width ({res.rows[0]['spheres']:,} spheres)")
+    ax.legend(fontsize="small")
 
 
 _PLOTS: dict[str, tuple[Callable[[BenchResult, Any], None], tuple[float, float]]] = {
@@ -159,6 +195,9 @@ _PLOTS: dict[str, tuple[Callable[[BenchResult, Any], None], tuple[float, float]]
     "polygon": (_polygon, (12.0, 4.5)),
     "sweep": (_sweep, (12.0, 4.5)),
     "first-run": (_first_run, (12.0, 4.5)),
+    "native3d": (_native3d, (12.0, 4.5)),
+    "cells3d": (_cells3d, (8.0, 5.0)),
+    "first-run3d": (_first_run, (12.0, 4.5)),
 }
 
 
