@@ -19,7 +19,13 @@ from porepack.engines.native.deposit import (
 from porepack.errors import DepositionError, InputError
 from porepack.io.packfiles import read_packing
 from porepack.io.sieve import read_sieve_csv
-from porepack.measure import default_window, porosity, porosity_profile
+from porepack.measure import (
+    contact_list,
+    coordination_numbers,
+    default_window,
+    porosity,
+    porosity_profile,
+)
 from porepack.packing import Packing
 from porepack.psd import (
     SievePSD,
@@ -45,6 +51,8 @@ __all__ = [
     "WeightedLognormalPSD",
     "WeightedNormalPSD",
     "__version__",
+    "contact_list",
+    "coordination_numbers",
     "default_window",
     "deposit_sequence",
     "deposit_stream",

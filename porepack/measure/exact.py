@@ -11,6 +11,7 @@ walls) with no overlaps that is exact, and the porosity is
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from numba import njit
@@ -117,13 +118,20 @@ def slice_porosity(
 _PAIRS_PER_BLOCK = 1 << 20
 
 
-def _slice_solid(y: np.ndarray, r: np.ndarray, edges: np.ndarray) -> np.ndarray:
+def _slice_solid(
+    y: np.ndarray,
+    r: np.ndarray,
+    edges: np.ndarray,
+    below: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray] = area_below,
+) -> np.ndarray:
     """Disk area in each slice ``[edges[k], edges[k + 1]]`` (equally spaced edges from 0).
 
     Each disk adds ``A_below(top) - A_below(bottom)`` to the slices it spans only, so the
     cost is O(N + slices + spanned slices), about O(N (1 + d / thickness) + slices) for
     disks of diameter d, instead of O(N x slices); disks are taken in blocks of at most
-    `_PAIRS_PER_BLOCK` (disk, slice) pairs to bound the memory.
+    `_PAIRS_PER_BLOCK` (disk, slice) pairs to bound the memory. ``below(t, y, r)`` is the
+    part of a grain below the plane at ``t``: `area_below` for disks, the cap volume for
+    spheres (`porepack.measure.spheres.volume_below`).
     """
     nslices = edges.size - 1
     thickness = float(edges[1] - edges[0])
@@ -142,7 +150,7 @@ def _slice_solid(y: np.ndarray, r: np.ndarray, edges: np.ndarray) -> np.ndarray:
         start = np.repeat(np.cumsum(c) - c, c)
         k = np.repeat(first[lo:hi], c) + (np.arange(disk.size) - start)
         yd, rd = y[disk], r[disk]
-        part = area_below(edges[k + 1], yd, rd) - area_below(edges[k], yd, rd)
+        part = below(edges[k + 1], yd, rd) - below(edges[k], yd, rd)
         solid += np.bincount(k, weights=part, minlength=nslices)
         lo = hi
     return solid

@@ -1,7 +1,8 @@
 """Porosity of a pack: the bulk window, the exact band porosity and the slice profile.
 
 These take a `porepack.packing.Packing` and apply the exact formulas of
-`porepack.measure.exact` to it; they are the measurements the study, the CLI and the
+`porepack.measure.exact` (disks) or `porepack.measure.spheres` (spheres, dispatched on
+``packing.dim``) to it; they are the measurements the study, the CLI and the
 figures use.
 
 Examples
@@ -18,6 +19,7 @@ import numpy as np
 
 from porepack.errors import InputError
 from porepack.measure.exact import band_porosity, bulk_window, slice_porosity
+from porepack.measure.spheres import slab_porosity, slab_profile, sphere_bulk_window
 from porepack.packing import Packing
 
 __all__ = ["default_window", "porosity", "porosity_profile"]
@@ -26,8 +28,14 @@ __all__ = ["default_window", "porosity", "porosity_profile"]
 def default_window(packing: Packing) -> tuple[float, float]:
     """The bulk window ``(2 d_max, lowest top of the envelope - d_max)`` of a pack.
 
-    Raises `InputError` when the pack is too low to have a bulk (the message says so).
+    For spheres the envelope is the top surface over the periodic box
+    (`porepack.measure.spheres.sphere_bulk_window`). Raises `InputError` when the pack is
+    too low to have a bulk (the message says so).
     """
+    if packing.dim == 3:
+        return sphere_bulk_window(
+            packing.x, packing.y, packing.heights, packing.r, packing.width, packing.d_max
+        )
     return bulk_window(
         packing.x, packing.y, packing.r, packing.width, packing.d_max,
         periodic=packing.boundary == "periodic",
@@ -37,21 +45,34 @@ def default_window(packing: Packing) -> tuple[float, float]:
 def porosity(packing: Packing, window: tuple[float, float] | None = None) -> float:
     """Exact porosity of the band ``window`` of a pack (the bulk window by default).
 
-    Raises `InputError` for a window that is not two finite numbers ``0 <= y0 < y1`` or
-    that reaches above the highest disk top (it would count open air as pores).
+    Disks: the band ``y0 <= y <= y1`` of the strip; spheres: the slab ``z0 <= z <= z1``
+    of the box (spherical caps). Raises `InputError` for a window that is not two finite
+    numbers ``0 <= y0 < y1`` or that reaches above the highest grain top (it would count
+    open air as pores).
     """
     if window is None:
         window = default_window(packing)
-    phi = band_porosity(packing.y, packing.r, packing.width, window)  # checks the window
+    if packing.dim == 3:
+        phi = slab_porosity(packing.heights, packing.r, packing.width, window)  # checks the window
+        grain = "sphere"
+    else:
+        phi = band_porosity(packing.y, packing.r, packing.width, window)  # checks the window
+        grain = "disk"
     y1 = float(window[1])
     if y1 > packing.top:
         raise InputError(
-            f"window [{float(window[0]):g}, {y1:g}] reaches above the pack (highest disk "
+            f"window [{float(window[0]):g}, {y1:g}] reaches above the pack (highest {grain} "
             f"top {packing.top:g}); choose a window inside the pack, y1 <= {packing.top:g}"
         )
     return phi
 
 
 def porosity_profile(packing: Packing, thickness: float) -> tuple[np.ndarray, np.ndarray]:
-    """Porosity in horizontal slices of the given thickness: ``(edges, porosity)``."""
+    """Porosity in horizontal slices of the given thickness: ``(edges, porosity)``.
+
+    Slices of the strip for disks, slabs of the box for spheres; each grain adds only to
+    the slices it spans.
+    """
+    if packing.dim == 3:
+        return slab_profile(packing.heights, packing.r, packing.width, thickness)
     return slice_porosity(packing.y, packing.r, packing.width, thickness)
