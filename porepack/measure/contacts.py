@@ -86,11 +86,12 @@ def _axis(v: np.ndarray, length: float, periodic: bool, cell: float) -> tuple[np
 
 
 @njit(cache=True)
-def _offsets(c: int, ncell: int, periodic: bool) -> np.ndarray:
-    """The neighbouring cells of cell ``c`` along one axis, each once."""
+def _neighbours(c: int, ncell: int, periodic: bool, out: np.ndarray) -> int:
+    """Write the neighbouring cells of cell ``c`` along one axis, each once, into ``out``."""
     if periodic and ncell < 3:
-        return np.arange(ncell)
-    out = np.empty(3, np.int64)
+        for e in range(ncell):
+            out[e] = e
+        return ncell
     m = 0
     for d in range(-1, 2):
         e = c + d
@@ -100,14 +101,18 @@ def _offsets(c: int, ncell: int, periodic: bool) -> np.ndarray:
         elif 0 <= e < ncell:
             out[m] = e
             m += 1
-    return out[:m]
+    return m
 
 
 @njit(cache=True)
 def _pairs(
     pos: np.ndarray, r: np.ndarray, lengths: np.ndarray, periodic: np.ndarray, tol: float
 ) -> np.ndarray:
-    """Touching pairs ``i < j`` of balls ``pos`` (n, 3), radii ``r``."""
+    """Touching pairs ``i < j`` of balls ``pos`` (n, 3), radii ``r``.
+
+    The balls are sorted by cell and copied, so that the scan over the 3 x 3 x 3
+    neighbouring cells reads contiguous memory.
+    """
     n = r.shape[0]
     cell = 2.0 * r.max() * (1.0 + tol) * (1.0 + 1e-12) + 1e-300
     ia, na = _axis(pos[:, 0], lengths[0], periodic[0], cell)
@@ -119,30 +124,46 @@ def _pairs(
     for k in range(n):
         start[key[k] + 1] += 1
     start = np.cumsum(start)
+    p = np.empty((n, 3))
+    rs = np.empty(n)
+    for t in range(n):
+        p[t] = pos[order[t]]
+        rs[t] = r[order[t]]
+    oa = np.empty(3, np.int64)
+    ob = np.empty(3, np.int64)
+    oc = np.empty(3, np.int64)
     found = np.empty((0, 2), np.int64)
     for sweep in range(2):
         m = 0
-        for i in range(n):
-            for a in _offsets(ia[i], na, periodic[0]):
-                for b in _offsets(ib[i], nb, periodic[1]):
-                    for c in _offsets(ic[i], nc, periodic[2]):
-                        cid = (a * nb + b) * nc + c
-                        for t in range(start[cid], start[cid + 1]):
-                            j = order[t]
-                            if j <= i:
+        for u in range(n):
+            i = order[u]
+            ma = _neighbours(ia[i], na, periodic[0], oa)
+            mb = _neighbours(ib[i], nb, periodic[1], ob)
+            mc = _neighbours(ic[i], nc, periodic[2], oc)
+            for ka in range(ma):
+                for kb in range(mb):
+                    for kc in range(mc):
+                        cid = (oa[ka] * nb + ob[kb]) * nc + oc[kc]
+                        for v in range(start[cid], start[cid + 1]):
+                            if order[v] <= i:
                                 continue
                             d2 = 0.0
                             for ax in range(3):
-                                d = pos[j, ax] - pos[i, ax]
+                                d = p[v, ax] - p[u, ax]
                                 if periodic[ax]:
-                                    L = lengths[ax]
-                                    d = (d + 0.5 * L) % L - 0.5 * L
+                                    half = 0.5 * lengths[ax]
+                                    if d >= half:
+                                        d -= lengths[ax]
+                                    elif d < -half:
+                                        d += lengths[ax]
+                                    if d >= half or d < -half:  # centres outside [0, L)
+                                        d = (d + half) % lengths[ax] - half
                                 d2 += d * d
-                            gap = math.sqrt(d2) - (r[i] + r[j])
-                            if abs(gap) <= tol * min(r[i], r[j]):
+                            gap = math.sqrt(d2) - (rs[u] + rs[v])
+                            if abs(gap) <= tol * min(rs[u], rs[v]):
                                 if sweep == 1:
                                     found[m, 0] = i
-                                    found[m, 1] = j
+                                    found[m, 1] = order[v]
                                 m += 1
         if sweep == 0:
             found = np.empty((m, 2), np.int64)
