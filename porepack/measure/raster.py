@@ -157,8 +157,9 @@ def rasterize(
     Raises
     ------
     porepack.errors.InputError
-        For an empty pack, a resolution that is not a positive finite number or that
-        gives more than :data:`MAX_PIXELS` pixels, or a bad window.
+        For a pack of spheres (`porepack.measure.voxels.voxelize` is theirs), an empty
+        pack, a resolution that is not a positive finite number or that gives more than
+        :data:`MAX_PIXELS` pixels, or a bad window.
 
     Examples
     --------
@@ -175,6 +176,11 @@ def rasterize(
            [0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
            [0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]])
     """
+    if packing.dim == 3:
+        raise InputError(
+            "rasterize takes a pack of disks; voxelise a pack of spheres with "
+            "porepack.measure.voxels.voxelize"
+        )
     if packing.n == 0:
         raise InputError("the pack has no disks; there is nothing to rasterise")
     try:
