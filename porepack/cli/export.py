@@ -45,9 +45,11 @@ def add_export(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
             "Read the pack in PACK_DIR (the folder 'porepack simulate --out' writes) and "
             "write it to --out. --to image rasterises a band of the pack into a boolean "
             "image, True = pore (PoreSpy's convention), periodic in x, as .npy, .tif or "
-            ".png, with FILE.json beside it (pixel size, band, exact and image porosity). "
-            "--to vtk writes one point per disk with a radius array (.vtu or .vtk) and "
-            "FILE.json with the strip; --to npz writes everything in one .npz."
+            ".png, with FILE.json beside it (pixel size, band, exact and image porosity); "
+            "a pack of spheres gives a 3D voxel image, axes (x, y, z), periodic in x and "
+            "y, as .npy or .tif. --to vtk writes one point per disk or sphere with a "
+            "radius array (.vtu or .vtk) and FILE.json with the strip or box; --to npz "
+            "writes everything in one .npz."
         ),
     )
     p.add_argument("pack", type=Path, metavar="PACK_DIR", help="a 'porepack simulate' folder")
@@ -65,13 +67,20 @@ def add_export(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
         "--resolution",
         type=common.positive_float,
         metavar="PX",
-        help=f"pixels per mean disk radius (default {_DEFAULT_RESOLUTION:g})",
+        help=f"pixels (voxels) per mean grain radius (default {_DEFAULT_RESOLUTION:g})",
+    )
+    image.add_argument(
+        "--voxel-size",
+        type=common.positive_float,
+        metavar="H",
+        help="spheres: the voxel side instead of --resolution (rounded to tile the box)",
     )
     image.add_argument(
         "--window",
         type=export_window,
         metavar="bulk|full|Y0,Y1",
-        help="band to rasterise: the bulk window (default), the full pack, or Y0,Y1",
+        help="band to rasterise: the bulk window (default), the full pack, or Y0,Y1 "
+        "(heights: z for spheres)",
     )
     p.add_argument(
         "--force", action="store_true", help="replace --out (and its FILE.json) if they exist"
@@ -87,9 +96,13 @@ def _check_args(args: argparse.Namespace) -> None:
             f"--out {args.out} does not end in {' or '.join(allowed)}, the extensions of "
             f"--to {args.to}; rename it"
         )
+    if args.resolution is not None and args.voxel_size is not None:
+        raise InputError("give --resolution or --voxel-size, not both")
     if args.to != "image":
         given = [
-            f"--{name}" for name in ("resolution", "window") if getattr(args, name) is not None
+            f"--{name.replace('_', '-')}"
+            for name in ("resolution", "voxel_size", "window")
+            if getattr(args, name) is not None
         ]
         if given:
             raise InputError(
@@ -116,10 +129,50 @@ def cmd_export(args: argparse.Namespace) -> int:
     from porepack.io import export as export
     from porepack.io.export import sidecar_path
     from porepack.io.packfiles import read_packing
+    from porepack.measure.raster import Raster
+    from porepack.measure.voxels import Voxels
 
     _check_args(args)
     packing = read_packing(args.pack)
-    if args.to == "image":
+    grains = "spheres" if packing.dim == 3 else "disks"
+    if args.voxel_size is not None and packing.dim != 3:
+        raise InputError("--voxel-size applies to packs of spheres; use --resolution for disks")
+    if args.to == "image" and packing.dim == 3:
+        if args.out.suffix.lower() == ".png":
+            raise InputError(
+                f"--out {args.out}: a pack of spheres gives a 3D image, which a .png cannot "
+                "hold; use .npy or .tif"
+            )
+        resolution = (
+            _DEFAULT_RESOLUTION
+            if args.resolution is None and args.voxel_size is None
+            else args.resolution
+        )
+        voxels = export.export_image(
+            packing,
+            args.out,
+            resolution=resolution,
+            voxel_size=args.voxel_size,
+            window="bulk" if args.window is None else args.window,
+        )
+        assert isinstance(voxels, Voxels)
+        nx, ny, nz = voxels.image.shape
+        z0, z1 = voxels.window
+        phi = voxels.porosity()
+        text = (
+            f"image {nx} x {ny} x {nz} voxels (voxel {voxels.voxel_size:.4g}, "
+            f"{voxels.resolution:.3g} per mean radius), window [{z0:.4g}, {z1:.4g}], "
+            f"porosity {phi:.5f} (exact {voxels.exact_porosity:.5f}, "
+            f"difference {phi - voxels.exact_porosity:+.1e})  -> {args.out}"
+        )
+        data = {
+            "to": "image", "out": str(args.out), "shape": [nx, ny, nz],
+            "voxel_size": voxels.voxel_size, "resolution": voxels.resolution,
+            "window": [z0, z1], "porosity_image": phi,
+            "porosity_exact": voxels.exact_porosity,
+            "porosity_difference": phi - voxels.exact_porosity,
+        }  # fmt: skip
+    elif args.to == "image":
         resolution = _DEFAULT_RESOLUTION if args.resolution is None else args.resolution
         raster = export.export_image(
             packing,
@@ -127,6 +180,7 @@ def cmd_export(args: argparse.Namespace) -> int:
             resolution=resolution,
             window="bulk" if args.window is None else args.window,
         )
+        assert isinstance(raster, Raster)
         ny, nx = raster.image.shape
         y0, y1 = raster.window
         text = (
@@ -143,12 +197,12 @@ def cmd_export(args: argparse.Namespace) -> int:
         }  # fmt: skip
     elif args.to == "vtk":
         export.export_vtk(packing, args.out)
-        text = f"{packing.n} disks -> {args.out} (+ {sidecar_path(args.out).name})"
-        data = {"to": "vtk", "out": str(args.out), "disks": packing.n,
+        text = f"{packing.n} {grains} -> {args.out} (+ {sidecar_path(args.out).name})"
+        data = {"to": "vtk", "out": str(args.out), grains: packing.n,
                 "sidecar": str(sidecar_path(args.out))}  # fmt: skip
     else:
         export.export_npz(packing, args.out)
-        text = f"{packing.n} disks -> {args.out}"
-        data = {"to": "npz", "out": str(args.out), "disks": packing.n}
+        text = f"{packing.n} {grains} -> {args.out}"
+        data = {"to": "npz", "out": str(args.out), grains: packing.n}
     common.emit(args, text, data)
     return common.EXIT_OK

@@ -3,7 +3,11 @@
 Images
 ------
 The image is `porepack.measure.raster.rasterize`'s (True = pore, periodic in x on a
-periodic strip, row 0 at the top of the band); this module writes it.
+periodic strip, row 0 at the top of the band); this module writes it. For a pack of
+spheres it is `porepack.measure.voxels.voxelize`'s 3D image (True = pore, axes (x, y, z),
+periodic in x and y, ``k = 0`` at the bottom of the slab), written as ``.npy`` or a
+multi-page ``.tif`` (one page per z layer); its sidecar states the voxel size, the slab,
+the exact and the voxel porosity and their difference.
 
 Files
 -----
@@ -13,14 +17,16 @@ Files
 error bound, and the pack's record.
 
 VTK (``.vtu`` XML or ``.vtk`` legacy, written by meshio; the ``export`` extra): one vertex
-per disk at ``(x, y, 0)`` with the point arrays ``radius``, ``order`` (deposition index)
-and ``support_a``, ``support_b`` (what holds the disk, see :class:`porepack.Packing`). In
+per disk at ``(x, y, 0)`` (per sphere at ``(x, y, z)``) with the point arrays ``radius``,
+``order`` (deposition index) and ``support_a``, ``support_b`` (and ``support_c`` for
+spheres: what holds the grain, see :class:`porepack.Packing`). In
 ParaView, apply *Glyph* with a *Sphere* (or 2D *Glyph Source* circle), *Scale Array*
 ``radius``, scale factor 2 (the glyph source has unit diameter). The strip's width,
 height, boundary, seed and PSD go into ``<file>.json`` beside it, as meshio keeps no field
 data in these formats; :func:`read_vtk` reads both back into the same pack.
 
-``.npz`` (:func:`export_npz`): ``x``, ``y``, ``r``, ``support``, optionally ``events``, and
+``.npz`` (:func:`export_npz`): ``x``, ``y``, ``r``, ``support``, ``z`` for spheres,
+optionally ``events``, and
 ``meta`` (the pack's record as a JSON string); self-contained, no pickles.
 :func:`read_npz` gives back the same pack, bit for bit.
 
@@ -48,8 +54,9 @@ import numpy as np
 from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes, atomic_write_via
 from porepack.io.jsonfiles import dumps, read_json, write_json
-from porepack.io.record import pack_record, packing_from_record
+from porepack.io.record import check_pack_record, pack_record, packing_from_record
 from porepack.measure.raster import Raster, Window, rasterize
+from porepack.measure.voxels import Voxels, voxelize
 from porepack.packing import Packing
 
 __all__ = [
@@ -73,17 +80,65 @@ IMAGE_SUFFIXES: Final[tuple[str, ...]] = (".npy", ".tif", ".tiff", ".png")
 VTK_SUFFIXES: Final[tuple[str, ...]] = (".vtu", ".vtk")
 NPZ_SUFFIXES: Final[tuple[str, ...]] = (".npz",)
 _EXTRA = "pip install 'porepack[export]'"
+#: Point arrays of the supports in a VTK export: two for disks, three for spheres.
+_SUPPORT_ARRAYS: Final[tuple[str, ...]] = ("support_a", "support_b", "support_c")
 
 
 # ------------------------------------------------------------------------------- records
 
 
 def _record(packing: Packing) -> dict[str, Any]:
-    return pack_record(packing, format=EXPORT_FORMAT, format_version=_FORMAT_VERSION)
+    record = pack_record(packing, format=EXPORT_FORMAT, format_version=_FORMAT_VERSION)
+    if packing.dim == 3:  # a pack of spheres: the dimension and the box
+        record.setdefault("dim", 3)
+        record.setdefault("domain", packing.domain.to_dict())
+    return record
 
 
-def _from_record(record: Any, *arrays: Any, where: str) -> Packing:
-    return packing_from_record(record, *arrays, where=where, format=EXPORT_FORMAT)
+def _record_is_3d(record: Any, where: str) -> bool:
+    dim = record.get("dim", 2) if isinstance(record, dict) else 2
+    if isinstance(dim, bool) or dim not in (2, 3):
+        raise InputError(f"{where}: 'dim' must be 2 (disks) or 3 (spheres), got {dim!r}")
+    return bool(dim == 3)
+
+
+def _from_record(
+    record: Any,
+    x: Any,
+    y: Any,
+    r: Any,
+    support: Any,
+    events: Any = None,
+    *,
+    where: str,
+    z: Any = None,
+) -> Packing:
+    is_3d = _record_is_3d(record, where)
+    if is_3d != (z is not None):
+        grains = "spheres (dim 3)" if is_3d else "disks (dim 2)"
+        given = "heights z" if z is not None else "no heights z"
+        raise InputError(
+            f"{where}: the record describes {grains} but the data has {given}; "
+            "the files do not belong together"
+        )
+    if not is_3d:
+        return packing_from_record(
+            record, x, y, r, support, events, where=where, format=EXPORT_FORMAT
+        )
+    width, height, seed, psd = check_pack_record(record, where=where, format=EXPORT_FORMAT)
+    if record["n_disks"] != x.shape[0]:
+        raise InputError(
+            f"{where}: says n_disks = {record['n_disks']!r} but the data holds {x.shape[0]} "
+            "spheres; the files do not belong together"
+        )
+    try:
+        return Packing(
+            x=x, y=y, z=z, r=r, support=support, width=width, height=height,
+            boundary=record["boundary"], psd=psd, seed=seed, stop=record["stop"],
+            events=events,
+        )  # fmt: skip
+    except (InputError, TypeError, ValueError) as exc:
+        raise InputError(f"{where}: {exc}") from None
 
 
 def sidecar_path(path: str | os.PathLike[str]) -> Path:
@@ -144,24 +199,28 @@ def export_image(
     packing: Packing,
     path: str | os.PathLike[str],
     *,
-    resolution: float = 10.0,
+    resolution: float | None = None,
     window: Window = "bulk",
-) -> Raster:
-    """Rasterise a pack (`porepack.measure.raster.rasterize`) and write the image and its
-    ``<file>.json``.
+    voxel_size: float | None = None,
+) -> Raster | Voxels:
+    """Rasterise a pack (`porepack.measure.raster.rasterize`, or for spheres
+    `porepack.measure.voxels.voxelize`) and write the image and its ``<file>.json``.
 
     Parameters
     ----------
     packing : Packing
         The pack.
     path : str or os.PathLike
-        ``.npy``, ``.tif``/``.tiff`` or ``.png``; the folder must exist.
+        ``.npy``, ``.tif``/``.tiff`` or ``.png`` (disks only); the folder must exist.
     resolution, window
-        As for `porepack.measure.raster.rasterize`.
+        As for `porepack.measure.raster.rasterize` (default 10 per mean radius).
+    voxel_size : float, optional
+        Spheres only: the voxel side instead of ``resolution``
+        (`porepack.measure.voxels.voxelize`).
 
     Returns
     -------
-    Raster
+    Raster or Voxels
         The image written.
 
     Examples
@@ -178,18 +237,34 @@ def export_image(
     """
     target = Path(path)
     suffix = _suffix(target, IMAGE_SUFFIXES, "an image")
-    raster = rasterize(packing, resolution=resolution, window=window)
-    data = _image_bytes(raster.image, suffix)
+    image: Raster | Voxels
+    if packing.dim == 3:
+        if suffix == ".png":
+            raise InputError(
+                f"cannot write a 3D image to {target.name}: a .png holds one slice; "
+                "use .npy or .tif"
+            )
+        image = voxelize(packing, resolution=resolution, voxel_size=voxel_size, window=window)
+    else:
+        if voxel_size is not None:
+            raise InputError(
+                "voxel_size applies to packs of spheres; give a pack of disks a resolution"
+            )
+        image = rasterize(
+            packing, resolution=10.0 if resolution is None else resolution, window=window
+        )
+    data = _image_bytes(image.image, suffix)
     atomic_write_bytes(target, data)
     record = _record(packing)
-    record.update(kind="image", file=target.name, image=raster.record())
+    record.update(kind="image", file=target.name, image=image.record())
     write_json(sidecar_path(target), record)
-    return raster
+    return image
 
 
 def read_image(path: str | os.PathLike[str]) -> tuple[np.ndarray, dict[str, Any]]:
     """Read an image written by :func:`export_image`: the bool array (True = pore) and its
-    ``.json`` record (``record["image"]`` has the pixel size, band and porosities)."""
+    ``.json`` record (``record["image"]`` has the pixel or voxel size, band and
+    porosities); a 3D image comes back with axes (x, y, z)."""
     target = Path(path)
     suffix = _suffix(target, IMAGE_SUFFIXES, "an image")
     if not target.is_file():
@@ -213,8 +288,9 @@ def read_image(path: str | os.PathLike[str]) -> tuple[np.ndarray, dict[str, Any]
 def export_vtk(packing: Packing, path: str | os.PathLike[str]) -> Path:
     """Write a pack for ParaView: ``.vtu`` or ``.vtk`` (meshio) and ``<file>.json``.
 
-    One vertex per disk at ``(x, y, 0)``, point arrays ``radius``, ``order``,
-    ``support_a``, ``support_b``. Needs meshio (the ``export`` extra).
+    One vertex per disk at ``(x, y, 0)`` (per sphere at ``(x, y, z)``), point arrays
+    ``radius``, ``order``, ``support_a``, ``support_b`` (and ``support_c`` for spheres).
+    Needs meshio (the ``export`` extra).
 
     Returns
     -------
@@ -236,16 +312,18 @@ def export_vtk(packing: Packing, path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     suffix = _suffix(target, VTK_SUFFIXES, "VTK")
     n = packing.n
-    points = np.column_stack([packing.x, packing.y, np.zeros(n)])
+    height = packing.heights if packing.dim == 3 else np.zeros(n)
+    points = np.column_stack([packing.x, packing.y, height])
+    point_data = {
+        "radius": np.asarray(packing.r, dtype=np.float64),
+        "order": np.arange(n, dtype=np.int32),
+    }
+    for k, name in enumerate(_SUPPORT_ARRAYS[: packing.dim]):
+        point_data[name] = np.asarray(packing.support[:, k], dtype=np.int32)
     mesh = meshio.Mesh(
         points,
         [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))],
-        point_data={
-            "radius": np.asarray(packing.r, dtype=np.float64),
-            "order": np.arange(n, dtype=np.int32),
-            "support_a": np.asarray(packing.support[:, 0], dtype=np.int32),
-            "support_b": np.asarray(packing.support[:, 1], dtype=np.int32),
-        },
+        point_data=point_data,
     )
     file_format = "vtu" if suffix == ".vtu" else "vtk"
     atomic_write_via(target, lambda tmp: meshio.write(tmp, mesh, file_format=file_format))
@@ -275,7 +353,10 @@ def read_vtk(path: str | os.PathLike[str]) -> Packing:
     except Exception as exc:  # meshio raises its own ReadError and assorted others
         raise InputError(f"{target}: not a readable VTK file ({exc})") from None
     data = mesh.point_data
-    missing = [k for k in ("radius", "support_a", "support_b") if k not in data]
+    record = _read_sidecar(sidecar_path(target))
+    is_3d = _record_is_3d(record, str(sidecar_path(target)))
+    supports = _SUPPORT_ARRAYS if is_3d else _SUPPORT_ARRAYS[:2]
+    missing = [k for k in ("radius", *supports) if k not in data]
     if missing:
         raise InputError(f"{target}: no point array {missing[0]!r}; not a porepack export")
     points = np.asarray(mesh.points, dtype=np.float64)
@@ -286,8 +367,7 @@ def read_vtk(path: str | os.PathLike[str]) -> Packing:
     def column(a: Any) -> np.ndarray:
         return np.asarray(a)[order].astype(np.asarray(a).dtype.newbyteorder("="))
 
-    support = np.column_stack([column(data["support_a"]), column(data["support_b"])])
-    record = _read_sidecar(sidecar_path(target))
+    support = np.column_stack([column(data[name]) for name in supports])
     return _from_record(
         record,
         np.ascontiguousarray(points[order, 0]),
@@ -295,11 +375,12 @@ def read_vtk(path: str | os.PathLike[str]) -> Packing:
         np.ascontiguousarray(column(data["radius"]), dtype=np.float64),
         support.astype(np.int32),
         where=str(sidecar_path(target)),
+        z=np.ascontiguousarray(points[order, 2]) if is_3d else None,
     )
 
 
 def export_npz(packing: Packing, path: str | os.PathLike[str]) -> Path:
-    """Write a pack to a self-contained ``.npz`` (no pickles): disks, supports, record.
+    """Write a pack to a self-contained ``.npz`` (no pickles): grains, supports, record.
 
     Examples
     --------
@@ -320,6 +401,8 @@ def export_npz(packing: Packing, path: str | os.PathLike[str]) -> Path:
         "support": np.asarray(packing.support),
         "meta": np.array(dumps(_record(packing), indent=None)),
     }
+    if packing.dim == 3:
+        arrays["z"] = np.asarray(packing.heights)
     if packing.events is not None:
         arrays["events"] = np.asarray(packing.events)
     buffer = _io.BytesIO()
@@ -354,4 +437,5 @@ def read_npz(path: str | os.PathLike[str]) -> Packing:
         arrays["support"],
         arrays.get("events"),
         where=str(target),
+        z=arrays.get("z"),
     )
