@@ -113,3 +113,18 @@ def test_top_level_names():
     empty = spheres([], [], [], 1.0, 8.0)
     assert contact_list(empty).pairs.shape == (0, 2)
     assert coordination_numbers(empty).shape == (0,)
+
+
+def test_every_recorded_support_of_a_deposited_pack_is_a_contact():
+    p = porepack.simulate(mu=1.0, sigma=0.2, width=12.0, height=10.0, seed=11, dim=3)
+    c = contact_list(p)
+    touching = {tuple(pair) for pair in c.pairs.tolist()}
+    for i, support in enumerate(p.support.tolist()):
+        for j in support:
+            if j >= 0:
+                assert (min(i, j), max(i, j)) in touching, (i, j)
+    on_floor = np.flatnonzero(p.support[:, 0] == -1)
+    assert set(on_floor.tolist()) <= set(c.floor.tolist())
+    # each sphere's contacts are at least its supports (three, two or the floor)
+    z = coordination_numbers(p, include_floor=True)
+    assert (z >= np.maximum((p.support >= 0).sum(axis=1), 1)).all()
