@@ -132,42 +132,42 @@ def _pairs(
     oa = np.empty(3, np.int64)
     ob = np.empty(3, np.int64)
     oc = np.empty(3, np.int64)
-    found = np.empty((0, 2), np.int64)
-    for sweep in range(2):
-        m = 0
-        for u in range(n):
-            i = order[u]
-            ma = _neighbours(ia[i], na, periodic[0], oa)
-            mb = _neighbours(ib[i], nb, periodic[1], ob)
-            mc = _neighbours(ic[i], nc, periodic[2], oc)
-            for ka in range(ma):
-                for kb in range(mb):
-                    for kc in range(mc):
-                        cid = (oa[ka] * nb + ob[kb]) * nc + oc[kc]
-                        for v in range(start[cid], start[cid + 1]):
-                            if order[v] <= i:
-                                continue
-                            d2 = 0.0
-                            for ax in range(3):
-                                d = p[v, ax] - p[u, ax]
-                                if periodic[ax]:
-                                    half = 0.5 * lengths[ax]
-                                    if d >= half:
-                                        d -= lengths[ax]
-                                    elif d < -half:
-                                        d += lengths[ax]
-                                    if d >= half or d < -half:  # centres outside [0, L)
-                                        d = (d + half) % lengths[ax] - half
-                                d2 += d * d
-                            gap = math.sqrt(d2) - (rs[u] + rs[v])
-                            if abs(gap) <= tol * min(rs[u], rs[v]):
-                                if sweep == 1:
-                                    found[m, 0] = i
-                                    found[m, 1] = order[v]
-                                m += 1
-        if sweep == 0:
-            found = np.empty((m, 2), np.int64)
-    return found
+    found = np.empty((4 * n + 16, 2), np.int64)  # grown by doubling when full
+    m = 0
+    for u in range(n):
+        i = order[u]
+        ma = _neighbours(ia[i], na, periodic[0], oa)
+        mb = _neighbours(ib[i], nb, periodic[1], ob)
+        mc = _neighbours(ic[i], nc, periodic[2], oc)
+        for ka in range(ma):
+            for kb in range(mb):
+                for kc in range(mc):
+                    cid = (oa[ka] * nb + ob[kb]) * nc + oc[kc]
+                    for v in range(start[cid], start[cid + 1]):
+                        if order[v] <= i:
+                            continue
+                        d2 = 0.0
+                        for ax in range(3):
+                            d = p[v, ax] - p[u, ax]
+                            if periodic[ax]:
+                                half = 0.5 * lengths[ax]
+                                if d >= half:
+                                    d -= lengths[ax]
+                                elif d < -half:
+                                    d += lengths[ax]
+                                if d >= half or d < -half:  # centres outside [0, L)
+                                    d = (d + half) % lengths[ax] - half
+                            d2 += d * d
+                        gap = math.sqrt(d2) - (rs[u] + rs[v])
+                        if abs(gap) <= tol * min(rs[u], rs[v]):
+                            if m == found.shape[0]:
+                                grown = np.empty((2 * m, 2), np.int64)
+                                grown[:m] = found
+                                found = grown
+                            found[m, 0] = i
+                            found[m, 1] = order[v]
+                            m += 1
+    return found[:m].copy()
 
 
 def contact_list(packing: Packing, *, tol: float = 1e-9) -> Contacts:
