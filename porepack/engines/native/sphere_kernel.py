@@ -61,7 +61,6 @@ GRAZE_TOL = 1e-12
 #: A sphere within ``TOUCH_TOL`` of ``r + r_k`` of sphere ``k`` still touches it.
 TOUCH_TOL = 1e-12
 _EPS = 2.220446049250313e-16
-_TWO_PI = 2.0 * math.pi
 
 STATUS_CONTINUE = 0
 STATUS_HEIGHT = 1
@@ -234,11 +233,15 @@ def fall(
         if best >= (k + 1) * cw + reach:
             break
         for cy in range(cy0, cy1 + 1):
+            cyw = cy % ncols
+            sy = py - (cy - cyw) // ncols * width
             for cx in range(cx0, cx1 + 1):
-                j = head[k, cy % ncols, cx % ncols]
+                cxw = cx % ncols
+                sx = px - (cx - cxw) // ncols * width
+                j = head[k, cyw, cxw]
                 while j >= 0:
-                    dx = minimum_image(px - X[j], width, True)
-                    dy = minimum_image(py - Y[j], width, True)
+                    dx = sx - X[j]
+                    dy = sy - Y[j]
                     contact = r + R[j]
                     q = contact * contact - dx * dx - dy * dy
                     small = min(r, R[j])
@@ -260,24 +263,33 @@ def fall(
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _extent(p: float, a1: float, a2: float, t0: float, t1: float) -> tuple[float, float]:
-    """Range of ``p + a1 cos t + a2 sin t`` over ``t`` in ``[t0, t1]`` (``t1 - t0 <= pi``)."""
-    v0 = p + a1 * math.cos(t0) + a2 * math.sin(t0)
-    v1 = p + a1 * math.cos(t1) + a2 * math.sin(t1)
+def _extent(
+    p: float, a1: float, a2: float, c0: float, s0: float, c1: float, s1: float
+) -> tuple[float, float]:
+    """Range of ``p + a1 cos t + a2 sin t`` over an arc of at most ``pi`` from ``t0`` to
+    ``t1``, given by their cosines and sines: the end values, and the amplitude where the
+    derivative changes sign inside (at most once on such an arc)."""
+    v0 = p + a1 * c0 + a2 * s0
+    v1 = p + a1 * c1 + a2 * s1
     lo = min(v0, v1)
     hi = max(v0, v1)
-    amp = math.sqrt(a1 * a1 + a2 * a2)
-    if amp > 0.0:
-        phi = math.atan2(a2, a1)  # the maximum; the minimum is at phi + pi
-        for target in (phi, phi + math.pi):
-            s = target - t0
-            s -= _TWO_PI * math.floor(s / _TWO_PI)
-            if s <= t1 - t0:
-                if target == phi:
-                    hi = p + amp
-                else:
-                    lo = p - amp
+    g0 = a2 * c0 - a1 * s0
+    g1 = a2 * c1 - a1 * s1
+    if g0 > 0.0 >= g1:
+        hi = p + math.sqrt(a1 * a1 + a2 * a2)
+    elif g0 < 0.0 <= g1:
+        lo = p - math.sqrt(a1 * a1 + a2 * a2)
     return lo, hi
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def arc_key(cd: float, sd: float) -> float:
+    """Monotone stand-in for the angle ``d`` in ``[0, pi]`` from ``(cos d, sin d)``.
+
+    ``sin d`` up to a right angle, ``2 - sin d`` beyond: exact near 0, where ties between
+    contacts need it, and free of trigonometry.
+    """
+    return sd if cd >= 0.0 else 2.0 - sd
 
 
 @njit(cache=True, error_model="numpy")
@@ -289,8 +301,10 @@ def arc_contact(
     Q: float,
     e1: np.ndarray,
     e2: np.ndarray,
-    t0: float,
-    t1: float,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
     r: float,
     skip: np.ndarray,
     nskip: int,
@@ -306,61 +320,105 @@ def arc_contact(
     width: float,
     cw: float,
     rmax: float,
-) -> tuple[int, float]:
+) -> tuple[int, float, float]:
     """First sphere the arc ``o + P + Q (cos t e1 + sin t e2)``, ``t0 <= t <= t1``, enters.
 
-    Returns ``(k, t)``, or ``(-1, t1)`` when no sphere is entered before ``t1``. Spheres
-    ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
-    tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
-    entered again strictly later.
+    The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
+    ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
+    when no sphere is entered before ``t1``. Spheres ``skip[:nskip]`` are ignored (the
+    supports of the arc and those it just left at a tangent); spheres ``late[:nlate]``
+    (touched at ``t0`` and being left) count only when entered again strictly later.
     """
     ncols = head.shape[1]
     nlay = head.shape[0]
     reach = r + rmax
-    xlo, xhi = _extent(ox + P[0], Q * e1[0], Q * e2[0], t0, t1)
-    ylo, yhi = _extent(oy + P[1], Q * e1[1], Q * e2[1], t0, t1)
-    zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], t0, t1)
+    xlo, xhi = _extent(ox + P[0], Q * e1[0], Q * e2[0], c0, s0, c1, s1)
+    ylo, yhi = _extent(oy + P[1], Q * e1[1], Q * e2[1], c0, s0, c1, s1)
+    zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], c0, s0, c1, s1)
     cx0, cx1 = _cells(xlo - reach, xhi + reach, cw, ncols)
     cy0, cy1 = _cells(ylo - reach, yhi + reach, cw, ncols)
     k0 = max(0, int((zlo - reach) // cw))
     k1 = min(nlay - 1, toplayer, int((zhi + reach) // cw))
-    best = t1
+    # the arc's bounding box relative to o
+    bx0 = xlo - ox
+    bx1 = xhi - ox
+    by0 = ylo - oy
+    by1 = yhi - oy
+    bz0 = zlo - oz
+    bz1 = zhi - oz
+    best = arc_key(c1 * c0 + s1 * s0, s1 * c0 - c1 * s0)
+    bc = c1
+    bs = s1
     bk = -1
-    for lay in range(k0, k1 + 1):
-        for cy in range(cy0, cy1 + 1):
-            for cx in range(cx0, cx1 + 1):
-                k = head[lay, cy % ncols, cx % ncols]
+    for cy in range(cy0, cy1 + 1):
+        cyw = cy % ncols
+        # the periodic image of a cell's spheres the arc can reach: shifted by whole widths
+        sy = P[1] - ((cy - cyw) // ncols * width - oy)
+        for cx in range(cx0, cx1 + 1):
+            cxw = cx % ncols
+            sx = P[0] - ((cx - cxw) // ncols * width - ox)
+            for lay in range(k0, k1 + 1):
+                k = head[lay, cyw, cxw]
                 while k >= 0:
                     # w = P - c_k, relative to the origin o
-                    wx = P[0] - minimum_image(X[k] - ox, width, True)
-                    wy = P[1] - minimum_image(Y[k] - oy, width, True)
+                    wx = sx - X[k]
+                    wy = sy - Y[k]
                     wz = P[2] - (Z[k] - oz)
                     Rk = r + R[k]
+                    # c_k - o must lie within Rk of the arc's bounding box
+                    qx = P[0] - wx
+                    qy = P[1] - wy
+                    qz = P[2] - wz
+                    if (
+                        qx < bx0 - Rk
+                        or qx > bx1 + Rk
+                        or qy < by0 - Rk
+                        or qy > by1 + Rk
+                        or qz < bz0 - Rk
+                        or qz > bz1 + Rk
+                    ):
+                        k = link[k]
+                        continue
                     w2 = wx * wx + wy * wy + wz * wz
-                    lim = Q + Rk
-                    if w2 < lim * lim:
-                        A = 2.0 * Q * (wx * e1[0] + wy * e1[1] + wz * e1[2])
-                        B = 2.0 * Q * (wx * e2[0] + wy * e2[1] + wz * e2[2])
-                        C = w2 + Q * Q - Rk * Rk
-                        M = math.sqrt(A * A + B * B)
-                        small = min(r, R[k])
-                        # an entering root needs min f = C - M < 0 beyond the graze
-                        if M > 0.0 and -2.0 * Rk * GRAZE_TOL * small > C - M and C + M > 0.0:
-                            te = math.atan2(B, A) + math.acos(max(-1.0, min(1.0, -C / M)))
-                            te -= _TWO_PI * math.floor((te - (t0 - ANGLE_TOL)) / _TWO_PI)
-                            use = True
+                    A = 2.0 * Q * (wx * e1[0] + wy * e1[1] + wz * e1[2])
+                    B = 2.0 * Q * (wx * e2[0] + wy * e2[1] + wz * e2[2])
+                    C = w2 + Q * Q - Rk * Rk
+                    M2 = A * A + B * B
+                    # an entering root needs the circle to cross the sphere: |C| < M, and
+                    # min f = C - M below minus the graze
+                    g = 2.0 * Rk * GRAZE_TOL * min(r, R[k])
+                    if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
+                        sq = math.sqrt(M2 - C * C)
+                        # the point of the circle where f = A cos + B sin + C turns < 0
+                        ce = (-C * A - B * sq) / M2
+                        se = (-C * B + A * sq) / M2
+                        cd = ce * c0 + se * s0
+                        sd = se * c0 - ce * s0
+                        use = True
+                        if sd < 0.0:
+                            # behind the start: only a contact right at it counts
+                            if sd >= -ANGLE_TOL and cd > 0.0:
+                                sd = 0.0
+                                ce = c0
+                                se = s0
+                            else:
+                                use = False
+                        key = arc_key(cd, sd)
+                        if use:
                             for s in range(nskip):
                                 if skip[s] == k:
                                     use = False
-                            if use:
-                                for s in range(nlate):
-                                    if late[s] == k and te <= t0 + ANGLE_TOL:
-                                        use = False
-                            if use and (te < best or (te == best and (bk < 0 or k < bk))):
-                                best = te
-                                bk = k
+                        if use:
+                            for s in range(nlate):
+                                if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
+                                    use = False
+                        if use and (key < best or (key == best and (bk < 0 or k < bk))):
+                            best = key
+                            bc = ce
+                            bs = se
+                            bk = k
                     k = link[k]
-    return bk, best
+    return bk, bc, bs
 
 
 @njit(cache=True, error_model="numpy")
@@ -384,52 +442,45 @@ def settle_on_three(
     answer; returns the point unchanged if the three centres are degenerate.
     """
     # coordinates relative to the current point
-    cx = np.empty(3)
-    cy = np.empty(3)
-    cz = np.empty(3)
-    rr = np.empty(3)
-    for c, k in enumerate((i0, i1, i2)):
-        cx[c] = minimum_image(X[k] - px, width, True)
-        cy[c] = minimum_image(Y[k] - py, width, True)
-        cz[c] = Z[k] - pz
-        rr[c] = r + R[k]
+    ax = minimum_image(X[i0] - px, width, True)
+    ay = minimum_image(Y[i0] - py, width, True)
+    az = Z[i0] - pz
+    bx = minimum_image(X[i1] - px, width, True)
+    by = minimum_image(Y[i1] - py, width, True)
+    bz = Z[i1] - pz
+    cx = minimum_image(X[i2] - px, width, True)
+    cy = minimum_image(Y[i2] - py, width, True)
+    cz = Z[i2] - pz
+    ra = r + R[i0]
+    rb = r + R[i1]
+    rc = r + R[i2]
     ux = 0.0
     uy = 0.0
     uz = 0.0
     for _ in range(2):
-        # J d = F with rows J_k = 2 (u - c_k), F_k = |u - c_k|^2 - R_k^2
-        a = np.empty((3, 3))
-        f = np.empty(3)
-        for c in range(3):
-            a[c, 0] = 2.0 * (ux - cx[c])
-            a[c, 1] = 2.0 * (uy - cy[c])
-            a[c, 2] = 2.0 * (uz - cz[c])
-            f[c] = (ux - cx[c]) ** 2 + (uy - cy[c]) ** 2 + (uz - cz[c]) ** 2 - rr[c] ** 2
-        det = (
-            a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-            - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-            + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
-        )
-        if abs(det) <= 1e-30:
+        # J d = F with rows J_k = 2 (u - c_k), F_k = |u - c_k|^2 - R_k^2 (Cramer's rule)
+        a0, a1, a2 = 2.0 * (ux - ax), 2.0 * (uy - ay), 2.0 * (uz - az)
+        b0, b1, b2 = 2.0 * (ux - bx), 2.0 * (uy - by), 2.0 * (uz - bz)
+        c0, c1, c2 = 2.0 * (ux - cx), 2.0 * (uy - cy), 2.0 * (uz - cz)
+        fa = 0.25 * (a0 * a0 + a1 * a1 + a2 * a2) - ra * ra
+        fb = 0.25 * (b0 * b0 + b1 * b1 + b2 * b2) - rb * rb
+        fc = 0.25 * (c0 * c0 + c1 * c1 + c2 * c2) - rc * rc
+        m0 = b1 * c2 - b2 * c1
+        m1 = b2 * c0 - b0 * c2
+        m2 = b0 * c1 - b1 * c0
+        det = a0 * m0 + a1 * m1 + a2 * m2
+        if abs(det) <= 1e-300:
             return px, py, pz
-        d0 = (
-            f[0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-            - a[0, 1] * (f[1] * a[2, 2] - a[1, 2] * f[2])
-            + a[0, 2] * (f[1] * a[2, 1] - a[1, 1] * f[2])
-        ) / det
-        d1 = (
-            a[0, 0] * (f[1] * a[2, 2] - a[1, 2] * f[2])
-            - f[0] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-            + a[0, 2] * (a[1, 0] * f[2] - f[1] * a[2, 0])
-        ) / det
-        d2 = (
-            a[0, 0] * (a[1, 1] * f[2] - f[1] * a[2, 1])
-            - a[0, 1] * (a[1, 0] * f[2] - f[1] * a[2, 0])
-            + f[0] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
-        ) / det
-        ux -= d0
-        uy -= d1
-        uz -= d2
+        # the inverse's columns are (b x c, c x a, a x b) / det
+        n0 = c1 * a2 - c2 * a1
+        n1 = c2 * a0 - c0 * a2
+        n2 = c0 * a1 - c1 * a0
+        o0 = a1 * b2 - a2 * b1
+        o1 = a2 * b0 - a0 * b2
+        o2 = a0 * b1 - a1 * b0
+        ux -= (m0 * fa + n0 * fb + o0 * fc) / det
+        uy -= (m1 * fa + n1 * fb + o1 * fc) / det
+        uz -= (m2 * fa + n2 * fb + o2 * fc) / det
     if not (abs(ux) + abs(uy) + abs(uz) <= 1e-6 * r):
         return px, py, pz
     return wrap(px + ux, width, True), wrap(py + uy, width, True), pz + uz
@@ -667,11 +718,19 @@ def deposit_spheres_chunk(
             wx = vx - P[0]
             wy = vy - P[1]
             wz = vz - P[2]
-            t0 = math.atan2(
-                wx * e2[0] + wy * e2[1] + wz * e2[2], wx * e1[0] + wy * e1[1] + wz * e1[2]
-            )
-            if t0 < 0.0:
-                t0 = 0.0
+            # where the arc starts: (cos t0, sin t0) with sin t0 >= 0 (e2 points downhill)
+            cs0 = wx * e1[0] + wy * e1[1] + wz * e1[2]
+            sn0 = wx * e2[0] + wy * e2[1] + wz * e2[2]
+            h0 = math.sqrt(cs0 * cs0 + sn0 * sn0)
+            if h0 > 0.0:
+                cs0 /= h0
+                sn0 /= h0
+            else:
+                cs0 = 1.0
+                sn0 = 0.0
+            if sn0 < 0.0:
+                sn0 = 0.0
+                cs0 = 1.0 if cs0 >= 0.0 else -1.0
             # the end of the arc before any contact: floor, a release, or the lowest point
             cos_end = -1.0
             ev = _EV_BOTTOM
@@ -682,18 +741,18 @@ def deposit_spheres_chunk(
                 if cf > cos_end:
                     cos_end = cf
                     ev = _EV_FLOOR
-            c0 = math.cos(t0)
             for which in range(2):
                 rel = rel_a if which == 0 else rel_b
-                if rel > cos_end and rel < c0 + 1e-15:
+                if rel > cos_end and rel < cs0 + 1e-15:
                     cos_end = rel
                     ev = _EV_RELEASE
                     released = a if which == 0 else b
-            if cos_end > c0:
-                cos_end = c0
-            t1 = math.acos(max(-1.0, min(1.0, cos_end)))
-            if t1 < t0:
-                t1 = t0
+            if cos_end >= cs0:
+                cs1 = cs0
+                sn1 = sn0
+            else:
+                cs1 = cos_end
+                sn1 = math.sqrt(max(0.0, 1.0 - cs1 * cs1))
             # spheres skipped by the contact search: the supports and those just released
             ns = 0
             nl = 0
@@ -708,21 +767,13 @@ def deposit_spheres_chunk(
             for i in range(nleft):
                 skip[ns] = left[i]
                 ns += 1
-            hit, th = arc_contact(
-                ax, ay, az, P, Q, e1, e2, t0, t1, r, skip, ns, late, nl,
+            hit, ct, st = arc_contact(
+                ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
                 X, Y, Z, R, link, head, toplayer, width, cw, rmax,
             )  # fmt: skip
             if hit >= 0:
                 ev = _EV_CONTACT
                 released = -1
-                t = max(th, t0)
-            else:
-                t = t1
-            ct = math.cos(t)
-            st = math.sin(t)
-            if ev == _EV_FLOOR:
-                ct = cos_end
-                st = math.sqrt(max(0.0, 1.0 - ct * ct))
             px = wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width, True)
             py = wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width, True)
             pz = az + P[2] + Q * (ct * e1[2] + st * e2[2])
