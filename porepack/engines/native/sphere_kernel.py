@@ -205,12 +205,16 @@ def fall(
     width: float,
     cw: float,
     rmax: float,
+    best: float,
+    bj: int,
 ) -> tuple[int, float]:
-    """First contact of a sphere falling vertically from ``(px, py, pz)``.
+    """First contact of a sphere falling vertically from ``(px, py, pz)`` in one size class.
 
-    Returns ``(j, z)``: the sphere ``j`` it lands on and the height of its centre then, or
-    ``(-1, r)`` when it reaches the floor first. Spheres ``skip[:nskip]`` are ignored (those
-    it just left).
+    ``head``, ``coltop``, ``cw`` and ``rmax`` are the grid of one class of settled spheres
+    and its largest radius; ``(bj, best)`` is the highest contact found so far (``(-1,
+    -inf)`` at first). Returns the highest contact ``(j, z)`` with this class included: the
+    sphere it lands on and the height of its centre then. Spheres ``skip[:nskip]`` are
+    ignored (those it just left).
     """
     ncols = coltop.shape[0]
     reach = r + rmax
@@ -223,12 +227,10 @@ def fall(
             if t > top:
                 top = t
     if top < 0:
-        return -1, r
+        return bj, best
     if pz < (top + 1) * cw:
         top = int(pz // cw)
     limit = pz + HEIGHT_TOL * r
-    best = -np.inf
-    bj = -1
     for k in range(top, -1, -1):
         if best >= (k + 1) * cw + reach:
             break
@@ -257,8 +259,6 @@ def fall(
                                 best = zc
                                 bj = j
                     j = link[j]
-    if bj < 0 or best <= r:
-        return -1, r
     return bj, best
 
 
@@ -320,25 +320,32 @@ def arc_contact(
     width: float,
     cw: float,
     rmax: float,
+    bk: int,
+    bc: float,
+    bs: float,
 ) -> tuple[int, float, float]:
     """First sphere the arc ``o + P + Q (cos t e1 + sin t e2)``, ``t0 <= t <= t1``, enters.
 
     The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
     ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
-    when no sphere is entered before ``t1``. Spheres ``skip[:nskip]`` are ignored (the
+    when no sphere is entered before ``t1``, searching one size class (its grid ``head``,
+    ``cw`` and largest radius ``rmax``) on top of the earliest entry ``(bk, bc, bs)`` found
+    so far (``(-1, c1, s1)`` at first). Spheres ``skip[:nskip]`` are ignored (the
     supports of the arc and those it just left at a tangent); spheres ``late[:nlate]``
     (touched at ``t0`` and being left) count only when entered again strictly later.
     """
     ncols = head.shape[1]
     nlay = head.shape[0]
     reach = r + rmax
+    if toplayer < 0:
+        return bk, bc, bs
     xlo, xhi = _extent(ox + P[0], Q * e1[0], Q * e2[0], c0, s0, c1, s1)
     ylo, yhi = _extent(oy + P[1], Q * e1[1], Q * e2[1], c0, s0, c1, s1)
     zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], c0, s0, c1, s1)
     cx0, cx1 = _cells(xlo - reach, xhi + reach, cw, ncols)
     cy0, cy1 = _cells(ylo - reach, yhi + reach, cw, ncols)
-    k0 = max(0, int((zlo - reach) // cw))
-    k1 = min(nlay - 1, toplayer, int((zhi + reach) // cw))
+    k0 = max(0, int(math.floor((zlo - reach) / cw)))
+    k1 = min(nlay - 1, toplayer, int(math.floor((zhi + reach) / cw)))
     # the arc's bounding box relative to o
     bx0 = xlo - ox
     bx1 = xhi - ox
@@ -346,10 +353,8 @@ def arc_contact(
     by1 = yhi - oy
     bz0 = zlo - oz
     bz1 = zhi - oz
-    best = arc_key(c1 * c0 + s1 * s0, s1 * c0 - c1 * s0)
-    bc = c1
-    bs = s1
-    bk = -1
+    pz_rel = P[2] + oz
+    best = arc_key(bc * c0 + bs * s0, bs * c0 - bc * s0)
     for cy in range(cy0, cy1 + 1):
         cyw = cy % ncols
         # the periodic image of a cell's spheres the arc can reach: shifted by whole widths
@@ -360,25 +365,25 @@ def arc_contact(
             for lay in range(k0, k1 + 1):
                 k = head[lay, cyw, cxw]
                 while k >= 0:
-                    # w = P - c_k, relative to the origin o
-                    wx = sx - X[k]
-                    wy = sy - Y[k]
-                    wz = P[2] - (Z[k] - oz)
+                    # c_k - o must lie within Rk of the arc's bounding box (tested one
+                    # coordinate at a time: most candidates fail the first)
                     Rk = r + R[k]
-                    # c_k - o must lie within Rk of the arc's bounding box
+                    wx = sx - X[k]
                     qx = P[0] - wx
-                    qy = P[1] - wy
-                    qz = P[2] - wz
-                    if (
-                        qx < bx0 - Rk
-                        or qx > bx1 + Rk
-                        or qy < by0 - Rk
-                        or qy > by1 + Rk
-                        or qz < bz0 - Rk
-                        or qz > bz1 + Rk
-                    ):
+                    if qx < bx0 - Rk or qx > bx1 + Rk:
                         k = link[k]
                         continue
+                    wz = pz_rel - Z[k]
+                    qz = P[2] - wz
+                    if qz < bz0 - Rk or qz > bz1 + Rk:
+                        k = link[k]
+                        continue
+                    wy = sy - Y[k]
+                    qy = P[1] - wy
+                    if qy < by0 - Rk or qy > by1 + Rk:
+                        k = link[k]
+                        continue
+                    # w = P - c_k, relative to the origin o
                     w2 = wx * wx + wy * wy + wz * wz
                     A = 2.0 * Q * (wx * e1[0] + wy * e1[1] + wz * e1[2])
                     B = 2.0 * Q * (wx * e2[0] + wy * e2[1] + wz * e2[2])
@@ -505,31 +510,40 @@ def deposit_spheres_chunk(
     support: np.ndarray,
     events: np.ndarray,
     link: np.ndarray,
-    head: np.ndarray,
-    coltop: np.ndarray,
+    head0: np.ndarray,
+    coltop0: np.ndarray,
+    head1: np.ndarray,
+    coltop1: np.ndarray,
     n: int,
     width: float,
-    cw: float,
-    rmax: float,
+    cw0: float,
+    rmax0: float,
+    cw1: float,
+    rmax1: float,
     height: float,
     max_spheres: int,
 ) -> tuple[int, int, int, int]:
     """Deposit stream particles ``(xs, ys, rs, thetas)`` one by one onto ``n`` spheres.
 
     The state arrays ``X, Y, Z, R, support, events, link`` must have room for
-    ``n + len(xs)`` spheres. Returns ``(n, status, consumed, layers)`` as the disk kernel
+    ``n + len(xs)`` spheres. Settled spheres sit in one of two grids by size: radii up to
+    ``rmax0`` in ``head0`` (cells ``cw0`` wide), larger ones up to ``rmax1`` in ``head1``
+    (cells ``cw1``), so that a search reaches only as far as the largest sphere of each
+    class requires; with one size class the second grid stays empty. Returns ``(n, status, consumed, layers)`` as the disk kernel
     does: the new count, why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`,
     `STATUS_MAX_DISKS`, `STATUS_GRID` when particle ``consumed`` rests above the grid,
     which must grow to ``layers`` layers before the call is repeated from that particle,
     or an error `STATUS_EVENTS` / `STATUS_NAN` for particle ``consumed - 1``) and how many
     particles it took.
     """
-    ncols = coltop.shape[0]
-    toplayer = int(np.int64(-1))
-    for cy in range(ncols):
-        for cx in range(ncols):
-            if coltop[cy, cx] > toplayer:
-                toplayer = coltop[cy, cx]
+    top0 = int(np.int64(-1))
+    top1 = int(np.int64(-1))
+    for cy in range(coltop0.shape[0]):
+        for cx in range(coltop0.shape[1]):
+            top0 = max(top0, coltop0[cy, cx])
+    for cy in range(coltop1.shape[0]):
+        for cx in range(coltop1.shape[1]):
+            top1 = max(top1, coltop1[cy, cx])
     touch = np.empty(8, dtype=np.int64)  # spheres touched now
     left = np.empty(8, dtype=np.int64)  # supports just released at a tangent
     skip = np.empty(16, dtype=np.int64)
@@ -559,8 +573,16 @@ def deposit_spheres_chunk(
                 for s in range(nleft):
                     skip[s] = left[s]
                 j, zc = fall(
-                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head, coltop, width, cw, rmax
-                )
+                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head0, coltop0, width, cw0,
+                    rmax0, -np.inf, int(np.int64(-1)),
+                )  # fmt: skip
+                j, zc = fall(
+                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head1, coltop1, width, cw1,
+                    rmax1, zc, j,
+                )  # fmt: skip
+                if j < 0 or zc <= r:
+                    j = -1
+                    zc = r
                 pz = zc
                 nleft = 0
                 if j < 0:
@@ -769,7 +791,11 @@ def deposit_spheres_chunk(
                 ns += 1
             hit, ct, st = arc_contact(
                 ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                X, Y, Z, R, link, head, toplayer, width, cw, rmax,
+                X, Y, Z, R, link, head0, top0, width, cw0, rmax0, int(np.int64(-1)), cs1, sn1,
+            )  # fmt: skip
+            hit, ct, st = arc_contact(
+                ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
+                X, Y, Z, R, link, head1, top1, width, cw1, rmax1, hit, ct, st,
             )  # fmt: skip
             if hit >= 0:
                 ev = _EV_CONTACT
@@ -814,8 +840,13 @@ def deposit_spheres_chunk(
                     nt += 1
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
             return n, STATUS_NAN, p + 1, 0
+        big = r > rmax0
+        cw = cw1 if big else cw0
+        head = head1 if big else head0
+        coltop = coltop1 if big else coltop0
         lay = int(pz // cw)
         if lay >= head.shape[0]:
+            # the grid is too low: the caller grows it and calls again from this particle
             return n, STATUS_GRID, p, lay + 1
         X[n] = px
         Y[n] = py
@@ -833,18 +864,17 @@ def deposit_spheres_chunk(
         support[n, 1] = s1
         support[n, 2] = s2
         events[n] = nev
-        cx = int(px // cw)
-        cy = int(py // cw)
-        if cx >= ncols:
-            cx = ncols - 1
-        if cy >= ncols:
-            cy = ncols - 1
+        ncols = coltop.shape[0]
+        cx = min(int(px // cw), ncols - 1)
+        cy = min(int(py // cw), ncols - 1)
         link[n] = head[lay, cy, cx]
         head[lay, cy, cx] = n
         if lay > coltop[cy, cx]:
             coltop[cy, cx] = lay
-        if lay > toplayer:
-            toplayer = lay
+        if big:
+            top1 = max(top1, lay)
+        else:
+            top0 = max(top0, lay)
         n += 1
         if pz > height:
             return n, STATUS_HEIGHT, p + 1, 0

@@ -27,8 +27,35 @@ Progress = Callable[[int], None]
 
 
 @dataclass
+class _Grid:
+    """The neighbour grid of one size class: cell lists by layer and the top of each column."""
+
+    head: np.ndarray
+    coltop: np.ndarray
+    cw: float
+    rmax: float
+
+    @classmethod
+    def empty(cls, width: float, cw_min: float, rmax: float, layers: int) -> _Grid:
+        ncols = max(1, int(width // cw_min))
+        return cls(
+            head=np.full((layers, ncols, ncols), -1, dtype=np.int32),
+            coltop=np.full((ncols, ncols), -1, dtype=np.int64),
+            cw=width / ncols,
+            rmax=rmax,
+        )
+
+    def grow(self, layers: int) -> None:
+        """Give the grid at least ``layers`` layers (twice as many as now, or more)."""
+        old = self.head.shape[0]
+        grown = np.full((max(2 * old, layers), *self.head.shape[1:]), -1, dtype=self.head.dtype)
+        grown[:old] = self.head
+        self.head = grown
+
+
+@dataclass
 class _State:
-    """Growable kernel state: sphere arrays and the neighbour grid."""
+    """Growable kernel state: sphere arrays and the grids of the small and the large spheres."""
 
     X: np.ndarray
     Y: np.ndarray
@@ -37,11 +64,11 @@ class _State:
     support: np.ndarray
     events: np.ndarray
     link: np.ndarray
-    head: np.ndarray
-    coltop: np.ndarray
+    small: _Grid
+    large: _Grid
 
     @classmethod
-    def empty(cls, capacity: int, ncols: int, nlayers: int) -> _State:
+    def empty(cls, capacity: int, small: _Grid, large: _Grid) -> _State:
         return cls(
             X=np.empty(capacity),
             Y=np.empty(capacity),
@@ -50,16 +77,9 @@ class _State:
             support=np.empty((capacity, 3), dtype=np.int32),
             events=np.empty(capacity, dtype=np.int32),
             link=np.empty(capacity, dtype=np.int32),
-            head=np.full((nlayers, ncols, ncols), -1, dtype=np.int32),
-            coltop=np.full((ncols, ncols), -1, dtype=np.int64),
+            small=small,
+            large=large,
         )
-
-    def grow_layers(self, layers: int) -> None:
-        """Give the grid at least ``layers`` layers (twice as many as now, or more)."""
-        old = self.head.shape[0]
-        grown = np.full((max(2 * old, layers), *self.head.shape[1:]), -1, dtype=self.head.dtype)
-        grown[:old] = self.head
-        self.head = grown
 
     def reserve(self, n: int, capacity: int) -> None:
         """Grow the sphere arrays to ``capacity`` keeping the first ``n`` entries."""
@@ -72,6 +92,12 @@ class _State:
             setattr(self, name, new)
 
 
+#: Radii above ``SPLIT * rmax`` go in the grid of the large spheres when the smallest
+#: radius is below it: a search then reaches only ``r + SPLIT * rmax`` into the many
+#: small spheres of a wide PSD.
+SPLIT = 0.5
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     out = np.array(a, copy=True)
     out.setflags(write=False)
@@ -82,6 +108,7 @@ def _run(
     source: ChunkSource,
     *,
     length: int | None,
+    rmin: float,
     rmax: float,
     mean_volume: float,
     box: Box,
@@ -93,16 +120,23 @@ def _run(
     width = box.width
     if cell_width is not None:
         cell_width = check_positive("cell_width", cell_width)
-    cw_min = 2.0 * rmax if cell_width is None else cell_width
-    ncols = max(1, int(width // cw_min))
-    cw = width / ncols
+    scale = 1.0 if cell_width is None else cell_width / (2.0 * rmax)
     # a dense pack (packing fraction 0.74) of the target height bounds the sphere count
     estimate = 0.75 * width * width * (height + 2.0 * rmax) / mean_volume + 16.0
     limit = max_spheres if length is None else min(max_spheres, length)
     capacity = max(16, int(min(float(limit), estimate)))
-    layers = (height + 2.0 * rmax) / cw + 1.0
-    nlayers = max(1, int(min(layers, float(capacity // (ncols * ncols) + 2))))
-    state = _State.empty(capacity, ncols, nlayers)
+
+    def grid(r_class: float, count: int) -> _Grid:
+        cw_min = 2.0 * r_class * scale
+        layers = (height + 2.0 * rmax) / cw_min + 1.0
+        cells = max(1, int(width // cw_min)) ** 2
+        return _Grid.empty(width, cw_min, r_class, max(1, int(min(layers, count // cells + 2))))
+
+    if rmin < SPLIT * rmax:
+        small, large = grid(SPLIT * rmax, capacity), grid(rmax, capacity)
+    else:
+        small, large = grid(rmax, capacity), _Grid.empty(width, width, rmax, 1)
+    state = _State.empty(capacity, small, large)
     n = 0
     taken = 0
     while True:
@@ -113,14 +147,15 @@ def _run(
         xs, ys, rs, thetas = source(taken, count)
         if n + count > state.X.shape[0]:
             state.reserve(n, min(limit, max(2 * state.X.shape[0], n + count)))
+        g0, g1 = state.small, state.large
         n, status, consumed, need = kernel.deposit_spheres_chunk(
             xs, ys, rs, thetas, state.X, state.Y, state.Z, state.R, state.support,
-            state.events, state.link, state.head, state.coltop, n, width, cw, rmax, height,
-            max_spheres,
+            state.events, state.link, g0.head, g0.coltop, g1.head, g1.coltop, n, width,
+            g0.cw, g0.rmax, g1.cw, g1.rmax, height, max_spheres,
         )  # fmt: skip
         taken += consumed
-        if status == kernel.STATUS_GRID:  # rare: a sphere above the grid; it goes again
-            state.grow_layers(need)
+        if status == kernel.STATUS_GRID:  # rare: a sphere above its grid; it goes again
+            (g1 if rs[consumed] > g0.rmax else g0).grow(need)
             continue
         if progress is not None:
             progress(n)
@@ -202,6 +237,7 @@ def deposit_sphere_stream(
     n, stop, state = _run(
         stream.take,
         length=None,
+        rmin=psd.rmin,
         rmax=psd.rmax,
         mean_volume=mean_volume,
         box=box,
@@ -254,6 +290,7 @@ def deposit_sphere_sequence(
     n, stop, state = _run(
         source,
         length=xs.size,
+        rmin=float(rs.min()),
         rmax=rmax,
         mean_volume=4.0 / 3.0 * math.pi * float(np.mean(rs**3)),
         box=box,
