@@ -158,10 +158,10 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 dz = 0.0
             if size < 3:
                 for k in range(m):
-                    if not (mask >> k & 1):
-                        if nrm[k, 0] * dx + nrm[k, 1] * dy + nrm[k, 2] * dz < -ADM_TOL:
-                            valid = False
-                            break
+                    inward = nrm[k, 0] * dx + nrm[k, 1] * dy + nrm[k, 2] * dz < -ADM_TOL
+                    if inward and not (mask >> k & 1):
+                        valid = False
+                        break
             if valid:
                 best_mask = mask
                 bdx = dx
@@ -344,8 +344,8 @@ def arc_contact(
     zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], c0, s0, c1, s1)
     cx0, cx1 = _cells(xlo - reach, xhi + reach, cw, ncols)
     cy0, cy1 = _cells(ylo - reach, yhi + reach, cw, ncols)
-    k0 = max(0, int(math.floor((zlo - reach) / cw)))
-    k1 = min(nlay - 1, toplayer, int(math.floor((zhi + reach) / cw)))
+    k0 = max(0, math.floor((zlo - reach) / cw))
+    k1 = min(nlay - 1, toplayer, math.floor((zhi + reach) / cw))
     # the arc's bounding box relative to o
     bx0 = xlo - ox
     bx1 = xhi - ox
@@ -529,12 +529,13 @@ def deposit_spheres_chunk(
     ``n + len(xs)`` spheres. Settled spheres sit in one of two grids by size: radii up to
     ``rmax0`` in ``head0`` (cells ``cw0`` wide), larger ones up to ``rmax1`` in ``head1``
     (cells ``cw1``), so that a search reaches only as far as the largest sphere of each
-    class requires; with one size class the second grid stays empty. Returns ``(n, status, consumed, layers)`` as the disk kernel
-    does: the new count, why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`,
-    `STATUS_MAX_DISKS`, `STATUS_GRID` when particle ``consumed`` rests above the grid,
-    which must grow to ``layers`` layers before the call is repeated from that particle,
-    or an error `STATUS_EVENTS` / `STATUS_NAN` for particle ``consumed - 1``) and how many
-    particles it took.
+    class requires; with one size class the second grid stays empty.
+
+    Returns ``(n, status, consumed, layers)`` as the disk kernel does: the new count, why it
+    returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_DISKS`, `STATUS_GRID` when
+    particle ``consumed`` rests above the grid of its class, which must grow to ``layers``
+    layers before the call is repeated from that particle, or an error `STATUS_EVENTS` /
+    `STATUS_NAN` for particle ``consumed - 1``) and how many particles it took.
     """
     top0 = int(np.int64(-1))
     top1 = int(np.int64(-1))
@@ -714,17 +715,16 @@ def deposit_spheres_chunk(
                 ty = e2[1]
                 blocked = False
                 for i in range(m):
-                    if not (mask >> i & 1):
-                        if nrm[i, 0] * tx + nrm[i, 1] * ty < -ADM_TOL:
-                            blocked = True
+                    if nrm[i, 0] * tx + nrm[i, 1] * ty < -ADM_TOL and not (mask >> i & 1):
+                        blocked = True
                 if blocked:
                     e2[0] = -tx
                     e2[1] = -ty
                     blocked = False
                     for i in range(m):
-                        if not (mask >> i & 1):
-                            if nrm[i, 0] * e2[0] + nrm[i, 1] * e2[1] < -ADM_TOL:
-                                blocked = True
+                        into = nrm[i, 0] * e2[0] + nrm[i, 1] * e2[1] < -ADM_TOL
+                        if into and not (mask >> i & 1):
+                            blocked = True
                     if blocked:
                         # held from both sides: at rest on its supports and a blocker
                         s0 = a
