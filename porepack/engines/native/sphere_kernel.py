@@ -79,6 +79,18 @@ _EV_BOTTOM = 3
 
 
 @njit(cache=True, error_model="numpy")
+def _image(d: float, width: float) -> float:
+    """Minimum-image difference in a periodic direction (`porepack.domain.minimum_image`)."""
+    return minimum_image(d, width, True)
+
+
+@njit(cache=True, error_model="numpy")
+def _wrap(x: float, width: float) -> float:
+    """A periodic coordinate wrapped into ``[0, width)`` (`porepack.domain.wrap`)."""
+    return wrap(x, width, True)
+
+
+@njit(cache=True, error_model="numpy")
 def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
     """Steepest admissible descent for ``m <= 4`` contact normals ``nrm[:m]``.
 
@@ -177,7 +189,7 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
     return best_mask, bdx, bdy, bdz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _cells(lo: float, hi: float, cw: float, n: int) -> tuple[int, int]:
     """Cell index range ``[c0, c1]`` (unwrapped) covering ``[lo, hi]``, at most ``n`` cells."""
     c0 = math.floor(lo / cw)
@@ -229,7 +241,7 @@ def fall(
     if top < 0:
         return bj, best
     if pz < (top + 1) * cw:
-        top = int(pz // cw)
+        top = math.floor(pz / cw)
     limit = pz + HEIGHT_TOL * r
     for k in range(top, -1, -1):
         if best >= (k + 1) * cw + reach:
@@ -262,7 +274,7 @@ def fall(
     return bj, best
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _extent(
     p: float, a1: float, a2: float, c0: float, s0: float, c1: float, s1: float
 ) -> tuple[float, float]:
@@ -282,7 +294,7 @@ def _extent(
     return lo, hi
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def arc_key(cd: float, sd: float) -> float:
     """Monotone stand-in for the angle ``d`` in ``[0, pi]`` from ``(cos d, sin d)``.
 
@@ -447,14 +459,14 @@ def settle_on_three(
     answer; returns the point unchanged if the three centres are degenerate.
     """
     # coordinates relative to the current point
-    ax = minimum_image(X[i0] - px, width, True)
-    ay = minimum_image(Y[i0] - py, width, True)
+    ax = _image(X[i0] - px, width)
+    ay = _image(Y[i0] - py, width)
     az = Z[i0] - pz
-    bx = minimum_image(X[i1] - px, width, True)
-    by = minimum_image(Y[i1] - py, width, True)
+    bx = _image(X[i1] - px, width)
+    by = _image(Y[i1] - py, width)
     bz = Z[i1] - pz
-    cx = minimum_image(X[i2] - px, width, True)
-    cy = minimum_image(Y[i2] - py, width, True)
+    cx = _image(X[i2] - px, width)
+    cy = _image(Y[i2] - py, width)
     cz = Z[i2] - pz
     ra = r + R[i0]
     rb = r + R[i1]
@@ -488,13 +500,290 @@ def settle_on_three(
         uz -= (m2 * fa + n2 * fb + o2 * fc) / det
     if not (abs(ux) + abs(uy) + abs(uz) <= 1e-6 * r):
         return px, py, pz
-    return wrap(px + ux, width, True), wrap(py + uy, width, True), pz + uz
+    return _wrap(px + ux, width), _wrap(py + uy, width), pz + uz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _unit_h(x: float, y: float) -> tuple[float, float, float]:
     n = math.sqrt(x * x + y * y)
     return x / n, y / n, n
+
+
+_MOVE = 0
+_BOTTOM = 1
+_DEGENERATE = 2
+
+
+@njit(cache=True, error_model="numpy")
+def _circle(
+    a: int,
+    b: int,
+    vx: float,
+    vy: float,
+    vz: float,
+    r: float,
+    balance: bool,
+    thx: float,
+    thy: float,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    width: float,
+    P: np.ndarray,
+    e1: np.ndarray,
+    e2: np.ndarray,
+) -> tuple[int, float, float, float, float]:
+    """The arc of a roll on ``a`` (``b < 0``) or in the groove of ``a`` and ``b``.
+
+    ``(vx, vy, vz)`` is the centre relative to ``a``. Fills ``P`` (the circle's centre
+    relative to ``a``), ``e1`` and ``e2`` (``e2`` horizontal, pointing downhill) and
+    returns ``(code, Q, rel_a, rel_b, forced)``: `_MOVE`, `_BOTTOM` (a balance at the
+    lowest point of a groove) or `_DEGENERATE` (a vertical groove axis); the circle's
+    radius; the values of ``cos t`` where the forces on ``a`` and ``b`` vanish (-2: never);
+    and +-1 when a balance is left in the stream's direction ``(thx, thy)`` (else 0).
+    """
+    Ra = r + R[a]
+    forced = 0.0
+    if b < 0:
+        hx, hy, rho = _unit_h(vx, vy)
+        if balance or rho <= 1e-10 * Ra:
+            hx = thx
+            hy = thy
+            forced = 1.0
+        P[0] = 0.0
+        P[1] = 0.0
+        P[2] = 0.0
+        e1[0] = 0.0
+        e1[1] = 0.0
+        e1[2] = 1.0
+        e2[0] = hx
+        e2[1] = hy
+        e2[2] = 0.0
+        # the force on a falls to zero at its equator
+        return _MOVE, Ra, 0.0, -2.0, forced
+    Rb = r + R[b]
+    bx = _image(X[b] - X[a], width)
+    by = _image(Y[b] - Y[a], width)
+    bz = Z[b] - Z[a]
+    D = math.sqrt(bx * bx + by * by + bz * bz)
+    ux = bx / D
+    uy = by / D
+    uz = bz / D
+    sa = (Ra * Ra - Rb * Rb + D * D) / (2.0 * D)
+    Q = math.sqrt(max(0.0, Ra * Ra - sa * sa))
+    P[0] = sa * ux
+    P[1] = sa * uy
+    P[2] = sa * uz
+    sw = math.sqrt(ux * ux + uy * uy)
+    if sw <= 1e-12:
+        return _DEGENERATE, Q, -2.0, -2.0, 0.0
+    # e1: the upward direction in the circle's plane; e2 = u x e1, horizontal
+    e1[0] = -uz * ux / sw
+    e1[1] = -uz * uy / sw
+    e1[2] = sw
+    e2[0] = -uy / sw
+    e2[1] = ux / sw
+    e2[2] = 0.0
+    wx = vx - P[0]
+    wy = vy - P[1]
+    wz = vz - P[2]
+    cs = wx * e1[0] + wy * e1[1] + wz * e1[2]
+    sn = wx * e2[0] + wy * e2[1]
+    if balance:
+        if cs < 0.0:
+            return _BOTTOM, Q, -2.0, -2.0, 0.0
+        # the top of the groove circle: leave it on the stream's side
+        forced = 1.0 if thx * e2[0] + thy * e2[1] >= 0.0 else -1.0
+        sn = 0.0
+    if sn < 0.0 or forced < 0.0:
+        e2[0] = -e2[0]
+        e2[1] = -e2[1]
+    # force on a (b): alpha + beta cos t, positive now; zero at cos t = -alpha/beta
+    cg = (sa * (sa - D) + Q * Q) / (Ra * Rb)
+    al_a = sa * uz / Ra - cg * (sa - D) * uz / Rb
+    be_a = Q * sw * (1.0 / Ra - cg / Rb)
+    al_b = (sa - D) * uz / Rb - cg * sa * uz / Ra
+    be_b = Q * sw * (1.0 / Rb - cg / Ra)
+    rel_a = -al_a / be_a if be_a > 0.0 else -2.0
+    rel_b = -al_b / be_b if be_b > 0.0 else -2.0
+    return _MOVE, Q, rel_a, rel_b, forced
+
+
+@njit(cache=True, error_model="numpy")
+def _held(nrm: np.ndarray, m: int, mask: int, e2: np.ndarray) -> bool:
+    """Leave a balance along ``e2``, or ``-e2`` if that moves into a touched sphere.
+
+    Flips ``e2`` when needed; True when both ways are blocked (the sphere is held).
+    """
+    for flip in range(2):
+        blocked = False
+        for i in range(m):
+            into = nrm[i, 0] * e2[0] + nrm[i, 1] * e2[1] < -ADM_TOL
+            if into and not (mask >> i & 1):
+                blocked = True
+        if not blocked:
+            return False
+        if flip == 0:
+            e2[0] = -e2[0]
+            e2[1] = -e2[1]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _arc_ends(
+    vx: float,
+    vy: float,
+    vz: float,
+    r: float,
+    az: float,
+    P: np.ndarray,
+    Q: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    rel_a: float,
+    rel_b: float,
+) -> tuple[float, float, float, float, int, int]:
+    """Start and end of an arc before any contact: ``(cos t0, sin t0, cos t1, sin t1, ev,
+    which)``, the end being the floor, a force vanishing (``which`` 0 for ``a``, 1 for
+    ``b``, else -1) or the circle's lowest point."""
+    wx = vx - P[0]
+    wy = vy - P[1]
+    wz = vz - P[2]
+    # where the arc starts: (cos t0, sin t0) with sin t0 >= 0 (e2 points downhill)
+    cs0 = wx * e1[0] + wy * e1[1] + wz * e1[2]
+    sn0 = wx * e2[0] + wy * e2[1] + wz * e2[2]
+    h0 = math.sqrt(cs0 * cs0 + sn0 * sn0)
+    if h0 > 0.0:
+        cs0 /= h0
+        sn0 /= h0
+    else:
+        cs0 = 1.0
+        sn0 = 0.0
+    if sn0 < 0.0:
+        sn0 = 0.0
+        cs0 = 1.0 if cs0 >= 0.0 else -1.0
+    cos_end = -1.0
+    ev = _EV_BOTTOM
+    which = -1
+    cz = Q * e1[2]
+    if cz > 0.0:
+        cf = (r - az - P[2]) / cz
+        if cf > cos_end:
+            cos_end = cf
+            ev = _EV_FLOOR
+    if rel_a > cos_end and rel_a < cs0 + 1e-15:
+        cos_end = rel_a
+        ev = _EV_RELEASE
+        which = 0
+    if rel_b > cos_end and rel_b < cs0 + 1e-15:
+        cos_end = rel_b
+        ev = _EV_RELEASE
+        which = 1
+    if cos_end >= cs0:
+        return cs0, sn0, cs0, sn0, ev, which
+    return cs0, sn0, cos_end, math.sqrt(max(0.0, 1.0 - cos_end * cos_end)), ev, which
+
+
+@njit(cache=True, error_model="numpy")
+def _retouch(
+    touch: np.ndarray,
+    nt: int,
+    left: np.ndarray,
+    released: int,
+    a: int,
+    b: int,
+    hit: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    width: float,
+) -> tuple[int, int]:
+    """The spheres touched after an event: the supports kept, the others still in contact,
+    the sphere ``hit`` (if any); the released support goes to ``left``. Returns
+    ``(nt, nleft)``."""
+    nleft = 0
+    keep = 0
+    for i in range(nt):
+        k = touch[i]
+        if k == released:
+            left[nleft] = k
+            nleft += 1
+            continue
+        if k != a and k != b:
+            ddx = _image(px - X[k], width)
+            ddy = _image(py - Y[k], width)
+            ddz = pz - Z[k]
+            Rk = r + R[k]
+            if ddx * ddx + ddy * ddy + ddz * ddz > (Rk * (1.0 + TOUCH_TOL)) ** 2:
+                continue
+        touch[keep] = k
+        keep += 1
+    if hit >= 0 and keep < touch.shape[0]:
+        for i in range(keep):
+            if touch[i] == hit:
+                return keep, nleft
+        touch[keep] = hit
+        keep += 1
+    return keep, nleft
+
+
+@njit(cache=True, error_model="numpy")
+def _store(
+    n: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    s0: int,
+    s1: int,
+    s2: int,
+    nev: int,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    support: np.ndarray,
+    events: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    coltop: np.ndarray,
+    cw: float,
+) -> int:
+    """Record sphere ``n`` at rest and file it in its grid; returns its layer, or minus the
+    number of layers the grid needs when it is too low (nothing is written then)."""
+    lay = math.floor(pz / cw)
+    if lay >= head.shape[0]:
+        return -(lay + 1)
+    X[n] = px
+    Y[n] = py
+    Z[n] = pz
+    R[n] = r
+    # supports in increasing index order, NONE last
+    if s1 != _NONE and s0 > s1:
+        s0, s1 = s1, s0
+    if s2 != _NONE:
+        if s1 > s2:
+            s1, s2 = s2, s1
+        if s0 > s1:
+            s0, s1 = s1, s0
+    support[n, 0] = s0
+    support[n, 1] = s1
+    support[n, 2] = s2
+    events[n] = nev
+    ncols = coltop.shape[0]
+    cx = min(math.floor(px / cw), ncols - 1)
+    cy = min(math.floor(py / cw), ncols - 1)
+    link[n] = head[lay, cy, cx]
+    head[lay, cy, cx] = n
+    if lay > coltop[cy, cx]:
+        coltop[cy, cx] = lay
+    return lay
 
 
 @njit(cache=True, error_model="numpy")
@@ -596,8 +885,8 @@ def deposit_spheres_chunk(
             for i in range(m):
                 k = touch[i]
                 Rk = r + R[k]
-                nrm[i, 0] = minimum_image(px - X[k], width, True) / Rk
-                nrm[i, 1] = minimum_image(py - Y[k], width, True) / Rk
+                nrm[i, 0] = _image(px - X[k], width) / Rk
+                nrm[i, 1] = _image(py - Y[k], width) / Rk
                 nrm[i, 2] = (pz - Z[k]) / Rk
             mask, dx, dy, dz = project(nrm, m)
             na = 0
@@ -636,145 +925,34 @@ def deposit_spheres_chunk(
             ax = X[a]
             ay = Y[a]
             az = Z[a]
-            vx = minimum_image(px - ax, width, True)
-            vy = minimum_image(py - ay, width, True)
+            vx = _image(px - ax, width)
+            vy = _image(py - ay, width)
             vz = pz - az
-            Ra = r + R[a]
-            forced = 0.0  # +1 / -1: a balance left in the stream's direction
-            if na == 1:
-                hx, hy, rho = _unit_h(vx, vy)
-                if balance or rho <= 1e-10 * Ra:
-                    hx = thx
-                    hy = thy
-                    forced = 1.0
-                P[0] = 0.0
-                P[1] = 0.0
-                P[2] = 0.0
-                Q = Ra
-                e1[0] = 0.0
-                e1[1] = 0.0
-                e1[2] = 1.0
-                e2[0] = hx
-                e2[1] = hy
-                e2[2] = 0.0
-                # the force on a falls to zero at its equator
-                rel_a = 0.0
-                rel_b = -2.0
-            else:
-                Rb = r + R[b]
-                bx = minimum_image(X[b] - ax, width, True)
-                by = minimum_image(Y[b] - ay, width, True)
-                bz = Z[b] - az
-                D = math.sqrt(bx * bx + by * by + bz * bz)
-                ux = bx / D
-                uy = by / D
-                uz = bz / D
-                sa = (Ra * Ra - Rb * Rb + D * D) / (2.0 * D)
-                Q = math.sqrt(max(0.0, Ra * Ra - sa * sa))
-                P[0] = sa * ux
-                P[1] = sa * uy
-                P[2] = sa * uz
-                sw = math.sqrt(ux * ux + uy * uy)
-                if sw <= 1e-12:
-                    return n, STATUS_NAN, p + 1, 0
-                # e1: the upward direction in the circle's plane; e2 = u x e1, horizontal
-                e1[0] = -uz * ux / sw
-                e1[1] = -uz * uy / sw
-                e1[2] = sw
-                e2[0] = -uy / sw
-                e2[1] = ux / sw
-                e2[2] = 0.0
-                wx = vx - P[0]
-                wy = vy - P[1]
-                wz = vz - P[2]
-                cs = wx * e1[0] + wy * e1[1] + wz * e1[2]
-                sn = wx * e2[0] + wy * e2[1]
-                if balance:
-                    if cs < 0.0:
-                        # the lowest point of the groove: at rest on two
-                        s0 = min(a, b)
-                        s1 = max(a, b)
-                        break
-                    # the top of the groove circle: leave it on the stream's side
-                    forced = 1.0 if thx * e2[0] + thy * e2[1] >= 0.0 else -1.0
-                    sn = 0.0
-                if sn < 0.0 or forced < 0.0:
-                    e2[0] = -e2[0]
-                    e2[1] = -e2[1]
-                # force on a (b): alpha + beta cos t, positive now; zero at cos t = -alpha/beta
-                cg = (sa * (sa - D) + Q * Q) / (Ra * Rb)
-                al_a = sa * uz / Ra - cg * (sa - D) * uz / Rb
-                be_a = Q * sw * (1.0 / Ra - cg / Rb)
-                al_b = (sa - D) * uz / Rb - cg * sa * uz / Ra
-                be_b = Q * sw * (1.0 / Rb - cg / Ra)
-                rel_a = -al_a / be_a if be_a > 0.0 else -2.0
-                rel_b = -al_b / be_b if be_b > 0.0 else -2.0
-            if forced != 0.0:
-                # a balance: the forced direction must not move into a touched sphere
-                tx = e2[0]
-                ty = e2[1]
-                blocked = False
+            code, Q, rel_a, rel_b, forced = _circle(
+                a, b, vx, vy, vz, r, balance, thx, thy, X, Y, Z, R, width, P, e1, e2
+            )
+            if code == _BOTTOM:
+                s0 = min(a, b)
+                s1 = max(a, b)
+                break
+            if code == _DEGENERATE:
+                return n, STATUS_NAN, p + 1, 0
+            if forced != 0.0 and _held(nrm, m, mask, e2):
+                # held from both sides: at rest on its supports and a blocker
+                s0 = a
+                s1 = b if b >= 0 else _NONE
                 for i in range(m):
-                    if nrm[i, 0] * tx + nrm[i, 1] * ty < -ADM_TOL and not (mask >> i & 1):
-                        blocked = True
-                if blocked:
-                    e2[0] = -tx
-                    e2[1] = -ty
-                    blocked = False
-                    for i in range(m):
-                        into = nrm[i, 0] * e2[0] + nrm[i, 1] * e2[1] < -ADM_TOL
-                        if into and not (mask >> i & 1):
-                            blocked = True
-                    if blocked:
-                        # held from both sides: at rest on its supports and a blocker
-                        s0 = a
-                        s1 = b if b >= 0 else _NONE
-                        for i in range(m):
-                            k = touch[i]
-                            if k != a and k != b:
-                                if s1 == _NONE:
-                                    s1 = k
-                                elif s2 == _NONE:
-                                    s2 = k
-                        break
-            wx = vx - P[0]
-            wy = vy - P[1]
-            wz = vz - P[2]
-            # where the arc starts: (cos t0, sin t0) with sin t0 >= 0 (e2 points downhill)
-            cs0 = wx * e1[0] + wy * e1[1] + wz * e1[2]
-            sn0 = wx * e2[0] + wy * e2[1] + wz * e2[2]
-            h0 = math.sqrt(cs0 * cs0 + sn0 * sn0)
-            if h0 > 0.0:
-                cs0 /= h0
-                sn0 /= h0
-            else:
-                cs0 = 1.0
-                sn0 = 0.0
-            if sn0 < 0.0:
-                sn0 = 0.0
-                cs0 = 1.0 if cs0 >= 0.0 else -1.0
-            # the end of the arc before any contact: floor, a release, or the lowest point
-            cos_end = -1.0
-            ev = _EV_BOTTOM
-            released = -1
-            cz = Q * e1[2]
-            if cz > 0.0:
-                cf = (r - az - P[2]) / cz
-                if cf > cos_end:
-                    cos_end = cf
-                    ev = _EV_FLOOR
-            for which in range(2):
-                rel = rel_a if which == 0 else rel_b
-                if rel > cos_end and rel < cs0 + 1e-15:
-                    cos_end = rel
-                    ev = _EV_RELEASE
-                    released = a if which == 0 else b
-            if cos_end >= cs0:
-                cs1 = cs0
-                sn1 = sn0
-            else:
-                cs1 = cos_end
-                sn1 = math.sqrt(max(0.0, 1.0 - cs1 * cs1))
+                    k = touch[i]
+                    if k != a and k != b:
+                        if s1 == _NONE:
+                            s1 = k
+                        elif s2 == _NONE:
+                            s2 = k
+                break
+            cs0, sn0, cs1, sn1, ev, which = _arc_ends(
+                vx, vy, vz, r, az, P, Q, e1, e2, rel_a, rel_b
+            )
+            released = a if which == 0 else (b if which == 1 else -1)
             # spheres skipped by the contact search: the supports and those just released
             ns = 0
             nl = 0
@@ -800,8 +978,8 @@ def deposit_spheres_chunk(
             if hit >= 0:
                 ev = _EV_CONTACT
                 released = -1
-            px = wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width, True)
-            py = wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width, True)
+            px = _wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width)
+            py = _wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width)
             pz = az + P[2] + Q * (ct * e1[2] + st * e2[2])
             if ev == _EV_FLOOR:
                 pz = r
@@ -811,66 +989,19 @@ def deposit_spheres_chunk(
                 s0 = min(a, b)
                 s1 = max(a, b)
                 break
-            # the spheres still touched: the supports kept, the others still in contact
-            nleft = 0
-            keep = 0
-            for i in range(nt):
-                k = touch[i]
-                if k == released:
-                    left[nleft] = k
-                    nleft += 1
-                    continue
-                if k != a and k != b:
-                    ddx = minimum_image(px - X[k], width, True)
-                    ddy = minimum_image(py - Y[k], width, True)
-                    ddz = pz - Z[k]
-                    Rk = r + R[k]
-                    if ddx * ddx + ddy * ddy + ddz * ddz > (Rk * (1.0 + TOUCH_TOL)) ** 2:
-                        continue
-                touch[keep] = k
-                keep += 1
-            nt = keep
-            if ev == _EV_CONTACT:
-                known = False
-                for i in range(nt):
-                    if touch[i] == hit:
-                        known = True
-                if not known and nt < 8:
-                    touch[nt] = hit
-                    nt += 1
+            nt, nleft = _retouch(
+                touch, nt, left, released, a, b, hit, px, py, pz, r, X, Y, Z, R, width
+            )
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
             return n, STATUS_NAN, p + 1, 0
         big = r > rmax0
-        cw = cw1 if big else cw0
-        head = head1 if big else head0
-        coltop = coltop1 if big else coltop0
-        lay = int(pz // cw)
-        if lay >= head.shape[0]:
+        lay = _store(
+            n, px, py, pz, r, s0, s1, s2, nev, X, Y, Z, R, support, events, link,
+            head1 if big else head0, coltop1 if big else coltop0, cw1 if big else cw0,
+        )  # fmt: skip
+        if lay < 0:
             # the grid is too low: the caller grows it and calls again from this particle
-            return n, STATUS_GRID, p, lay + 1
-        X[n] = px
-        Y[n] = py
-        Z[n] = pz
-        R[n] = r
-        # supports in increasing index order, NONE last
-        if s1 != _NONE and s0 > s1:
-            s0, s1 = s1, s0
-        if s2 != _NONE:
-            if s1 > s2:
-                s1, s2 = s2, s1
-            if s0 > s1:
-                s0, s1 = s1, s0
-        support[n, 0] = s0
-        support[n, 1] = s1
-        support[n, 2] = s2
-        events[n] = nev
-        ncols = coltop.shape[0]
-        cx = min(int(px // cw), ncols - 1)
-        cy = min(int(py // cw), ncols - 1)
-        link[n] = head[lay, cy, cx]
-        head[lay, cy, cx] = n
-        if lay > coltop[cy, cx]:
-            coltop[cy, cx] = lay
+            return n, STATUS_GRID, p, -lay
         if big:
             top1 = max(top1, lay)
         else:
