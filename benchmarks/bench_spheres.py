@@ -47,14 +47,13 @@ def main() -> None:
     rows = []
     for s in args.s:
         stream = _sphere_stream(s)
-        rmax = stream.psd.rmax
         x, y, r, theta = stream.take(0, max(args.sizes))
-        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX, rmax)
+        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX)
         base = None
         for n in args.sizes:
             best, events, _ = min(
                 (
-                    sphere_kernel_seconds(x[:n], y[:n], r[:n], theta[:n], SPHERE_BOX, rmax)
+                    sphere_kernel_seconds(x[:n], y[:n], r[:n], theta[:n], SPHERE_BOX)
                     for _ in range(args.repeat)
                 ),
                 key=lambda item: item[0],

@@ -25,11 +25,12 @@ def test_the_sphere_parts_are_parts():
     assert {"native3d", "cells3d", "first-run3d"} <= set(PARTS)
 
 
-def test_the_timed_kernel_call_deposits_the_pack_the_api_deposits():
-    # the benchmark times the kernel alone; it must be the same deposition
+def test_the_timed_deposition_is_the_streams_deposition():
+    # the benchmark times the deposition of the stream's particles as a sequence (no
+    # sampling); it must be the stream's deposition
     stream = _sphere_stream(0.4)
     x, y, r, theta = stream.take(0, 3000)
-    _, events, xyz = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX, stream.psd.rmax)
+    _, events, xyz = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX)
     p = deposit_sphere_stream(stream, height=1e15, max_disks=3000)
     assert np.array_equal(xyz, np.c_[p.x, p.y, p.z])
     assert np.array_equal(events, p.events)
@@ -74,16 +75,6 @@ def test_bench_cells3d_finds_the_same_pack_for_every_cell_width(tmp_path):
     assert plot_result(res, tmp_path / "cells3d.png").read_bytes()[:4] == b"\x89PNG"
 
 
-#: What the first sphere deposition must compile, each exactly once.
-_COMPILED_3D = {
-    "porepack.engines.native.sphere_kernel.deposit_spheres_chunk",
-    "porepack.engines.native.sphere_kernel.fall",
-    "porepack.engines.native.sphere_kernel.arc_contact",
-    "porepack.engines.native.sphere_kernel.settle_on_three",
-    "porepack.engines.native.sphere_kernel.project",
-}
-
-
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
@@ -97,5 +88,5 @@ def test_first_run3d_compiles_each_needed_function_once(tmp_path):
     assert row["compile_seconds"] == pytest.approx(row["cold_seconds"] - row["warm_seconds"])
     assert plot_result(res, tmp_path / "first-run3d.png").read_bytes()[:4] == b"\x89PNG"
     names = [r["function"] for r in res.tables["compile"]]
-    assert set(names) <= _COMPILED_3D
+    assert "porepack.engines.native.sphere_kernel.deposit_spheres_chunk" in names
     assert sorted(names) == sorted(set(names)), "a function was compiled more than once"

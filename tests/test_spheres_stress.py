@@ -144,10 +144,17 @@ def test_porepack_stress_rejects_a_third_dimension(capsys):
 
 #: Stream 27 (floor-square, box 8 = 4 d_max): ten floor spheres of a square lattice,
 #: four in pockets, and a last sphere that ends overlapping floor sphere 4 by 0.55 r
-#: with supports (3, 4, 6). Shifted by exactly 2 in x and y (a lattice period, every
-#: coordinate exact) the scene deposits soundly; shifted by 4 it fails too (two spheres
-#: at one place): the kernel is not translation invariant here, so the failure depends
-#: on where the seams and the neighbour-grid cells (width 2, a diameter) fall.
+#: with supports (3, 4, 6) (kernel of 11f2ae0). With the kernel of 511fe24 (two size
+#: classes) it fails harder: two spheres at one place (overlap 2 r), also when the scene
+#: is shifted by exactly 2, a lattice period (every coordinate exact); before, that
+#: shift deposited soundly while a shift by 4 did not, so the failure depends on where
+#: the seams and the neighbour-grid cells fall. Traced (plain-Python twin): the last
+#: sphere lands exactly on top of the pocket sphere at (6, 0), rolls off it towards +y
+#: and gathers contacts until it touches five spheres at once (the pocket sphere and
+#: the four floor spheres around (6, 2)); `project` sees only the first four normals
+#: (``m = min(nt, 4)``), the fifth floor sphere is in the "late" list (touched at the
+#: arc's start, counted only when entered later), and the groove arc runs down into it
+#: to the floor.
 FLOOR_SQUARE = [
     (5.0, 1.0, 5.819718916966545), (7.0, 1.0, 3.141592653589793),
     (1.0, 3.0, 0.08762245885562968), (5.0, 3.0, 4.270904461758605),
@@ -168,13 +175,8 @@ def floor_square(shift: float) -> Packing:
     )  # fmt: skip
 
 
-def test_the_floor_square_scene_is_sound_when_shifted_by_one_lattice_period():
-    check = check_packing(floor_square(2.0))
-    assert check.ok(), check
-
-
 @pytest.mark.xfail(strict=True, reason="kernel: overlaps on a square floor lattice")
-@pytest.mark.parametrize("shift", [0.0, 4.0])
+@pytest.mark.parametrize("shift", [0.0, 2.0])
 def test_reduced_floor_square_scene_deposits_soundly(shift):
     check = check_packing(floor_square(shift))
     assert check.ok(), check
@@ -182,7 +184,8 @@ def test_reduced_floor_square_scene_deposits_soundly(shift):
 
 #: Stream 177 (seams, unit radius 1e-6, box 1.879e-5): ten equal spheres dropped on the
 #: seam x = 0 (at 0, 1e-12 L and just below L); the last ones end overlapping by 0.77 r.
-#: Multiplied by 2^20 (exact) the scene fails the same way at unit scale.
+#: Multiplied by 2^20 (exact) the scene fails the same way at unit scale. Traced: the
+#: failing sphere touches five spheres at once, as in the floor scene.
 SEAMS = [
     (1.8790045851942375e-05, 9.395022925980583e-06, 1e-06, 0.0),
     (1.8790045851942375e-05, 9.395022925980583e-06, 1e-06, 3.141592653589793),

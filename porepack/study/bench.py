@@ -632,38 +632,23 @@ def sphere_kernel_seconds(
     r: np.ndarray,
     theta: np.ndarray,
     width: float,
-    rmax: float,
     *,
     cell_width: float | None = None,
 ) -> tuple[float, np.ndarray, np.ndarray]:
-    """Seconds, per-sphere events and the positions ``(n, 3)`` of one call of the sphere
-    kernel depositing ``x, y, r, theta`` in an empty box (the compiled kernel alone: no
-    stream, no Packing; the neighbour grid sized as `deposit_sphere_stream` sizes it)."""
-    from porepack.engines.native import sphere_kernel as kernel
-    from porepack.engines.native.spheres import _State
+    """Seconds, per-sphere events and the positions ``(n, 3)`` of depositing the sphere
+    sequence ``x, y, r, theta`` in an empty box of side ``width``.
 
-    n = x.size
-    cw_min = 2.0 * rmax if cell_width is None else cell_width
-    ncols = max(1, int(width // cw_min))
-    cw = width / ncols
-    state = _State.empty(n, ncols, 64)
+    Times `deposit_sphere_sequence` (the compiled kernel fed the given particles: no
+    stream sampling; the input check and the output copies are a few nanoseconds a
+    sphere), so the timing follows whatever grid set-up the engine uses.
+    """
+    from porepack.engines.native.spheres import deposit_sphere_sequence
+
     start = time.perf_counter()
-    count = taken = 0
-    while taken < n:  # the grid grows (rarely) between calls
-        count, status, consumed, layers = kernel.deposit_spheres_chunk(
-            x[taken:], y[taken:], r[taken:], theta[taken:], state.X, state.Y, state.Z,
-            state.R, state.support, state.events, state.link, state.head, state.coltop,
-            count, width, cw, rmax, np.inf, n + 1,
-        )  # fmt: skip
-        taken += consumed
-        if status == kernel.STATUS_GRID:
-            state.grow_layers(layers)
-        elif status != kernel.STATUS_CONTINUE:
-            raise RuntimeError(f"the sphere kernel stopped with status {status}")
+    p = deposit_sphere_sequence(x, y, r, theta, width=width, height=1e300, cell_width=cell_width)
     seconds = time.perf_counter() - start
-    assert count == n, f"the kernel deposited {count} of {n} spheres"
-    xyz = np.c_[state.X[:count], state.Y[:count], state.Z[:count]]
-    return seconds, state.events[:count].copy(), xyz
+    assert p.n == x.size and p.z is not None and p.events is not None
+    return seconds, p.events, np.c_[p.x, p.y, p.z]
 
 
 def _sphere_stream(s: float, seed: int = 1) -> Any:
@@ -687,13 +672,12 @@ def native3d(size: str) -> BenchResult:
     rows = []
     for s in (0.0, 0.4):
         stream = _sphere_stream(s)
-        rmax = stream.psd.rmax
         x, y, r, theta = stream.take(0, max(sizes))
-        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX, rmax)
+        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX)
         for n in sizes:
             best, events, _ = min(
                 (
-                    sphere_kernel_seconds(x[:n], y[:n], r[:n], theta[:n], SPHERE_BOX, rmax)
+                    sphere_kernel_seconds(x[:n], y[:n], r[:n], theta[:n], SPHERE_BOX)
                     for _ in range(repeat)
                 ),
                 key=lambda item: item[0],
@@ -737,13 +721,13 @@ def cells3d(size: str) -> BenchResult:
         stream = _sphere_stream(s, seed=2)
         rmax = stream.psd.rmax
         x, y, r, theta = stream.take(0, n)
-        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX, rmax)
-        reference = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX, rmax)[2]
+        sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX)
+        reference = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX)[2]
         for factor in CELL_FACTORS:
             cw = factor * 2.0 * rmax
             best, _, xyz = min(
                 (
-                    sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX, rmax, cell_width=cw)
+                    sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX, cell_width=cw)
                     for _ in range(repeat)
                 ),
                 key=lambda item: item[0],
