@@ -78,8 +78,8 @@ def test_bench_cells3d_finds_the_same_pack_for_every_cell_width(tmp_path):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="fall, arc_contact and settle_on_three compile twice: first for Literal[int] "
-    "arguments (nleft = 0, ns = 0, s0 = _NONE), then for int64",
+    reason="fall, arc_contact, settle_on_three, _circle, _retouch and _store compile twice: "
+    "first for Literal[int] arguments (nleft = 0, ns = 0, s0 = _NONE), then for int64",
 )
 def test_first_run3d_compiles_each_needed_function_once(tmp_path):
     res = run_part("first-run3d", "quick")

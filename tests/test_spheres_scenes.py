@@ -102,7 +102,6 @@ def test_on_top_of_a_smaller_floor_sphere_it_rolls_in_direction_theta_to_the_flo
 def test_on_top_of_a_larger_floor_sphere_it_leaves_at_the_equator_and_falls(theta):
     # for r < r_a the support's equator (z = r_a) comes before the floor: the sphere
     # leaves it there, at horizontal distance r + r_a, and falls straight to the floor
-    # (the design note's sqrt(R^2 - (r_a - r)^2) would need the floor above the equator)
     ra, r, L, c = 3.0, 1.0, 30.0, 10.0
     p = drop([c, c], [c, c], [ra, r], [0.0, theta], L=L)
     assert p.x[1] == pytest.approx(c + (r + ra) * math.cos(theta), abs=1e-12)

@@ -109,6 +109,19 @@ def format_report(report: object) -> str:
         + f"  (streams/{grains})",
     ]
     dim = " --dim 3" if c.dim == 3 else ""
+    if report.failures:
+        failed: dict[str, int] = {}
+        for f in report.failures:
+            failed[f.family] = failed.get(f.family, 0) + 1
+        lines.append(
+            "failed by family "
+            + ", ".join(f"{k} {v}" for k, v in sorted(failed.items(), key=lambda kv: -kv[1]))
+        )
+        lines.append(
+            f"sound streams   {report.streams - len(report.failures)} with "
+            f"{report.sound_disks} {grains}: worst overlap {report.sound_worst_overlap:.3e}, "
+            f"worst support {report.sound_worst_support:.3e}"
+        )
     for f in report.failures[:_SHOWN_FAILURES]:
         lines.append(
             f"FAILED {f.description}: {f.message} "

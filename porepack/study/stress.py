@@ -745,6 +745,10 @@ class StressReport:
         Every failed stream.
     seconds : float
         Wall time of the campaign.
+    sound_disks : int
+        Disks (spheres) of the streams that did not fail.
+    sound_worst_overlap, sound_worst_support : float
+        The worst values over the streams that did not fail.
     """
 
     config: StressConfig
@@ -759,6 +763,9 @@ class StressReport:
     per_family: dict[str, tuple[int, int]]
     failures: tuple[Failure, ...]
     seconds: float
+    sound_disks: int = 0
+    sound_worst_overlap: float = 0.0
+    sound_worst_support: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-serialisable record of the report."""
@@ -790,6 +797,9 @@ class StressReport:
                 for f in self.failures
             ],
             "seconds": self.seconds,
+            "sound_disks": self.sound_disks,
+            "sound_worst_overlap": self.sound_worst_overlap,
+            "sound_worst_support": self.sound_worst_support,
         }
 
 
@@ -808,6 +818,8 @@ def run_campaign(
     start = time.perf_counter()
     disks = events_sum = events_max = 0
     worst_overlap = worst_support = 0.0
+    sound_disks = 0
+    sound_overlap = sound_support = 0.0
     wo_stream = ws_stream = -1
     per_family = {name: (0, 0) for name in families(config.dim)}
     failures: list[Failure] = []
@@ -830,6 +842,10 @@ def run_campaign(
         per_family[res.family] = (streams + 1, disks_done + res.disks)
         if res.failure is not None:
             failures.append(res.failure)
+        else:
+            sound_disks += res.disks
+            sound_overlap = max(sound_overlap, res.worst_overlap)
+            sound_support = max(sound_support, res.worst_support)
         if progress is not None:
             progress(k + 1, config.streams)
     return StressReport(
@@ -845,4 +861,7 @@ def run_campaign(
         per_family=per_family,
         failures=tuple(failures),
         seconds=time.perf_counter() - start,
+        sound_disks=sound_disks,
+        sound_worst_overlap=sound_overlap,
+        sound_worst_support=sound_support,
     )
