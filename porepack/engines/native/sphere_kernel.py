@@ -92,7 +92,7 @@ def _wrap(x: float, width: float) -> float:
 
 @njit(cache=True, error_model="numpy")
 def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
-    """Steepest admissible descent for ``m <= 4`` contact normals ``nrm[:m]``.
+    """Steepest admissible descent for ``m <= 8`` contact normals ``nrm[:m]``.
 
     Minimises ``|g + sum_k mu_k n_k|`` over ``mu >= 0`` (``g = -e_z``) by exhaustive active
     sets, the smallest first. Returns ``(mask, dx, dy, dz)``: the bit mask of the supports
@@ -113,8 +113,9 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
     bdz = 0.0
     for size in range(1, min(m, 3) + 1):
         for mask in range(1, 1 << m):
-            # popcount of a mask below 16
-            cnt = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1)
+            cnt = 0
+            for k in range(m):
+                cnt += mask >> k & 1
             if cnt != size:
                 continue
             i0 = -1
@@ -207,10 +208,7 @@ def fall(
     r: float,
     skip: np.ndarray,
     nskip: int,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     link: np.ndarray,
     head: np.ndarray,
     coltop: np.ndarray,
@@ -254,13 +252,13 @@ def fall(
                 sx = px - (cx - cxw) // ncols * width
                 j = head[k, cyw, cxw]
                 while j >= 0:
-                    dx = sx - X[j]
-                    dy = sy - Y[j]
-                    contact = r + R[j]
+                    dx = sx - pos[j, 0]
+                    dy = sy - pos[j, 1]
+                    contact = r + pos[j, 3]
                     q = contact * contact - dx * dx - dy * dy
-                    small = min(r, R[j])
+                    small = min(r, pos[j, 3])
                     if q > 2.0 * contact * GRAZE_TOL * small + 16.0 * _EPS * contact * contact:
-                        zc = Z[j] + math.sqrt(q)
+                        zc = pos[j, 2] + math.sqrt(q)
                         # ties go to the lower index, so the cell layout never matters
                         if zc <= limit and (zc > best or (zc == best and j < bj)):
                             passed = False
@@ -322,10 +320,7 @@ def arc_contact(
     nskip: int,
     late: np.ndarray,
     nlate: int,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     link: np.ndarray,
     head: np.ndarray,
     toplayer: int,
@@ -379,18 +374,18 @@ def arc_contact(
                 while k >= 0:
                     # c_k - o must lie within Rk of the arc's bounding box (tested one
                     # coordinate at a time: most candidates fail the first)
-                    Rk = r + R[k]
-                    wx = sx - X[k]
+                    Rk = r + pos[k, 3]
+                    wx = sx - pos[k, 0]
                     qx = P[0] - wx
                     if qx < bx0 - Rk or qx > bx1 + Rk:
                         k = link[k]
                         continue
-                    wz = pz_rel - Z[k]
+                    wz = pz_rel - pos[k, 2]
                     qz = P[2] - wz
                     if qz < bz0 - Rk or qz > bz1 + Rk:
                         k = link[k]
                         continue
-                    wy = sy - Y[k]
+                    wy = sy - pos[k, 1]
                     qy = P[1] - wy
                     if qy < by0 - Rk or qy > by1 + Rk:
                         k = link[k]
@@ -403,7 +398,7 @@ def arc_contact(
                     M2 = A * A + B * B
                     # an entering root needs the circle to cross the sphere: |C| < M, and
                     # min f = C - M below minus the graze
-                    g = 2.0 * Rk * GRAZE_TOL * min(r, R[k])
+                    g = 2.0 * Rk * GRAZE_TOL * min(r, pos[k, 3])
                     if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
                         sq = math.sqrt(M2 - C * C)
                         # the point of the circle where f = A cos + B sin + C turns < 0
@@ -447,10 +442,7 @@ def settle_on_three(
     i0: int,
     i1: int,
     i2: int,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     width: float,
 ) -> tuple[float, float, float]:
     """The centre touching spheres ``i0, i1, i2`` exactly, next to ``(px, py, pz)``.
@@ -459,18 +451,18 @@ def settle_on_three(
     answer; returns the point unchanged if the three centres are degenerate.
     """
     # coordinates relative to the current point
-    ax = _image(X[i0] - px, width)
-    ay = _image(Y[i0] - py, width)
-    az = Z[i0] - pz
-    bx = _image(X[i1] - px, width)
-    by = _image(Y[i1] - py, width)
-    bz = Z[i1] - pz
-    cx = _image(X[i2] - px, width)
-    cy = _image(Y[i2] - py, width)
-    cz = Z[i2] - pz
-    ra = r + R[i0]
-    rb = r + R[i1]
-    rc = r + R[i2]
+    ax = _image(pos[i0, 0] - px, width)
+    ay = _image(pos[i0, 1] - py, width)
+    az = pos[i0, 2] - pz
+    bx = _image(pos[i1, 0] - px, width)
+    by = _image(pos[i1, 1] - py, width)
+    bz = pos[i1, 2] - pz
+    cx = _image(pos[i2, 0] - px, width)
+    cy = _image(pos[i2, 1] - py, width)
+    cz = pos[i2, 2] - pz
+    ra = r + pos[i0, 3]
+    rb = r + pos[i1, 3]
+    rc = r + pos[i2, 3]
     ux = 0.0
     uy = 0.0
     uz = 0.0
@@ -525,10 +517,7 @@ def _circle(
     balance: bool,
     thx: float,
     thy: float,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     width: float,
     P: np.ndarray,
     e1: np.ndarray,
@@ -543,7 +532,7 @@ def _circle(
     radius; the values of ``cos t`` where the forces on ``a`` and ``b`` vanish (-2: never);
     and +-1 when a balance is left in the stream's direction ``(thx, thy)`` (else 0).
     """
-    Ra = r + R[a]
+    Ra = r + pos[a, 3]
     forced = 0.0
     if b < 0:
         hx, hy, rho = _unit_h(vx, vy)
@@ -562,10 +551,10 @@ def _circle(
         e2[2] = 0.0
         # the force on a falls to zero at its equator
         return _MOVE, Ra, 0.0, -2.0, forced
-    Rb = r + R[b]
-    bx = _image(X[b] - X[a], width)
-    by = _image(Y[b] - Y[a], width)
-    bz = Z[b] - Z[a]
+    Rb = r + pos[b, 3]
+    bx = _image(pos[b, 0] - pos[a, 0], width)
+    by = _image(pos[b, 1] - pos[a, 1], width)
+    bz = pos[b, 2] - pos[a, 2]
     D = math.sqrt(bx * bx + by * by + bz * bz)
     ux = bx / D
     uy = by / D
@@ -698,10 +687,7 @@ def _retouch(
     py: float,
     pz: float,
     r: float,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     width: float,
 ) -> tuple[int, int]:
     """The spheres touched after an event: the supports kept, the others still in contact,
@@ -716,10 +702,10 @@ def _retouch(
             nleft += 1
             continue
         if k != a and k != b:
-            ddx = _image(px - X[k], width)
-            ddy = _image(py - Y[k], width)
-            ddz = pz - Z[k]
-            Rk = r + R[k]
+            ddx = _image(px - pos[k, 0], width)
+            ddy = _image(py - pos[k, 1], width)
+            ddz = pz - pos[k, 2]
+            Rk = r + pos[k, 3]
             if ddx * ddx + ddy * ddy + ddz * ddz > (Rk * (1.0 + TOUCH_TOL)) ** 2:
                 continue
         touch[keep] = k
@@ -744,10 +730,7 @@ def _store(
     s1: int,
     s2: int,
     nev: int,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     support: np.ndarray,
     events: np.ndarray,
     link: np.ndarray,
@@ -760,10 +743,10 @@ def _store(
     lay = math.floor(pz / cw)
     if lay >= head.shape[0]:
         return -(lay + 1)
-    X[n] = px
-    Y[n] = py
-    Z[n] = pz
-    R[n] = r
+    pos[n, 0] = px
+    pos[n, 1] = py
+    pos[n, 2] = pz
+    pos[n, 3] = r
     # supports in increasing index order, NONE last
     if s1 != _NONE and s0 > s1:
         s0, s1 = s1, s0
@@ -792,10 +775,7 @@ def deposit_spheres_chunk(
     ys: np.ndarray,
     rs: np.ndarray,
     thetas: np.ndarray,
-    X: np.ndarray,
-    Y: np.ndarray,
-    Z: np.ndarray,
-    R: np.ndarray,
+    pos: np.ndarray,
     support: np.ndarray,
     events: np.ndarray,
     link: np.ndarray,
@@ -814,7 +794,8 @@ def deposit_spheres_chunk(
 ) -> tuple[int, int, int, int]:
     """Deposit stream particles ``(xs, ys, rs, thetas)`` one by one onto ``n`` spheres.
 
-    The state arrays ``X, Y, Z, R, support, events, link`` must have room for
+    The state arrays ``pos`` (rows ``x, y, z, r``: one cache line holds what a
+    candidate's test reads), ``support``, ``events`` and ``link`` must have room for
     ``n + len(xs)`` spheres. Settled spheres sit in one of two grids by size: radii up to
     ``rmax0`` in ``head0`` (cells ``cw0`` wide), larger ones up to ``rmax1`` in ``head1``
     (cells ``cw1``), so that a search reaches only as far as the largest sphere of each
@@ -838,7 +819,7 @@ def deposit_spheres_chunk(
     left = np.empty(8, dtype=np.int64)  # supports just released at a tangent
     skip = np.empty(16, dtype=np.int64)
     late = np.empty(8, dtype=np.int64)
-    nrm = np.empty((4, 3))
+    nrm = np.empty((8, 3))
     P = np.empty(3)
     e1 = np.empty(3)
     e2 = np.empty(3)
@@ -849,12 +830,15 @@ def deposit_spheres_chunk(
         pz = np.inf
         thx = math.cos(thetas[p])
         thy = math.sin(thetas[p])
-        nt = 0
-        nleft = 0
-        nev = 0
-        s0 = _NONE
-        s1 = _NONE
-        s2 = _NONE
+        # int(np.int64(...)), not literals: a literal would type the first calls of the
+        # helpers with Literal[int] arguments and compile each of them twice
+        zero = int(np.int64(0))
+        nt = zero
+        nleft = zero
+        nev = zero
+        s0 = int(np.int64(_NONE))
+        s1 = s0
+        s2 = s0
         while True:
             nev += 1
             if nev > MAX_EVENTS:
@@ -863,35 +847,35 @@ def deposit_spheres_chunk(
                 for s in range(nleft):
                     skip[s] = left[s]
                 j, zc = fall(
-                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head0, coltop0, width, cw0,
+                    px, py, pz, r, skip, nleft, pos, link, head0, coltop0, width, cw0,
                     rmax0, -np.inf, int(np.int64(-1)),
                 )  # fmt: skip
                 j, zc = fall(
-                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head1, coltop1, width, cw1,
+                    px, py, pz, r, skip, nleft, pos, link, head1, coltop1, width, cw1,
                     rmax1, zc, j,
                 )  # fmt: skip
                 if j < 0 or zc <= r:
-                    j = -1
+                    j = int(np.int64(-1))
                     zc = r
                 pz = zc
-                nleft = 0
+                nleft = zero
                 if j < 0:
                     s0 = _FLOOR
                     break
                 touch[0] = j
                 nt = 1
-            # normals of the touched spheres (at most four take part)
-            m = min(nt, 4)
+            # normals of all the touched spheres (at most eight are kept)
+            m = nt
             for i in range(m):
                 k = touch[i]
-                Rk = r + R[k]
-                nrm[i, 0] = _image(px - X[k], width) / Rk
-                nrm[i, 1] = _image(py - Y[k], width) / Rk
-                nrm[i, 2] = (pz - Z[k]) / Rk
+                Rk = r + pos[k, 3]
+                nrm[i, 0] = _image(px - pos[k, 0], width) / Rk
+                nrm[i, 1] = _image(py - pos[k, 1], width) / Rk
+                nrm[i, 2] = (pz - pos[k, 2]) / Rk
             mask, dx, dy, dz = project(nrm, m)
             na = 0
-            a = -1
-            b = -1
+            a = int(np.int64(-1))
+            b = a
             for i in range(m):
                 if mask >> i & 1:
                     if a < 0:
@@ -919,17 +903,17 @@ def deposit_spheres_chunk(
                         else:
                             s2 = touch[i]
                         c += 1
-                px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, X, Y, Z, R, width)
+                px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
                 break
             # the arc: origin at support a
-            ax = X[a]
-            ay = Y[a]
-            az = Z[a]
+            ax = pos[a, 0]
+            ay = pos[a, 1]
+            az = pos[a, 2]
             vx = _image(px - ax, width)
             vy = _image(py - ay, width)
             vz = pz - az
             code, Q, rel_a, rel_b, forced = _circle(
-                a, b, vx, vy, vz, r, balance, thx, thy, X, Y, Z, R, width, P, e1, e2
+                a, b, vx, vy, vz, r, balance, thx, thy, pos, width, P, e1, e2
             )
             if code == _BOTTOM:
                 s0 = min(a, b)
@@ -952,10 +936,10 @@ def deposit_spheres_chunk(
             cs0, sn0, cs1, sn1, ev, which = _arc_ends(
                 vx, vy, vz, r, az, P, Q, e1, e2, rel_a, rel_b
             )
-            released = a if which == 0 else (b if which == 1 else -1)
+            released = a if which == 0 else (b if which == 1 else int(np.int64(-1)))
             # spheres skipped by the contact search: the supports and those just released
-            ns = 0
-            nl = 0
+            ns = zero
+            nl = zero
             for i in range(nt):
                 k = touch[i]
                 if k in (a, b):
@@ -969,15 +953,15 @@ def deposit_spheres_chunk(
                 ns += 1
             hit, ct, st = arc_contact(
                 ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                X, Y, Z, R, link, head0, top0, width, cw0, rmax0, int(np.int64(-1)), cs1, sn1,
+                pos, link, head0, top0, width, cw0, rmax0, int(np.int64(-1)), cs1, sn1,
             )  # fmt: skip
             hit, ct, st = arc_contact(
                 ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                X, Y, Z, R, link, head1, top1, width, cw1, rmax1, hit, ct, st,
+                pos, link, head1, top1, width, cw1, rmax1, hit, ct, st,
             )  # fmt: skip
             if hit >= 0:
                 ev = _EV_CONTACT
-                released = -1
+                released = int(np.int64(-1))
             px = _wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width)
             py = _wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width)
             pz = az + P[2] + Q * (ct * e1[2] + st * e2[2])
@@ -989,14 +973,12 @@ def deposit_spheres_chunk(
                 s0 = min(a, b)
                 s1 = max(a, b)
                 break
-            nt, nleft = _retouch(
-                touch, nt, left, released, a, b, hit, px, py, pz, r, X, Y, Z, R, width
-            )
+            nt, nleft = _retouch(touch, nt, left, released, a, b, hit, px, py, pz, r, pos, width)
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
             return n, STATUS_NAN, p + 1, 0
         big = r > rmax0
         lay = _store(
-            n, px, py, pz, r, s0, s1, s2, nev, X, Y, Z, R, support, events, link,
+            n, px, py, pz, r, s0, s1, s2, nev, pos, support, events, link,
             head1 if big else head0, coltop1 if big else coltop0, cw1 if big else cw0,
         )  # fmt: skip
         if lay < 0:

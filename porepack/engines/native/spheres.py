@@ -55,12 +55,10 @@ class _Grid:
 
 @dataclass
 class _State:
-    """Growable kernel state: sphere arrays and the grids of the small and the large spheres."""
+    """Growable kernel state: sphere rows ``x, y, z, r``, supports, event counts, the grid
+    links, and the grids of the small and the large spheres."""
 
-    X: np.ndarray
-    Y: np.ndarray
-    Z: np.ndarray
-    R: np.ndarray
+    pos: np.ndarray
     support: np.ndarray
     events: np.ndarray
     link: np.ndarray
@@ -70,10 +68,7 @@ class _State:
     @classmethod
     def empty(cls, capacity: int, small: _Grid, large: _Grid) -> _State:
         return cls(
-            X=np.empty(capacity),
-            Y=np.empty(capacity),
-            Z=np.empty(capacity),
-            R=np.empty(capacity),
+            pos=np.empty((capacity, 4)),
             support=np.empty((capacity, 3), dtype=np.int32),
             events=np.empty(capacity, dtype=np.int32),
             link=np.empty(capacity, dtype=np.int32),
@@ -83,9 +78,9 @@ class _State:
 
     def reserve(self, n: int, capacity: int) -> None:
         """Grow the sphere arrays to ``capacity`` keeping the first ``n`` entries."""
-        if capacity <= self.X.shape[0]:
+        if capacity <= self.pos.shape[0]:
             return
-        for name in ("X", "Y", "Z", "R", "support", "events", "link"):
+        for name in ("pos", "support", "events", "link"):
             old = getattr(self, name)
             new = np.empty((capacity, *old.shape[1:]), dtype=old.dtype)
             new[:n] = old[:n]
@@ -145,11 +140,11 @@ def _run(
         if count <= 0:
             return n, ("stream_end" if taken == length else "max_disks"), state
         xs, ys, rs, thetas = source(taken, count)
-        if n + count > state.X.shape[0]:
-            state.reserve(n, min(limit, max(2 * state.X.shape[0], n + count)))
+        if n + count > state.pos.shape[0]:
+            state.reserve(n, min(limit, max(2 * state.pos.shape[0], n + count)))
         g0, g1 = state.small, state.large
         n, status, consumed, need = kernel.deposit_spheres_chunk(
-            xs, ys, rs, thetas, state.X, state.Y, state.Z, state.R, state.support,
+            xs, ys, rs, thetas, state.pos, state.support,
             state.events, state.link, g0.head, g0.coltop, g1.head, g1.coltop, n, width,
             g0.cw, g0.rmax, g1.cw, g1.rmax, height, max_spheres,
         )  # fmt: skip
@@ -187,10 +182,10 @@ def _packing(
     seed: int | None,
 ) -> Packing:
     return Packing(
-        x=_frozen(state.X[:n]),
-        y=_frozen(state.Y[:n]),
-        z=_frozen(state.Z[:n]),
-        r=_frozen(state.R[:n]),
+        x=_frozen(state.pos[:n, 0]),
+        y=_frozen(state.pos[:n, 1]),
+        z=_frozen(state.pos[:n, 2]),
+        r=_frozen(state.pos[:n, 3]),
         support=_frozen(state.support[:n]),
         events=_frozen(state.events[:n]),
         width=box.width,
