@@ -5,7 +5,10 @@ A pack is stored as two files side by side in an output folder:
 ``packing.csv``
     Header ``x,y,r``, one disk a row, in deposition order, every value written with the
     shortest representation that reads back to the same float (``repr``), so reading a
-    pack back gives the same numbers bit for bit.
+    pack back gives the same numbers bit for bit. A pack of spheres has the header
+    ``x,y,z,r,support_1,support_2,support_3``: the centre, the radius and the three
+    support codes of `porepack.packing.Packing.support` (a sphere index, ``-1`` the floor,
+    ``-3`` none), written as integers.
 ``packing.json``
     Every input (PSD law, mu, sigma, width, height, boundary, seed), the stop reason, the
     number of disks, the measurement window, the porosity, the porepack version and the run
@@ -36,9 +39,10 @@ from porepack.io.record import (
     pack_record,
     packing_from_record,
     porepack_version,
+    record_dim,
 )
 from porepack.io.tables import format_columns, read_numeric_table
-from porepack.packing import NONE, Packing
+from porepack.packing import FLOOR, NONE, Packing
 from porepack.psd import SAMPLER
 from porepack.stream import STREAM_VERSION
 
@@ -50,6 +54,8 @@ __all__ = [
     "FORMAT",
     "FORMAT_VERSION",
     "JSON_NAME",
+    "SPHERE_HEADER",
+    "SPHERE_STREAM_HEADERS",
     "OutputFolder",
     "atomic_write_bytes",
     "atomic_write_text",
@@ -57,10 +63,16 @@ __all__ = [
     "packing_metadata",
     "porepack_version",
     "read_packing",
+    "read_sphere_stream_csv",
     "read_stream_csv",
     "write_json",
     "write_packing_csv",
 ]
+
+#: Header of ``packing.csv`` for a pack of spheres.
+SPHERE_HEADER = "x,y,z,r,support_1,support_2,support_3"
+#: Headers of a stream file of spheres (``tie`` is the tie-break direction in radians).
+SPHERE_STREAM_HEADERS = ("x,y,r", "x,y,r,tie")
 
 #: File name of the disk table in an output folder.
 CSV_NAME = "packing.csv"
@@ -83,7 +95,8 @@ def write_packing_csv(path: PathLike, packing: Packing) -> str:
 
     One disk a row, in deposition order. Each value is written as the shortest decimal
     string that reads back to the same double (Python's float ``repr``), so
-    `read_packing` restores the coordinates exactly. The file is written atomically.
+    `read_packing` restores the coordinates exactly. The file is written atomically. A
+    pack of spheres is written under `SPHERE_HEADER`, its supports as integers.
 
     Parameters
     ----------
@@ -98,7 +111,13 @@ def write_packing_csv(path: PathLike, packing: Packing) -> str:
         The SHA-256 of the bytes written; ``porepack simulate`` records it in
         ``packing.json`` as ``csv_sha256``, and `read_packing` checks it.
     """
-    data = format_columns(_PACKING_HEADER, (packing.x, packing.y, packing.r)).encode()
+    if packing.dim == 3:
+        assert packing.z is not None
+        support = packing.support.astype(np.int64)
+        columns = (packing.x, packing.y, packing.z, packing.r, *support.T)
+        data = format_columns(SPHERE_HEADER, columns).encode()
+    else:
+        data = format_columns(_PACKING_HEADER, (packing.x, packing.y, packing.r)).encode()
     atomic_write_bytes(path, data)
     return hashlib.sha256(data).hexdigest()
 
@@ -118,7 +137,8 @@ def packing_metadata(
     packing : Packing
         The pack.
     window : tuple of float
-        The measurement window ``(y0, y1)`` the porosity was measured in.
+        The measurement window ``(y0, y1)`` the porosity was measured in (heights ``(z0,
+        z1)`` for spheres).
     porosity : float
         The porosity of that window.
     seconds : float
@@ -215,6 +235,110 @@ def _check_disks(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
         )
 
 
+def _sphere_overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of spheres closer than the sum of their radii (minimum images in x and y)
+    and their overlaps relative to the smaller radius (positive values only)."""
+    from scipy.spatial import cKDTree
+
+    assert packing.z is not None
+    x, y, z, r = packing.x, packing.y, packing.z, packing.r
+    if packing.n < 2:
+        return np.empty((0, 2), dtype=np.int64), np.empty(0)
+    box = packing.domain
+    rmax = float(np.max(r))
+    zz = z - float(np.min(z)) + rmax
+    span = float(np.max(zz)) + 4.0 * rmax + 1.0
+    L = packing.width
+    tree = cKDTree(np.c_[box.wrap(x), box.wrap(y), zz], boxsize=[L, L, 2.0 * span])
+    pairs = tree.query_pairs(2.0 * rmax, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    dx = box.minimum_image(x[i] - x[j])
+    dy = box.minimum_image(y[i] - y[j])
+    dist = np.sqrt(dx * dx + dy * dy + (z[i] - z[j]) ** 2)
+    rel = ((r[i] + r[j]) - dist) / np.minimum(r[i], r[j])
+    hit = rel > 0
+    return pairs[hit], rel[hit]
+
+
+def _check_spheres(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
+    """Refuse a pack whose spheres leave the box, cross the floor or overlap, or whose
+    recorded supports do not touch."""
+    assert packing.z is not None
+    x, y, z, r, L = packing.x, packing.y, packing.z, packing.r, packing.width
+    for name, c in (("x", x), ("y", y)):
+        outside = (c < 0) | (c >= L)
+        if outside.any():
+            row = int(outside.argmax())
+            raise InputError(
+                f"{csv_path}:{row + 2}: {name} = {float(c[row])!r} is outside the box "
+                f"[0, {L:g}); the file is damaged or belongs to another width"
+            )
+    below = z - r < -overlap_tol * r
+    if below.any():
+        row = int(below.argmax())
+        raise InputError(
+            f"{csv_path}:{row + 2}: sphere {row} (z = {float(z[row])!r}, r = "
+            f"{float(r[row])!r}) reaches below the floor z = 0; the file is damaged"
+        )
+    pairs, rel = _sphere_overlaps(packing)
+    bad = rel > overlap_tol
+    if bad.any():
+        k = int(np.argmax(np.where(bad, rel, -np.inf)))
+        i, j = sorted(int(v) for v in pairs[k])
+        raise InputError(
+            f"{csv_path}: spheres {i} and {j} (lines {i + 2} and {j + 2}) overlap by "
+            f"{float(rel[k]):.3g} of the smaller radius (more than {overlap_tol:g}); "
+            "a pack of porepack never overlaps, the file is damaged or edited"
+        )
+    _check_sphere_supports(packing, csv_path, overlap_tol)
+
+
+def _check_sphere_supports(packing: Packing, csv_path: Path, tol: float) -> None:
+    """Every recorded support touches its sphere (the floor: ``z = r``) to ``tol``."""
+    assert packing.z is not None
+    x, y, z, r, box = packing.x, packing.y, packing.z, packing.r, packing.domain
+    rows, cols = np.nonzero(packing.support >= 0)
+    k = packing.support[rows, cols].astype(np.int64)
+    if rows.size:
+        dx = box.minimum_image(x[rows] - x[k])
+        dy = box.minimum_image(y[rows] - y[k])
+        dist = np.sqrt(dx * dx + dy * dy + (z[rows] - z[k]) ** 2)
+        gap = np.abs(dist - (r[rows] + r[k])) / np.minimum(r[rows], r[k])
+        bad = gap > tol
+        if bad.any():
+            m = int(np.argmax(np.where(bad, gap, -np.inf)))
+            row = int(rows[m])
+            raise InputError(
+                f"{csv_path}:{row + 2}: sphere {row} does not touch its support {int(k[m])} "
+                f"(gap {float(gap[m]):.3g} of the smaller radius, more than {tol:g}); "
+                "the file is damaged or edited"
+            )
+    floor = np.flatnonzero((packing.support == FLOOR).any(axis=1))
+    off = np.abs(z[floor] - r[floor]) > tol * r[floor]
+    if off.any():
+        row = int(floor[int(off.argmax())])
+        raise InputError(
+            f"{csv_path}:{row + 2}: sphere {row} rests on the floor but z = {float(z[row])!r} "
+            f"is not its radius {float(r[row])!r}; the file is damaged or edited"
+        )
+
+
+def _sphere_supports(table: np.ndarray, csv_path: Path) -> np.ndarray:
+    """The support columns of a sphere table as integers, each a code or an earlier sphere."""
+    codes = table[:, 4:7]
+    n = codes.shape[0]
+    earlier = np.arange(n)[:, None]
+    valid = (codes == FLOOR) | (codes == NONE) | ((codes >= 0) & (codes < earlier))
+    valid &= codes == np.round(codes)
+    if not valid.all():
+        row, col = (int(v) for v in np.argwhere(~valid)[0])
+        raise InputError(
+            f"{csv_path}:{row + 2}: support_{col + 1} = {float(codes[row, col])!r} is neither "
+            f"an earlier sphere (0 to {row - 1}), -1 (the floor) nor -3 (none)"
+        )
+    return codes.astype(np.int64)
+
+
 def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e-9) -> Packing:
     """Read a pack written by ``porepack simulate`` back into a `Packing`.
 
@@ -238,8 +362,9 @@ def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e
     Packing
         ``x``, ``y``, ``r`` exactly as deposited; ``width``, ``height``, ``boundary``,
         ``seed``, ``stop`` and the PSD (via `porepack.psd.psd_from_dict`, None for a given
-        stream) from the JSON. The supports are not stored in the CSV, so every row of
-        ``support`` is ``(NONE, NONE)``, and ``events`` is None.
+        stream) from the JSON. The supports of disks are not stored in the CSV, so every
+        row of ``support`` is ``(NONE, NONE)``; a pack of spheres comes back with ``z``
+        and its three support columns. ``events`` is None.
 
     Raises
     ------
@@ -250,26 +375,57 @@ def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e
         ``n_disks``, or it does not match the JSON's ``csv_sha256`` (when recorded); if
         ``width`` or ``height`` is not positive; with ``check``, if a disk
         lies outside ``[0, width)``, reaches below the floor or two disks overlap by more
-        than ``overlap_tol`` (the message names them and their lines).
+        than ``overlap_tol`` (the message names them and their lines). For spheres also
+        if a support code is not an earlier sphere, ``-1`` or ``-3``; with ``check``, if a
+        sphere lies outside the box, two spheres overlap (minimum images in x and y) or a
+        recorded support does not touch.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from porepack.packing import FLOOR, NONE, Packing
+    >>> one = np.ones(1)
+    >>> pack = Packing(x=one, y=one, z=one, r=one, support=[[FLOOR, NONE, NONE]],
+    ...                width=8.0, height=4.0)
+    >>> folder = tempfile.mkdtemp()
+    >>> _ = write_packing_csv(f"{folder}/packing.csv", pack)
+    >>> write_json(f"{folder}/packing.json", packing_metadata(
+    ...     pack, window=(0.0, 2.0), porosity=0.9, seconds=0.0))
+    >>> back = read_packing(folder, check=True)
+    >>> back.dim, back.z.tolist(), back.support.tolist()
+    (3, [1.0], [[-1, -3, -3]])
     """
     json_path, csv_path = _packing_paths(path)
     meta = read_json(json_path, what="packing metadata")
     check_pack_record(meta, where=str(json_path))
     n_disks = meta["n_disks"]
-    _, table = read_numeric_table(csv_path, what="packing table", headers=(_PACKING_HEADER,))
+    dim = record_dim(meta, where=str(json_path))
+    header = SPHERE_HEADER if dim == 3 else _PACKING_HEADER
+    _, table = read_numeric_table(csv_path, what="packing table", headers=(header,))
     n = table.shape[0]
+    grains = "spheres" if dim == 3 else "disks"
     if n != n_disks:
         raise InputError(
-            f"{csv_path} has {n} disks but {json_path.name} says n_disks = {n_disks}; "
+            f"{csv_path} has {n} {grains} but {json_path.name} says n_disks = {n_disks}; "
             "the files are truncated or do not belong together"
         )
-    if n and not np.all(table[:, 2] > 0):
-        row = int(np.argmax(~(table[:, 2] > 0)))
-        raise InputError(f"{csv_path}:{row + 2}: radius {float(table[row, 2])!r} is not positive")
-    support = np.full((n, 2), NONE, dtype=np.int64)
-    packing = packing_from_record(
-        meta, table[:, 0], table[:, 1], table[:, 2], support, where=str(json_path)
-    )
+    rcol = 3 if dim == 3 else 2
+    if n and not np.all(table[:, rcol] > 0):
+        row = int(np.argmax(~(table[:, rcol] > 0)))
+        raise InputError(
+            f"{csv_path}:{row + 2}: radius {float(table[row, rcol])!r} is not positive"
+        )
+    if dim == 3:
+        packing = packing_from_record(
+            meta, table[:, 0], table[:, 1], table[:, 3], _sphere_supports(table, csv_path),
+            where=str(json_path), z=table[:, 2],
+        )  # fmt: skip
+    else:
+        support = np.full((n, 2), NONE, dtype=np.int64)
+        packing = packing_from_record(
+            meta, table[:, 0], table[:, 1], table[:, 2], support, where=str(json_path)
+        )
     digest = meta.get("csv_sha256")
     if digest is not None:
         if not isinstance(digest, str):
@@ -280,7 +436,10 @@ def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e
                 "it is truncated, edited or from another run"
             )
     if check:
-        _check_disks(packing, csv_path, overlap_tol)
+        if dim == 3:
+            _check_spheres(packing, csv_path, overlap_tol)
+        else:
+            _check_disks(packing, csv_path, overlap_tol)
     return packing
 
 
@@ -339,3 +498,62 @@ def read_stream_csv(path: PathLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     else:
         tie = np.ones(x.shape[0], dtype=np.int64)
     return x, r, tie
+
+
+def read_sphere_stream_csv(
+    path: PathLike,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Read a sequence of spheres to deposit (``porepack simulate --dim 3 --stream FILE``).
+
+    The file has the header ``x,y,r`` or ``x,y,r,tie`` (`SPHERE_STREAM_HEADERS`) and one
+    sphere a row, in the order of deposition. ``tie`` is the tie-break direction in
+    radians, in ``[0, 2 pi)``: the way down of a sphere that lands exactly on top of
+    another (the ``theta`` of a sphere stream). Without the column every direction is 0
+    (the +x direction).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
+
+    Returns
+    -------
+    x, y, r, theta : numpy.ndarray
+        Float arrays of drop points, radii and tie-break directions.
+
+    Raises
+    ------
+    InputError
+        For a missing or empty file, a wrong header, a ragged or non-numeric row, NaN or
+        inf, ``r <= 0`` or a tie outside ``[0, 2 pi)``; the message names file and line.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.csv"
+    >>> _ = p.write_text("x,y,r,tie\\n1.5,2,1,3.0\\n4,0.5,0.5,0\\n")
+    >>> x, y, r, theta = read_sphere_stream_csv(p)
+    >>> x.tolist(), y.tolist(), r.tolist(), theta.tolist()
+    ([1.5, 4.0], [2.0, 0.5], [1.0, 0.5], [3.0, 0.0])
+    """
+    p = Path(path)
+    header, table = read_numeric_table(p, what="stream file", headers=SPHERE_STREAM_HEADERS)
+    if table.shape[0] == 0:
+        raise InputError(f"{p} has a header but no spheres; add rows '{header}' below it")
+    x, y, r = (np.ascontiguousarray(table[:, k]) for k in range(3))
+    bad_r = ~(r > 0)
+    if bad_r.any():
+        row = int(np.argmax(bad_r))
+        raise InputError(f"{p}:{row + 2}: radius r = {float(r[row])!r} must be > 0")
+    if table.shape[1] == 4:
+        theta = np.ascontiguousarray(table[:, 3])
+        bad_t = (theta < 0.0) | (theta >= 2.0 * np.pi)
+        if bad_t.any():
+            row = int(np.argmax(bad_t))
+            raise InputError(
+                f"{p}:{row + 2}: tie = {float(theta[row])!r} must be a direction in radians "
+                "in [0, 2 pi); add 2 pi to a negative angle"
+            )
+    else:
+        theta = np.zeros(x.shape[0])
+    return x, y, r, theta

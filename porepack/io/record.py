@@ -5,6 +5,10 @@ Every file that stores a pack carries this record: ``packing.json`` (format
 of the exports (format ``porepack.export``). `pack_record` writes it, `check_pack_record`
 validates one read back (every message names the file and the key), and
 `packing_from_record` rebuilds the `Packing` from it and the disk arrays.
+
+A pack of spheres adds two keys to the record, ``dim`` (3) and ``domain`` (the box's
+record, `porepack.domain.Box.to_dict`); a record without them is a pack of disks, so
+the records of 2D packs are unchanged.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from porepack.domain import Box
 from porepack.errors import InputError
 from porepack.packing import Packing
 from porepack.psd import PSD, psd_from_dict
@@ -26,6 +31,7 @@ __all__ = [
     "pack_record",
     "packing_from_record",
     "porepack_version",
+    "record_dim",
 ]
 
 #: Keys every pack record has besides its format: what `packing_from_record` needs.
@@ -63,9 +69,10 @@ def pack_record(packing: Packing, *, format: str, format_version: int) -> dict[s
 
     Keys ``format``, ``format_version``, ``porepack_version``, ``width``, ``height``,
     ``boundary``, ``seed``, ``stop``, ``n_disks`` and ``psd`` (the PSD's ``to_dict()`` or
-    None).
+    None); a pack of spheres adds ``dim`` (3) and ``domain`` (the box's record), and
+    ``n_disks`` counts its spheres.
     """
-    return {
+    record: dict[str, Any] = {
         "format": format,
         "format_version": format_version,
         "porepack_version": porepack_version(),
@@ -77,6 +84,42 @@ def pack_record(packing: Packing, *, format: str, format_version: int) -> dict[s
         "n_disks": int(packing.n),
         "psd": None if packing.psd is None else packing.psd.to_dict(),
     }
+    if packing.dim == 3:
+        record["dim"] = 3
+        record["domain"] = packing.domain.to_dict()
+    return record
+
+
+def record_dim(record: Mapping[str, Any], *, where: str) -> int:
+    """The dimension of the pack a record describes: 3 with a box ``domain``, else 2.
+
+    Raises
+    ------
+    InputError
+        If ``dim`` is neither 2 nor 3, or ``dim`` and ``domain`` disagree (a box is 3D).
+    """
+    dim = record.get("dim", 2)
+    if isinstance(dim, bool) or dim not in (2, 3):
+        raise InputError(f"{where}: 'dim' must be 2 (disks) or 3 (spheres), got {dim!r}")
+    domain = record.get("domain")
+    if dim == 3 or domain is not None:
+        if not isinstance(domain, Mapping) or domain.get("kind") != Box.kind:
+            raise InputError(
+                f"{where}: a pack of spheres needs 'domain' {{'kind': 'box', ...}} beside "
+                f"'dim': 3 (got dim {dim!r}, domain {domain!r}); the file is incomplete"
+            )
+        if dim != 3:
+            raise InputError(f"{where}: 'domain' is a box but 'dim' is {dim!r}; a box is 3D")
+        try:
+            box = Box.from_dict(domain)
+        except InputError as exc:
+            raise InputError(f"{where}: bad 'domain': {exc}") from None
+        if box.width != record.get("width"):
+            raise InputError(
+                f"{where}: 'domain' has width {box.width!r} but 'width' is "
+                f"{record.get('width')!r}; the record was edited"
+            )
+    return int(dim)
 
 
 def _number(record: Mapping[str, Any], key: str, where: str) -> float:
@@ -142,16 +185,28 @@ def packing_from_record(
     *,
     where: str = "record",
     format: str | None = None,
+    z: np.ndarray | None = None,
 ) -> Packing:
     """Rebuild a `Packing` from its record (`pack_record`) and the disk arrays.
+
+    ``z`` holds the heights of a pack of spheres (the record says ``dim`` 3); ``support``
+    then has three columns.
 
     Raises
     ------
     InputError
-        If `check_pack_record` refuses the record, or the record's ``n_disks`` or its
-        values do not match the arrays; the message starts with ``where``.
+        If `check_pack_record` refuses the record, or the record's ``n_disks``, its
+        dimension or its values do not match the arrays; the message starts with ``where``.
     """
     width, height, seed, psd = check_pack_record(record, where=where, format=format)
+    dim = record_dim(record, where=where)
+    if dim != (2 if z is None else 3):
+        grains = "spheres (dim 3)" if dim == 3 else "disks (dim 2)"
+        given = "heights z" if z is not None else "no heights z"
+        raise InputError(
+            f"{where}: the record describes {grains} but the data has {given}; "
+            "the files do not belong together"
+        )
     if record["n_disks"] != x.shape[0]:
         raise InputError(
             f"{where}: says n_disks = {record['n_disks']!r} but the data holds {x.shape[0]} "
@@ -170,6 +225,7 @@ def packing_from_record(
             seed=seed,
             stop=record["stop"],
             events=events,
+            z=z,
         )
     except (InputError, TypeError, ValueError) as exc:
         raise InputError(f"{where}: {exc}") from None

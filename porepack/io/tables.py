@@ -227,17 +227,28 @@ def write_csv(
 
 
 def format_columns(header: str, columns: Iterable[np.ndarray]) -> str:
-    """CSV text of float columns under ``header``, each value as its round-trip ``repr``.
+    """CSV text of columns under ``header``, each float as its round-trip ``repr``.
+
+    Columns of an integer dtype are written as integers (a pack's support indices).
 
     Examples
     --------
     >>> import numpy as np
     >>> format_columns("x,r", [np.array([0.1, 2.0]), np.array([1.0, 0.5])])
     'x,r\\n0.1,1.0\\n2.0,0.5\\n'
+    >>> format_columns("x,k", [np.array([0.5]), np.array([-1])])
+    'x,k\\n0.5,-1\\n'
     """
-    cols = [np.asarray(c, dtype=np.float64) for c in columns]
-    if not cols or cols[0].size == 0:
+    given = [np.asarray(c) for c in columns]
+    if not given or given[0].size == 0:
         return f"{header}\n"
+    if any(c.dtype.kind in "iu" for c in given):
+        texts = [
+            map(str, c.tolist()) if c.dtype.kind in "iu" else map(repr, c.astype(float).tolist())
+            for c in given
+        ]
+        return f"{header}\n" + "\n".join(map(",".join, zip(*texts, strict=True))) + "\n"
+    cols = [c.astype(np.float64, copy=False) for c in given]
     strings = iter(list(map(repr, np.column_stack(cols).ravel().tolist())))
     rows = zip(*([strings] * len(cols)), strict=True)
     return f"{header}\n" + "\n".join(map(",".join, rows)) + "\n"
