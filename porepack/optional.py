@@ -1,4 +1,5 @@
-"""Import the optional dependencies of the cross-check, or say how to install them."""
+"""Import the optional dependencies (the cross-check, the 3D rendering), or say how to
+install them."""
 
 from __future__ import annotations
 
@@ -7,14 +8,29 @@ from types import ModuleType
 
 from porepack.errors import InputError
 
-__all__ = ["INSTALL_HINT", "require"]
+__all__ = ["EXTRAS", "INSTALL_HINT", "install_hint", "require"]
 
 #: How to get the optional dependencies of the engine cross-check.
 INSTALL_HINT = "install the validation extra: pip install -e '.[validation]'"
 
+#: The extra of pyproject.toml that installs each optional module.
+EXTRAS: dict[str, str] = {"pymunk": "validation", "shapely": "validation", "pyvista": "viz3d"}
+
+
+def install_hint(name: str) -> str:
+    """How to install the optional module ``name``: the extra that brings it.
+
+    Examples
+    --------
+    >>> install_hint("pyvista")
+    "install the viz3d extra: pip install -e '.[viz3d]'"
+    """
+    extra = EXTRAS.get(name, "validation")
+    return f"install the {extra} extra: pip install -e '.[{extra}]'"
+
 
 def require(name: str) -> ModuleType:
-    """Import and return the module ``name`` (``"pymunk"`` or ``"shapely"``).
+    """Import and return the module ``name`` (``"pymunk"``, ``"shapely"``, ``"pyvista"``).
 
     Raises
     ------
@@ -24,4 +40,4 @@ def require(name: str) -> ModuleType:
     try:
         return importlib.import_module(name)
     except ImportError:
-        raise InputError(f"{name} is not installed; {INSTALL_HINT}") from None
+        raise InputError(f"{name} is not installed; {install_hint(name)}") from None
