@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -34,7 +35,15 @@ if TYPE_CHECKING:
 
 __all__ = ["add_simulate", "cmd_simulate"]
 
-_MANAGED = ("packing.csv", "packing.json", "packing.png")
+#: The files ``simulate`` writes (2D: the pack picture; 3D: the four pictures of spheres).
+_MANAGED = (
+    "packing.csv",
+    "packing.json",
+    "packing.png",
+    "packing-section.png",
+    "packing-top.png",
+    "packing-profile.png",
+)
 
 
 def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
@@ -44,7 +53,10 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         description=(
             "Deposit disks on a strip until one comes to rest above --height, measure the "
             "porosity of the bulk window and write packing.csv (x,y,r in deposition "
-            "order), packing.json (inputs and results) and packing.png into --out."
+            "order), packing.json (inputs and results) and packing.png into --out. With "
+            "--dim 3, deposit spheres in a square box periodic in x and y: packing.csv "
+            "holds x,y,z,r and the three supports, and the pictures are a rendering "
+            "(packing.png, pyvista), a vertical section, a top view and the porosity profile."
         ),
     )
     psd = p.add_argument_group("size distribution (not used with --stream)")
@@ -62,9 +74,20 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         "--height are in the unit of the openings)",
     )
     psd.add_argument("--seed", type=nonnegative_int, default=None, help="stream seed (default: 0)")
-    strip = p.add_argument_group("strip")
+    strip = p.add_argument_group("strip (a box with --dim 3)")
     strip.add_argument(
-        "--width", type=positive_float, required=True, help="strip width L (>= 4 d_max)"
+        "--dim",
+        type=int,
+        choices=(2, 3),
+        default=2,
+        help="2: disks on a strip (default); 3: spheres in the box [0, L)^2, periodic in x "
+        "and y (radii weighted 1/r^3)",
+    )
+    strip.add_argument(
+        "--width",
+        type=positive_float,
+        required=True,
+        help="strip width L, the box side with --dim 3 (>= 4 d_max)",
     )
     strip.add_argument(
         "--height", type=positive_float, required=True, help="target pack height (> 0)"
@@ -73,7 +96,7 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         "--boundary",
         choices=BOUNDARIES,
         default="periodic",
-        help="side boundary (default: periodic)",
+        help="side boundary (default: periodic; a box of spheres is always periodic)",
     )
     run = p.add_argument_group("run")
     run.add_argument(
@@ -86,16 +109,26 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         "--max-disks", type=positive_int, metavar="N", help="stop after N disks at most"
     )
     run.add_argument(
+        "--max-spheres",
+        dest="max_disks",
+        type=positive_int,
+        metavar="N",
+        help="the same as --max-disks, for spheres",
+    )
+    run.add_argument(
         "--stream",
         type=Path,
         metavar="FILE",
-        help="deposit the disks of a CSV (header x,r or x,r,tie) instead of a generated "
-        "stream; deposition also ends when the file runs out",
+        help="deposit the disks of a CSV (header x,r or x,r,tie; with --dim 3 x,y,r or "
+        "x,y,r,tie, tie a direction in radians) instead of a generated stream; deposition "
+        "also ends when the file runs out",
     )
     out = p.add_argument_group("output")
     out.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     out.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
-    out.add_argument("--no-plot", action="store_true", help="do not write packing.png")
+    out.add_argument(
+        "--no-plot", action="store_true", help="do not write packing.png (no pictures in 3D)"
+    )
     add_common_options(p)
     p.set_defaults(func=cmd_simulate)
 
@@ -127,11 +160,26 @@ def _check_simulate_args(args: argparse.Namespace) -> None:
                 f"{' and '.join(missing)} required (or give --stream FILE to deposit a "
                 "given sequence)"
             )
+    if args.dim == 3 and args.boundary != "periodic":
+        raise InputError(
+            f"--boundary {args.boundary} cannot be used with --dim 3 (a box of spheres is "
+            "periodic in x and y, with no side walls); drop --boundary"
+        )
     if args.window is not None and args.window[1] > args.height:
         raise InputError(
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "
             "the pack ends there, choose Y1 <= height"
         )
+
+
+def _require_renderer() -> None:
+    """Refuse a 3D run with pictures before depositing when pyvista is missing."""
+    from porepack.optional import require
+
+    try:
+        require("pyvista")
+    except InputError as exc:
+        raise InputError(f"{exc}; or pass --no-plot (no pictures)") from None
 
 
 def _default_window(packing: Packing) -> tuple[float, float]:
@@ -141,14 +189,16 @@ def _default_window(packing: Packing) -> tuple[float, float]:
         raise InputError(f"{exc} (--window Y0,Y1)") from None
 
 
-def _check_stream_inside(path: Path, x: np.ndarray, width: float) -> None:
+def _check_stream_inside(
+    path: Path, x: np.ndarray, width: float, *, name: str = "x", domain: str = "strip"
+) -> None:
     """Name the file line of the first drop position outside ``[0, width)``."""
     outside = (x < 0) | (x >= width)
     if outside.any():
         row = int(outside.argmax())
         raise InputError(
-            f"{path}:{row + 2}: x = {float(x[row])!r} is outside the strip [0, {width:g}); "
-            "give drop positions inside it, or a larger --width"
+            f"{path}:{row + 2}: {name} = {float(x[row])!r} is outside the {domain} "
+            f"[0, {width:g}); give drop positions inside it, or a larger --width"
         )
 
 
@@ -162,13 +212,21 @@ class _Inputs:
     """What a ``simulate`` run deposits: a PSD, or a given sequence, and their records."""
 
     psd: PSD | None = None
-    sequence: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    sequence: tuple[np.ndarray, ...] | None = None
     psd_file: dict[str, Any] | None = None
     stream_file: dict[str, Any] | None = None
 
 
 def _read_inputs(args: argparse.Namespace) -> _Inputs:
     """The PSD of --psd-file or --mu/--sigma/--law, or the sequence of --stream."""
+    if args.stream is not None and args.dim == 3:
+        from porepack.io.packfiles import read_sphere_stream_csv
+
+        spheres = read_sphere_stream_csv(args.stream)
+        for name, values in zip(("x", "y"), spheres[:2], strict=True):
+            _check_stream_inside(args.stream, values, args.width, name=name, domain="box")
+        record = _file_record(args.stream, rows=int(spheres[0].shape[0]))
+        return _Inputs(sequence=spheres, stream_file=record)
     if args.stream is not None:
         from porepack.io.packfiles import read_stream_csv
 
@@ -179,13 +237,36 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
     if args.psd_file is not None:
         from porepack.io.sieve import read_sieve_csv
 
-        measured = read_sieve_csv(args.psd_file)
+        measured = read_sieve_csv(args.psd_file, weight_exponent=args.dim)
         return _Inputs(
             psd=measured, psd_file=_file_record(args.psd_file, summary=measured.summary())
         )
     from porepack.psd import make_psd
 
-    return _Inputs(psd=make_psd(args.law or "weighted-normal", args.mu, args.sigma))
+    law = args.law or "weighted-normal"
+    if args.dim == 3:
+        return _Inputs(psd=make_psd(law, args.mu, args.sigma, weight_exponent=3))
+    return _Inputs(psd=make_psd(law, args.mu, args.sigma))
+
+
+def _deposit_spheres(
+    args: argparse.Namespace, inputs: _Inputs, progress: Callable[[int], None]
+) -> Packing:
+    """Deposit spheres in the box of side --width: the given sequence or the PSD's stream."""
+    from porepack.domain import Box
+    from porepack.engines.native.spheres import deposit_sphere_sequence, deposit_sphere_stream
+    from porepack.stream import ParticleStream
+
+    if inputs.sequence is not None:
+        return deposit_sphere_sequence(
+            *inputs.sequence, width=args.width, height=args.height,
+            max_disks=args.max_disks, progress=progress,
+        )  # fmt: skip
+    assert inputs.psd is not None
+    stream = ParticleStream(0 if args.seed is None else args.seed, inputs.psd, Box(args.width))
+    return deposit_sphere_stream(
+        stream, height=args.height, max_disks=args.max_disks, progress=progress
+    )
 
 
 def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]:
@@ -195,12 +276,15 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]
     if inputs.psd is not None:
         inputs.psd.ppf(0.5)  # set the sampler up (PINV imports scipy.stats) before the clock
     start = time.perf_counter()
-    with progress_bar(args, desc="deposit", unit=" disks", unit_scale=True) as bar:
+    unit = " spheres" if args.dim == 3 else " disks"
+    with progress_bar(args, desc="deposit", unit=unit, unit_scale=True) as bar:
 
         def progress(n: int) -> None:
             bar.update(n - bar.n)
 
-        if inputs.sequence is not None:
+        if args.dim == 3:
+            packing = _deposit_spheres(args, inputs, progress)
+        elif inputs.sequence is not None:
             packing = deposit_sequence(
                 *inputs.sequence, width=args.width, height=args.height,
                 boundary=args.boundary, max_disks=args.max_disks, progress=progress,
@@ -230,7 +314,11 @@ def _write_folder(
 
     files = [pio.CSV_NAME, pio.JSON_NAME]
     csv_sha256 = pio.write_packing_csv(stage / pio.CSV_NAME, packing)
-    if not args.no_plot:
+    if not args.no_plot and packing.dim == 3:
+        from porepack.viz.spheres import plot_sphere_pictures
+
+        files += plot_sphere_pictures(packing, stage, window=window, porosity=porosity)
+    elif not args.no_plot:
         from porepack.viz.pack import plot_packing
 
         plot_packing(packing, stage / "packing.png", window=window, porosity=porosity)
@@ -268,8 +356,9 @@ def _summary(
             f"  mean radius {stats['mean_radius']:.4g} {stats['unit']}  "
             f"sigma/mu {stats['sorting']:.4f}"
         )
+    grains = "spheres" if packing.dim == 3 else "disks"
     return (
-        f"disks {packing.n}  porosity {porosity:.5f}{measured}  window [{window[0]:.4g}, "
+        f"{grains} {packing.n}  porosity {porosity:.5f}{measured}  window [{window[0]:.4g}, "
         f"{window[1]:.4g}]  stop {packing.stop}  time {seconds:.2f} s  -> {args.out}"
     )
 
@@ -279,6 +368,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from porepack.io.atomic import OutputFolder
 
     _check_simulate_args(args)
+    if args.dim == 3 and not args.no_plot:
+        _require_renderer()
     inputs = _read_inputs(args)
     with OutputFolder(args.out, force=args.force, managed=_MANAGED) as stage:
         packing, seconds = _deposit(args, inputs)

@@ -35,6 +35,7 @@ from porepack.viz.pack import PLOT_FORMATS, new_figure, save_figure
 
 __all__ = [
     "PICTURES",
+    "draw_section",
     "pack_title",
     "plot_profile",
     "plot_section",
@@ -167,7 +168,7 @@ def section_circles(
     >>> p = Packing(x=[1.0], y=[0.2], z=[0.5], r=[0.5], support=[[FLOOR, NONE, NONE]],
     ...             width=4.0, height=1.0)
     >>> x, z, radius, index = section_circles(p, 3.9)  # 0.3 from the plane, across y = 0
-    >>> radius.tolist(), index.tolist()
+    >>> np.round(radius, 12).tolist(), index.tolist()
     ([0.4], [0])
     """
     z = _spheres(packing)
@@ -204,6 +205,25 @@ def _draw_circles(
     circles.set_array(colour)
     circles.set_rasterized(radius.size > 2000)
     ax.add_collection(circles)
+    return circles
+
+
+def draw_section(ax: Any, packing: Packing, y0: float) -> Any:
+    """Draw the circles of `section_circles` onto matplotlib axes, coloured by radius.
+
+    Circles crossing ``x = 0`` or ``x = L`` are drawn on both sides (the section is
+    periodic in x). Returns the collection (None when the plane cuts no sphere).
+    """
+    L = float(packing.width)
+    x, z, radius, index = section_circles(packing, y0)
+    if radius.size == 0:
+        return None
+    # ghost_copies appends the copies of the circles crossing x = 0, then x = L
+    colour = packing.r[np.concatenate([index, index[x - radius < 0], index[x + radius > L]])]
+    x, z, radius = Strip(L).ghost_copies(x, z, radius)
+    edges = "black" if radius.size <= 5000 else "none"
+    circles = _draw_circles(ax, x, z, radius, colour, edgecolors=edges)
+    circles.set_clim(*_clims(packing.r))
     return circles
 
 
@@ -244,20 +264,12 @@ def plot_section(
     target = _check_target(path, tuple(PLOT_FORMATS))
     L = float(packing.width)
     y0 = 0.5 * L if y0 is None else float(y0)
-    x, z, radius, index = section_circles(packing, y0)
     window, porosity = _window_and_porosity(packing, window, porosity)
-    # ghost_copies appends the copies of the circles crossing x = 0, then x = L
-    colour = packing.r[np.concatenate([index, index[x - radius < 0], index[x + radius > L]])]
-    x, z, radius = Strip(L).ghost_copies(x, z, radius)
     top = max(packing.top, float(packing.height), 1e-12)
-    aspect = top / L
-    fig = new_figure(10.0, float(np.clip(8.0 * aspect, 2.5, 10.0)) + 1.8, dpi=dpi)
+    fig = new_figure(10.0, float(np.clip(8.0 * top / L, 2.5, 10.0)) + 1.8, dpi=dpi)
     ax = fig.add_subplot()
-    if radius.size:
-        circles = _draw_circles(
-            ax, x, z, radius, colour, edgecolors="black" if radius.size <= 5000 else "none"
-        )
-        circles.set_clim(*_clims(packing.r))
+    circles = draw_section(ax, packing, y0)
+    if circles is not None:
         fig.colorbar(circles, ax=ax, label="sphere radius", shrink=0.8)
     ax.set_xlim(0.0, L)
     ax.set_ylim(0.0, top * 1.02)
@@ -314,7 +326,8 @@ def plot_top_view(
             ax, xs[order], ys[order], rs[order], zs[order],
             edgecolors="black" if rs.size <= 5000 else "none",
         )  # fmt: skip
-        disks.set_clim(*_clims(z))
+        # most of a pack is hidden: the colours span the upper half of the heights
+        disks.set_clim(*_clims(z[z >= np.median(z)]))
         fig.colorbar(disks, ax=ax, label="height z of the sphere centre", shrink=0.8)
     ax.set_xlim(0.0, L)
     ax.set_ylim(0.0, L)
