@@ -32,6 +32,7 @@ from porepack.study.stress import StressConfig
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "bad-input.md"
 SIM = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "40", "--height", "30"]
+SIM3 = ["simulate", "--dim", "3", "--mu", "1", "--sigma", "0.1", "--width", "16", "--height", "12"]
 
 
 def replace(args: list[str], option: str, value: str | None) -> list[str]:
@@ -55,6 +56,18 @@ def stream_file(text: str | bytes) -> Callable[[Path], list[str]]:
         else:
             f.write_text(text)
         return ["simulate", "--stream", str(f), "--width", "100", "--height", "50"]
+
+    return make
+
+
+def sphere_stream_file(text: str) -> Callable[[Path], list[str]]:
+    """``simulate --dim 3 --stream FILE`` arguments (a box of side 16) with FILE holding
+    ``text``."""
+
+    def make(tmp: Path) -> list[str]:
+        f = tmp / "stream.csv"
+        f.write_text(text)
+        return ["simulate", "--dim", "3", "--stream", str(f), "--width", "16", "--height", "12"]
 
     return make
 
@@ -163,6 +176,33 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "--mu cannot be used with --stream",
     ),
     ("stream-too-wide-disk", stream_file("x,r\n10,20\n"), "4 largest diameters"),
+    # simulate --dim 3 (spheres in a box)
+    ("simulate3d-walls", fixed([*SIM3, "--boundary", "walls"]), "cannot be used with --dim 3"),
+    ("simulate3d-box-narrow", fixed(replace(SIM3, "--width", "8")), "box side of at least 9.6"),
+    ("simulate3d-dim-unknown", fixed(replace(SIM3, "--dim", "4")), "invalid choice: 4"),
+    (
+        "simulate3d-max-spheres-zero",
+        fixed([*SIM3, "--max-spheres", "0"]),
+        "--max-spheres: must be >= 1",
+    ),
+    ("simulate3d-shallow-pack", fixed([*SIM3, "--max-spheres", "5"]), "--window Y0,Y1"),
+    (
+        "stream3d-disk-header",
+        sphere_stream_file("x,r\n5,1\n"),
+        ":1: header is 'x,r', expected 'x,y,r' or 'x,y,r,tie'",
+    ),
+    ("stream3d-header-only", sphere_stream_file("x,y,r\n"), "has a header but no spheres"),
+    (
+        "stream3d-tie-negative",
+        sphere_stream_file("x,y,r,tie\n5,5,1,0\n5,5,1,-1\n"),
+        ":3: tie = -1.0 must be a direction in radians in [0, 2 pi)",
+    ),
+    (
+        "stream3d-y-outside",
+        sphere_stream_file("x,y,r\n5,5,1\n5,20,1\n"),
+        ":3: y = 20.0 is outside the box [0, 16)",
+    ),
+    ("stream3d-too-wide-sphere", sphere_stream_file("x,y,r\n5,5,3\n"), "at least 24"),
     ("stress-streams-zero", fixed(replace(STRESS, "--streams", "0")), "--streams: must be >= 1"),
     ("stress-streams-text", fixed(replace(STRESS, "--streams", "many")), "is not an integer"),
     ("stress-disks-zero", fixed(replace(STRESS, "--disks", "0")), "--disks: must be >= 1"),

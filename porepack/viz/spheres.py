@@ -359,7 +359,7 @@ def plot_profile(
     Parameters
     ----------
     thickness : float, optional
-        Slice thickness; a quarter of the pack's mean diameter by default.
+        Slice thickness; an eighth of the pack's mean diameter by default.
 
     Returns
     -------
@@ -373,7 +373,7 @@ def plot_profile(
     window, porosity = _window_and_porosity(packing, window, porosity)
     d_mean = 2.0 * float(np.mean(packing.r))
     if thickness is None:
-        thickness = d_mean / 4.0
+        thickness = d_mean / 8.0
     edges, phi = measure.porosity_profile(packing, thickness)
     centres = 0.5 * (edges[:-1] + edges[1:]) / d_mean
     fig = new_figure(7.0, 6.0, dpi=dpi)
