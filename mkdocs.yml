@@ -20,6 +20,7 @@ nav:
       - Measured PSDs (sieve tables): guide/sieve.md
       - The porosity window: guide/porosity.md
       - Export to PoreSpy and ParaView: guide/export.md
+      - "Spheres in 3D": guide/spheres.md
   - Reports:
       - Method reference: method.md
       - The engine cross-check: validation.md

@@ -133,3 +133,24 @@ def test_all_pictures_but_the_rendering(tmp_path: Path) -> None:
     )
     assert names == ["packing-section.png", "packing-top.png", "packing-profile.png"]
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
+
+
+def test_the_disk_picture_points_a_pack_of_spheres_to_this_module(tmp_path: Path) -> None:
+    from porepack.viz.pack import plot_packing
+
+    with pytest.raises(InputError, match=r"porepack\.viz\.spheres"):
+        plot_packing(cubic_pack(), tmp_path / "p.png", window=WINDOW, porosity=0.5)
+    assert not (tmp_path / "p.png").exists()
+
+
+def test_a_large_pack_is_rendered_without_its_hidden_interior() -> None:
+    # 20 x 20 x 20 unit spheres: kept are the 3 top layers (tops within 2 diameters of the
+    # column top 20) and the 3 columns beside the faces x = L and y = L: 8000 - 17^3
+    pack = cubic_pack(side=20, layers=20, r=0.5)
+    shown = vs.visible_spheres(pack)
+    assert shown.sum() == 8000 - 17**3
+    hidden = ~shown
+    assert pack.z is not None
+    assert (pack.z[hidden] + 0.5 < 18).all() and (pack.x[hidden] + 0.5 < 18).all()
+    small = cubic_pack(side=4, layers=3)
+    assert vs.visible_spheres(small).all()  # up to RENDER_ALL spheres: all drawn

@@ -81,6 +81,11 @@ def draw_packing(
     """
     from matplotlib.collections import EllipseCollection
 
+    if packing.dim == 3:
+        raise InputError(
+            "draw_packing draws disks; draw a pack of spheres with porepack.viz.spheres "
+            "(render_packing, plot_section, plot_top_view, plot_profile)"
+        )
     width = float(packing.width)
     periodic = packing.boundary == "periodic"
     x, y, r = packing.x, packing.y, packing.r

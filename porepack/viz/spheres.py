@@ -43,6 +43,7 @@ __all__ = [
     "plot_top_view",
     "render_packing",
     "section_circles",
+    "visible_spheres",
 ]
 
 #: The pictures `plot_sphere_pictures` writes, by kind: file name in the output folder.
@@ -404,9 +405,45 @@ def _sphere_resolution(n: int) -> int:
     """Facets of one glyph sphere: fine for small packs, coarse for 10^5 spheres."""
     if n <= 2000:
         return 24
-    if n <= 20000:
+    if n <= 5000:
         return 12
-    return 8
+    if n <= 20000:
+        return 8
+    return 6
+
+
+#: Spheres deeper than this many largest diameters below the top of their column, and
+#: as far from the box's two camera-side faces, are left out of a rendering.
+HIDDEN_DEPTH = 2.0
+#: Packs of at most this many spheres are rendered whole.
+RENDER_ALL = 5000
+
+
+def visible_spheres(packing: Packing) -> np.ndarray:
+    """Which spheres `render_packing` draws: a boolean mask.
+
+    A pack of up to `RENDER_ALL` spheres is drawn whole. In a larger one the camera (from
+    +x, +y, above) sees the top surface and the faces ``x = L`` and ``y = L``; a sphere
+    more than `HIDDEN_DEPTH` largest diameters below the highest sphere top of its column
+    (columns one largest diameter wide) and as far inside both faces is hidden behind the
+    others and left out, which keeps the rendering of 10^5 spheres to a few seconds. A
+    picture, not a measurement: a rare deep line of sight may lose a speck.
+    """
+    z = _spheres(packing)
+    n = packing.n
+    if n <= RENDER_ALL:
+        return np.ones(n, dtype=bool)
+    L = float(packing.width)
+    d = 2.0 * float(np.max(packing.r))
+    depth = HIDDEN_DEPTH * d
+    ncol = max(1, int(L // d))
+    col = (np.minimum((packing.x / L * ncol).astype(np.int64), ncol - 1) * ncol
+           + np.minimum((packing.y / L * ncol).astype(np.int64), ncol - 1))  # fmt: skip
+    tops = np.full(ncol * ncol, -np.inf)
+    np.maximum.at(tops, col, z + packing.r)
+    near_top = z + packing.r >= tops[col] - depth
+    near_side = (packing.x + packing.r >= L - depth) | (packing.y + packing.r >= L - depth)
+    return np.asarray(near_top | near_side)
 
 
 def render_packing(
@@ -420,7 +457,8 @@ def render_packing(
     """Render a sphere pack in its box with pyvista, off screen, to a PNG file.
 
     The spheres are glyphs at their centres, coloured by radius (by height when every
-    radius is equal), with the box's outline, a colour bar and the title of `pack_title`.
+    radius is equal), with the box's outline, a colour bar and the title of `pack_title`;
+    spheres hidden deep inside a large pack are left out (`visible_spheres`).
     Without a display, VTK's EGL window is chosen (``VTK_DEFAULT_OPENGL_WINDOW``, unless
     set already), so no X server is needed.
 
@@ -460,16 +498,17 @@ def render_packing(
     try:
         plotter.set_background("white")
         if packing.n:
-            cloud = pv.PolyData(np.column_stack([packing.x, packing.y, z]))
-            cloud["diameter"] = 2.0 * packing.r
+            shown = np.flatnonzero(visible_spheres(packing))
+            cloud = pv.PolyData(np.column_stack([packing.x, packing.y, z])[shown])
+            cloud["diameter"] = 2.0 * packing.r[shown]
             equal = float(np.min(packing.r)) == float(np.max(packing.r))
             name = "height z" if equal else "radius"
-            cloud[name] = z if equal else packing.r
-            res = _sphere_resolution(packing.n)
+            cloud[name] = (z if equal else packing.r)[shown]
+            res = _sphere_resolution(shown.size)
             ball = pv.Sphere(radius=0.5, theta_resolution=res, phi_resolution=res)
             glyphs = cloud.glyph(geom=ball, scale="diameter", orient=False)
             plotter.add_mesh(
-                glyphs, scalars=name, cmap="viridis", smooth_shading=True,
+                glyphs, scalars=name, cmap="viridis", smooth_shading=shown.size <= 20000,
                 clim=_clims(z if equal else packing.r),
                 scalar_bar_args={"title": name, "color": "black", "vertical": True},
             )  # fmt: skip
@@ -479,7 +518,7 @@ def render_packing(
             position="upper_left", font_size=10, color="black",
         )  # fmt: skip
         plotter.view_isometric()
-        plotter.camera.zoom(1.15)
+        plotter.camera.zoom(1.0)
         image = plotter.screenshot(None, return_img=True)
     finally:
         plotter.close()
