@@ -76,8 +76,10 @@ def test_site_builds_in_strict_mode(tmp_path):
     )
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-4000:]
     html = {p: (tmp_path / p / "index.html").read_text() for p in
-            ("guide/rules", "guide/export", "reference/cli", "reference/api")}  # fmt: skip
+            ("guide/rules", "guide/export", "guide/spheres", "reference/cli",
+             "reference/api")}  # fmt: skip
     assert html["guide/rules"].count("data:image/png") == 7  # one figure per rule
+    assert html["guide/spheres"].count("data:image/png") == 4  # the four pictures of a pack
     assert "snow2 regions" in html["guide/export"]
     assert 'id="porepack-export"' in html["reference/cli"]
     assert "simulate_psd" in html["reference/api"] and "SievePSD" in html["reference/api"]
