@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import hashlib
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -249,29 +248,13 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
     return _Inputs(psd=make_psd(law, args.mu, args.sigma))
 
 
-def _deposit_spheres(
-    args: argparse.Namespace, inputs: _Inputs, progress: Callable[[int], None]
-) -> Packing:
-    """Deposit spheres in the box of side --width: the given sequence or the PSD's stream."""
-    from porepack.domain import Box
-    from porepack.engines.native.spheres import deposit_sphere_sequence, deposit_sphere_stream
-    from porepack.stream import ParticleStream
-
-    if inputs.sequence is not None:
-        return deposit_sphere_sequence(
-            *inputs.sequence, width=args.width, height=args.height,
-            max_disks=args.max_disks, progress=progress,
-        )  # fmt: skip
-    assert inputs.psd is not None
-    stream = ParticleStream(0 if args.seed is None else args.seed, inputs.psd, Box(args.width))
-    return deposit_sphere_stream(
-        stream, height=args.height, max_disks=args.max_disks, progress=progress
-    )
-
-
 def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]:
     """Deposit the pack (a progress bar on a terminal); returns it and the run time."""
-    from porepack.engines.native.deposit import deposit_sequence, simulate_psd
+    from porepack.engines.native.deposit import (
+        deposit_sequence,
+        deposit_sphere_sequence,
+        simulate_psd,
+    )
 
     if inputs.psd is not None:
         inputs.psd.ppf(0.5)  # set the sampler up (PINV imports scipy.stats) before the clock
@@ -282,8 +265,11 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]
         def progress(n: int) -> None:
             bar.update(n - bar.n)
 
-        if args.dim == 3:
-            packing = _deposit_spheres(args, inputs, progress)
+        if inputs.sequence is not None and args.dim == 3:
+            packing = deposit_sphere_sequence(
+                *inputs.sequence, width=args.width, height=args.height,
+                max_disks=args.max_disks, progress=progress,
+            )  # fmt: skip
         elif inputs.sequence is not None:
             packing = deposit_sequence(
                 *inputs.sequence, width=args.width, height=args.height,
@@ -294,7 +280,7 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]
             packing = simulate_psd(
                 inputs.psd, width=args.width, height=args.height,
                 seed=0 if args.seed is None else args.seed, boundary=args.boundary,
-                max_disks=args.max_disks, progress=progress,
+                max_disks=args.max_disks, progress=progress, dim=args.dim,
             )  # fmt: skip
     return packing, time.perf_counter() - start
 
