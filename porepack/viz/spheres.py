@@ -403,8 +403,8 @@ def plot_profile(
 
 def _sphere_resolution(n: int) -> int:
     """Facets of one glyph sphere: fine for small packs, coarse for 10^5 spheres."""
-    if n <= 2000:
-        return 24
+    if n <= 500:
+        return 20
     if n <= 5000:
         return 12
     if n <= 20000:
@@ -518,7 +518,7 @@ def render_packing(
             position="upper_left", font_size=10, color="black",
         )  # fmt: skip
         plotter.view_isometric()
-        plotter.camera.zoom(1.0)
+        plotter.camera.zoom(0.92)
         image = plotter.screenshot(None, return_img=True)
     finally:
         plotter.close()
