@@ -166,3 +166,22 @@ def test_the_disk_command_is_unchanged(tmp_path: Path, capsys: pytest.CaptureFix
     assert "dim" not in json.loads((tmp_path / "a" / "packing.json").read_text())
     lines = capsys.readouterr().out.splitlines()
     assert all(line.startswith("disks ") for line in lines)
+
+
+def test_force_leaves_no_stale_pictures(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A run with --force into a folder of an earlier run removes the pictures it did not
+    draw this time (a 2D run after a 3D one, a 3D run without pictures)."""
+    out = str(tmp_path / "run")
+    sim2 = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "40", "--height", "30"]
+    assert cli.main([*SIM3, "--max-spheres", "40", "--window", "0,1", "--out", out]) == 0
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == sorted(
+        ["packing.csv", "packing.json", *PICTURES]
+    )
+    assert cli.main([*sim2, "--force", "--out", out]) == 0
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [
+        "packing.csv", "packing.json", "packing.png",
+    ]  # fmt: skip
+    assert cli.main([*SIM3, "--no-plot", "--force", "--out", out]) == 0
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["packing.csv", "packing.json"]
