@@ -15,6 +15,7 @@ from porepack.measure import default_window, porosity, porosity_profile
 from porepack.measure.spheres import (
     slab_porosity,
     slab_solid_volume,
+    sphere_bulk_window,
     top_surface_minimum,
     volume_below,
 )
@@ -126,20 +127,26 @@ def dense_cubic(layers: int) -> porepack.Packing:
 def test_default_window_hangs_from_the_top_surface():
     p = dense_cubic(layers=12)
     z0, z1 = default_window(p)
-    lowest = 1.0 + 1.2 * 11 + math.sqrt(1.0 - 0.72)  # the hollows of the top layer
+    # a grain of the smallest radius (1) coming down rests in a hollow of the top layer,
+    # on four spheres 0.6 sqrt(2) away horizontally: its bottom is there
+    lowest = 1.0 + 1.2 * 11 + math.sqrt(4.0 - 0.72) - 1.0
     assert z0 == 2 * p.d_max == 4.0
     assert z1 == pytest.approx(lowest - p.d_max, abs=1e-9)
     assert z1 <= lowest - p.d_max
     assert porosity(p) == porosity(p, (z0, z1))
 
 
-def test_simple_cubic_has_open_columns_and_no_bulk():
-    # the columns between four spheres are empty down to the floor: the lowest point of
-    # the top surface is 0, so the default window does not exist
+def test_open_columns_no_grain_can_enter_do_not_lower_the_window():
+    # the columns between four spheres of a simple cubic lattice are empty down to the
+    # floor: the bare envelope's lowest point is 0 and has no bulk under it, but a grain
+    # of the pack's radius rests on the top layer, in the hollow between four spheres
     p = simple_cubic(per_side=4, layers=20)
     assert top_surface_minimum(p.x, p.y, p.z, p.r, p.width).upper == 0.0
     with pytest.raises(InputError, match="too shallow for the default bulk window"):
-        default_window(p)
+        sphere_bulk_window(p.x, p.y, p.z, p.r, p.width, p.d_max)
+    top = float(p.z.max())
+    _, z1 = default_window(p)
+    assert z1 == pytest.approx(top + math.sqrt(2.0) - 1.0 - p.d_max, abs=1e-9)
 
 
 def test_shallow_pack_has_no_bulk():

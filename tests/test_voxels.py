@@ -110,8 +110,9 @@ def test_windows_and_voxel_sizes():
     ],
 )
 def test_bad_options(kwargs, message):
+    # two layers: too shallow for a bulk even for a grain resting on the top layer
     with pytest.raises(InputError, match=message):
-        voxelize(simple_cubic(per_side=4, layers=4), **kwargs)
+        voxelize(simple_cubic(per_side=4, layers=2), **kwargs)
 
 
 def test_too_many_voxels(monkeypatch):

@@ -28,14 +28,18 @@ __all__ = ["default_window", "porosity", "porosity_profile"]
 def default_window(packing: Packing) -> tuple[float, float]:
     """The bulk window ``(2 d_max, lowest top of the envelope - d_max)`` of a pack.
 
-    For spheres the envelope is the top surface over the periodic box
-    (`porepack.measure.spheres.sphere_bulk_window`). Raises `InputError` when the pack is
-    too low to have a bulk (the message says so).
+    For spheres the envelope is the top surface over the periodic box as a grain of the
+    smallest radius meets it coming down (`porepack.measure.spheres.sphere_bulk_window`):
+    the bare envelope's lowest point lies at the bottom of needle-thin lines of sight
+    that no grain can enter. Raises `InputError` when the pack is too low to have a bulk
+    (the message says so).
     """
     if packing.dim == 3:
+        probe = packing.psd.rmin if packing.psd is not None else float(np.min(packing.r))
         return sphere_bulk_window(
-            packing.x, packing.y, packing.heights, packing.r, packing.width, packing.d_max
-        )
+            packing.x, packing.y, packing.heights, packing.r, packing.width, packing.d_max,
+            probe=probe,
+        )  # fmt: skip
     return bulk_window(
         packing.x, packing.y, packing.r, packing.width, packing.d_max,
         periodic=packing.boundary == "periodic",

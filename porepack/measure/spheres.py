@@ -375,15 +375,25 @@ def sphere_bulk_window(
     r: np.ndarray,
     width: float,
     d_max: float,
+    *,
+    probe: float = 0.0,
 ) -> tuple[float, float]:
     """Default measurement window of spheres: ``(2 d_max, lowest top surface - d_max)``.
 
+    The top surface is the one a grain of radius ``probe`` meets coming down vertically:
+    the lowest point its bottom can reach, ``min over (x, y) of max_k z_k + sqrt((r_k +
+    probe)^2 - rho_k^2) - probe``. With ``probe = 0`` it is the bare upper envelope of the
+    spheres, whose lowest point sits at the bottom of the deepest needle-thin line of sight
+    between them; `porepack.measure.pack.default_window` uses the smallest radius of the
+    PSD, so the surface is the one the deposition itself sees (no grain reaches deeper).
     The lowest point is the lower end of `top_surface_minimum`'s bracket, so the window
-    stays at least ``d_max`` below the true lowest point. Raises `InputError` when the
-    pack is too shallow to have a bulk.
+    stays at least ``d_max`` below it. Raises `InputError` when the pack is too shallow to
+    have a bulk.
     """
     z0 = 2.0 * d_max
-    z1 = top_surface_minimum(x, y, z, r, width).lower - d_max
+    r = np.asarray(r, dtype=float)
+    tol = SURFACE_TOL * float(np.mean(r)) if r.size else None
+    z1 = top_surface_minimum(x, y, z, r + probe, width, tol=tol).lower - probe - d_max
     if z1 <= z0:
         raise InputError(
             f"the pack is too shallow for the default bulk window (z0 = 2 d_max = {z0:g}, "
