@@ -196,23 +196,16 @@ def _paint(
     return env, low
 
 
-@njit(cache=True)
 def _columns(x: np.ndarray, y: np.ndarray, width: float, nc: int) -> tuple[np.ndarray, np.ndarray]:
-    """Counting sort of the spheres into ``nc x nc`` columns: ``(start, order)``."""
+    """The spheres sorted into ``nc x nc`` columns: ``(start, order)``, column ``a nc + b``
+    holding ``order[start[c]:start[c + 1]]`` (numpy: nothing to compile)."""
     cs = width / nc
-    col = np.empty(x.shape[0], np.int64)
-    count = np.zeros(nc * nc + 1, np.int64)
-    for k in range(x.shape[0]):
-        a = min(max(int(x[k] / cs), 0), nc - 1)
-        b = min(max(int(y[k] / cs), 0), nc - 1)
-        col[k] = a * nc + b
-        count[col[k] + 1] += 1
-    start = np.cumsum(count)
-    fill = start[:-1].copy()
-    order = np.empty(x.shape[0], np.int64)
-    for k in range(x.shape[0]):
-        order[fill[col[k]]] = k
-        fill[col[k]] += 1
+    a = np.clip((x / cs).astype(np.int64), 0, nc - 1)
+    b = np.clip((y / cs).astype(np.int64), 0, nc - 1)
+    col = a * nc + b
+    order = np.argsort(col, kind="stable")
+    start = np.zeros(nc * nc + 1, np.int64)
+    np.cumsum(np.bincount(col, minlength=nc * nc), out=start[1:])
     return start, order
 
 
