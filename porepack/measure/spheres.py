@@ -196,23 +196,16 @@ def _paint(
     return env, low
 
 
-@njit(cache=True)
 def _columns(x: np.ndarray, y: np.ndarray, width: float, nc: int) -> tuple[np.ndarray, np.ndarray]:
-    """Counting sort of the spheres into ``nc x nc`` columns: ``(start, order)``."""
+    """The spheres sorted into ``nc x nc`` columns: ``(start, order)``, column ``a nc + b``
+    holding ``order[start[c]:start[c + 1]]`` (numpy: nothing to compile)."""
     cs = width / nc
-    col = np.empty(x.shape[0], np.int64)
-    count = np.zeros(nc * nc + 1, np.int64)
-    for k in range(x.shape[0]):
-        a = min(max(int(x[k] / cs), 0), nc - 1)
-        b = min(max(int(y[k] / cs), 0), nc - 1)
-        col[k] = a * nc + b
-        count[col[k] + 1] += 1
-    start = np.cumsum(count)
-    fill = start[:-1].copy()
-    order = np.empty(x.shape[0], np.int64)
-    for k in range(x.shape[0]):
-        order[fill[col[k]]] = k
-        fill[col[k]] += 1
+    a = np.clip((x / cs).astype(np.int64), 0, nc - 1)
+    b = np.clip((y / cs).astype(np.int64), 0, nc - 1)
+    col = a * nc + b
+    order = np.argsort(col, kind="stable")
+    start = np.zeros(nc * nc + 1, np.int64)
+    np.cumsum(np.bincount(col, minlength=nc * nc), out=start[1:])
     return start, order
 
 
@@ -375,15 +368,25 @@ def sphere_bulk_window(
     r: np.ndarray,
     width: float,
     d_max: float,
+    *,
+    probe: float = 0.0,
 ) -> tuple[float, float]:
     """Default measurement window of spheres: ``(2 d_max, lowest top surface - d_max)``.
 
+    The top surface is the one a grain of radius ``probe`` meets coming down vertically:
+    the lowest point its bottom can reach, ``min over (x, y) of max_k z_k + sqrt((r_k +
+    probe)^2 - rho_k^2) - probe``. With ``probe = 0`` it is the bare upper envelope of the
+    spheres, whose lowest point sits at the bottom of the deepest needle-thin line of sight
+    between them; `porepack.measure.pack.default_window` uses the smallest radius of the
+    PSD, so the surface is the one the deposition itself sees (no grain reaches deeper).
     The lowest point is the lower end of `top_surface_minimum`'s bracket, so the window
-    stays at least ``d_max`` below the true lowest point. Raises `InputError` when the
-    pack is too shallow to have a bulk.
+    stays at least ``d_max`` below it. Raises `InputError` when the pack is too shallow to
+    have a bulk.
     """
     z0 = 2.0 * d_max
-    z1 = top_surface_minimum(x, y, z, r, width).lower - d_max
+    r = np.asarray(r, dtype=float)
+    tol = SURFACE_TOL * float(np.mean(r)) if r.size else None
+    z1 = top_surface_minimum(x, y, z, r + probe, width, tol=tol).lower - probe - d_max
     if z1 <= z0:
         raise InputError(
             f"the pack is too shallow for the default bulk window (z0 = 2 d_max = {z0:g}, "
