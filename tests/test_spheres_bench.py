@@ -76,12 +76,9 @@ def test_bench_cells3d_finds_the_same_pack_for_every_cell_width(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="fall, arc_contact, settle_on_three, _circle, _retouch and _store compile twice: "
-    "first for Literal[int] arguments (nleft = 0, ns = 0, s0 = _NONE), then for int64",
-)
 def test_first_run3d_compiles_each_needed_function_once(tmp_path):
+    # before 825e8df six helpers were compiled twice, first for Literal[int] arguments
+    # (an integer variable's initial value) and then for int64
     res = run_part("first-run3d", "quick")
     assert res.part == "first-run3d" and len(res.rows) == 1
     row = res.rows[0]

@@ -2,9 +2,9 @@
 
 The campaign's machinery is tested here: its families, reproducible streams, the exact
 floor lattices and drop sites, the checks on broken sphere packs, the command line. The
-failures the campaign found in the sphere kernel are kept below as reduced scenes,
-marked ``xfail(strict=True)``: each fails today and turns the suite red once the kernel
-is fixed, so that the mark is removed then.
+failures the campaign found in the sphere kernel are kept below as reduced scenes: each
+failed with the kernel of 511fe24 and deposits soundly since 825e8df (the projection
+sees every touched sphere, not only the first four).
 """
 
 from __future__ import annotations
@@ -139,8 +139,8 @@ def test_porepack_stress_rejects_a_third_dimension(capsys):
 # ------------------------------------------------------------------------ findings
 #
 # Reduced from `porepack stress --dim 3 --streams 400 --disks 500 --seed 1` (streams 27,
-# 177, 103) by keeping the shortest failing prefix, then dropping spheres one at a time
-# while the failure stays. Reported to the lead; the kernel is theirs to fix.
+# 177, 103) and `--seed 0 --disks 2000` (stream 266) by keeping the shortest failing
+# prefix, then dropping spheres while the failure stays; fixed in the kernel by 825e8df.
 
 #: Stream 27 (floor-square, box 8 = 4 d_max): ten floor spheres of a square lattice,
 #: four in pockets, and a last sphere that ends overlapping floor sphere 4 by 0.55 r
@@ -175,7 +175,6 @@ def floor_square(shift: float) -> Packing:
     )  # fmt: skip
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: overlaps on a square floor lattice")
 @pytest.mark.parametrize("shift", [0.0, 2.0])
 def test_reduced_floor_square_scene_deposits_soundly(shift):
     check = check_packing(floor_square(shift))
@@ -201,7 +200,6 @@ SEAMS = [
 SEAMS_WIDTH = 1.8790045851961166e-05
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: overlap 0.77 r for drops on the seam x = 0")
 @pytest.mark.parametrize("k", [0, 20])
 def test_reduced_seam_scene_deposits_soundly(k):
     s = np.array(SEAMS) * [2.0**k, 2.0**k, 2.0**k, 1.0]
@@ -226,7 +224,6 @@ STACK_THETA = [
 ]  # fmt: skip
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: > 10000 events on a stack at the corner")
 def test_reduced_corner_stack_deposits_within_the_event_bound():
     n = len(STACK_R)
     r = np.array(STACK_R, dtype=float) * 1e-6
@@ -314,9 +311,101 @@ TWO_SIZE = [
 ]  # fmt: skip
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: two spheres at one place, radii 100:1")
 def test_reduced_two_size_scene_deposits_soundly():
     s = np.array(TWO_SIZE, dtype=float)
     p = deposit_sphere_sequence(s[:, 0], s[:, 1], s[:, 2], s[:, 3], width=800.0, height=1e9)
     check = check_packing(p)
     assert check.ok(), check
+
+
+#: Stream 186 of seed 0 (floor-hex, unit radius x 7100, box 170400), reduced to 22
+#: spheres (13 of the hexagonal floor, then drops on its sites): an overlap of 1.39 r
+#: with the kernel of 511fe24.
+FLOOR_HEX = [
+    (120700.0, 92300.0, 7100.0, 3.7809881867119546),
+    (134900.0, 92300.0, 7100.0, 1.5707963267948966),
+    (149100.0, 92300.0, 7100.0, 0.0),
+    (163300.0, 92300.0, 7100.0, 5.642204161632664),
+    (113600.0, 106500.0, 7100.0, 3.141592653589793),
+    (127800.0, 106500.0, 7100.0, 1.5707963267948966),
+    (142000.0, 106500.0, 7100.0, 5.697763046770821),
+    (156200.0, 106500.0, 7100.0, 3.0618661651409402),
+    (106500.0, 120700.0, 7100.0, 0.6102495993595262),
+    (120700.0, 120700.0, 7100.0, 4.900140554559298),
+    (134900.0, 120700.0, 7100.0, 3.6221219479771354),
+    (149100.0, 120700.0, 7100.0, 3.141592653589793),
+    (163300.0, 120700.0, 7100.0, 4.71238898038469),
+    (157375.73806266682, 117351.9290571338, 7100.0, 3.2824921330220524),
+    (142000.0, 97033.33333333333, 7100.0, 1.5707963267948966),
+    (137709.59258990546, 119012.34649024789, 7100.0, 3.141592653589793),
+    (113600.0, 120700.0, 7100.0, 3.9694109648605664),
+    (156200.0, 97033.33333333333, 7100.0, 1.5707963267948966),
+    (151698.8597253013, 107389.0338835687, 7100.0, 2.796560094962668),
+    (147765.6726835406, 105302.06241873451, 7100.0, 4.71238898038469),
+    (120700.0, 111233.33333333333, 7100.0, 2.547129675033731),
+    (142000.0, 106500.0, 7100.0, 2.1481442715367103),
+]  # fmt: skip
+
+
+def test_reduced_floor_hex_scene_deposits_soundly():
+    s = np.array(FLOOR_HEX)
+    p = deposit_sphere_sequence(s[:, 0], s[:, 1], s[:, 2], s[:, 3], width=170400.0, height=1e9)
+    check = check_packing(p)
+    assert check.ok(), check
+
+
+# ----------------------------------------------- findings open with the kernel of 825e8df
+
+
+@pytest.mark.xfail(strict=True, reason="check_packing: LinAlgError on coplanar normals")
+@pytest.mark.parametrize("stream", [2161, 2019])
+def test_check_packing_takes_a_rest_on_coplanar_support_normals(stream):
+    # seed 0, lattice stream 2161 (sphere 143) and stack stream 2019 (sphere 5): a sphere
+    # on top of one support with two side contacts in one vertical plane (normals (0, 0,
+    # 1) and (+-0.921, +-0.2, 1/3), or (+-0.943, 0, 1/3)), a balance the kernel records
+    # with three supports. check_packing's Gram matrix of the normals is exactly
+    # singular there and np.linalg.solve raises LinAlgError (727 of the 800 failed
+    # streams of the campaign); least squares accepts the rest.
+    p = make_scenario(0, stream, 2000, dim=3).deposit()
+    i = {2161: 143, 2019: 5}[stream]
+    assert forces_balance(p, i)
+    check = check_packing(p)
+    assert check.ok(), check
+
+
+def forces_balance(p: Packing, i: int) -> bool:
+    """Whether gravity on sphere ``i`` decomposes onto its recorded supports' normals with
+    no pulling force (least squares, robust to coplanar normals)."""
+    assert p.z is not None
+    sup = [int(k) for k in p.support[i] if k >= 0]
+    L = p.width
+    normals = []
+    for k in sup:
+        d = np.array([(p.x[i] - p.x[k] + 0.5 * L) % L - 0.5 * L,
+                      (p.y[i] - p.y[k] + 0.5 * L) % L - 0.5 * L, p.z[i] - p.z[k]])  # fmt: skip
+        normals.append(d / np.linalg.norm(d))
+    N = np.array(normals).T
+    mu = np.linalg.lstsq(N, np.array([0.0, 0.0, 1.0]), rcond=None)[0]
+    return bool(mu.min() >= -1e-9 and np.linalg.norm(N @ mu - [0.0, 0.0, 1.0]) <= 1e-9)
+
+
+@pytest.mark.xfail(strict=True, reason="kernel: a rest whose supports cannot hold it")
+def test_floor_square_stream_17_rests_only_where_the_supports_balance_gravity():
+    # seed 0, stream 17 (floor-square, scale 7100, 121 floor spheres): sphere 1553 rests
+    # on 1401 (normal (0.5, 0.5, 0.707)) and 1524, 1538 (normals (0, 1, 0) and
+    # (0, -1, 0)): wedged at the equators of two spheres opposite each other, nothing
+    # holds it in x, and the groove of 1401 with either side sphere is a way down; the
+    # record looks like the "held from both sides" rest. 12 such spheres in this pack.
+    p = make_scenario(0, 17, 2000, dim=3).deposit()
+    assert p.support[1553].tolist() == [1401, 1524, 1538]
+    bad = [i for i in range(p.n) if (p.support[i] >= 0).all() and not forces_balance(p, i)]
+    assert bad == [], bad[:5]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the findings above: floor lattices still fail")
+def test_a_long_sphere_campaign_has_no_failures():
+    report = run_campaign(StressConfig(streams=1000, disks=1000, seed=2026, dim=3))
+    assert report.disks > 700_000
+    assert report.failures == (), report.failures[:3]
+    assert report.worst_overlap <= 1e-9 and report.worst_support <= 1e-9
