@@ -185,7 +185,7 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         fixed([*SIM3, "--max-spheres", "0"]),
         "--max-spheres: must be >= 1",
     ),
-    ("simulate3d-shallow-pack", fixed([*SIM3, "--max-spheres", "5"]), "--window Y0,Y1"),
+    ("simulate3d-shallow-pack", fixed([*SIM3, "--max-spheres", "5"]), "--window Z0,Z1"),
     (
         "stream3d-disk-header",
         sphere_stream_file("x,r\n5,1\n"),

@@ -185,7 +185,8 @@ def _default_window(packing: Packing) -> tuple[float, float]:
     try:
         return measure.default_window(packing)
     except InputError as exc:
-        raise InputError(f"{exc} (--window Y0,Y1)") from None
+        axis = "Z" if packing.dim == 3 else "Y"
+        raise InputError(f"{exc} (--window {axis}0,{axis}1)") from None
 
 
 def _check_stream_inside(
