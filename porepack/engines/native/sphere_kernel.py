@@ -361,6 +361,10 @@ def arc_contact(
     bz0 = zlo - oz
     bz1 = zhi - oz
     pz_rel = P[2] + oz
+    # the normal of the circle's plane
+    nx = e1[1] * e2[2] - e1[2] * e2[1]
+    ny = e1[2] * e2[0] - e1[0] * e2[2]
+    nz = e1[0] * e2[1] - e1[1] * e2[0]
     best = arc_key(bc * c0 + bs * s0, bs * c0 - bc * s0)
     for cy in range(cy0, cy1 + 1):
         cyw = cy % ncols
@@ -372,23 +376,29 @@ def arc_contact(
             for lay in range(k0, k1 + 1):
                 k = head[lay, cyw, cxw]
                 while k >= 0:
-                    # c_k - o must lie within Rk of the arc's bounding box (tested one
-                    # coordinate at a time: most candidates fail the first)
+                    # c_k - o must lie within Rk of the arc's bounding box, and the sphere
+                    # must straddle the circle's plane: all tests in one branch (each of
+                    # them alone is a coin flip for the branch predictor)
+                    nxt = link[k]
                     Rk = r + pos[k, 3]
                     wx = sx - pos[k, 0]
-                    qx = P[0] - wx
-                    if qx < bx0 - Rk or qx > bx1 + Rk:
-                        k = link[k]
-                        continue
-                    wz = pz_rel - pos[k, 2]
-                    qz = P[2] - wz
-                    if qz < bz0 - Rk or qz > bz1 + Rk:
-                        k = link[k]
-                        continue
                     wy = sy - pos[k, 1]
+                    wz = pz_rel - pos[k, 2]
+                    qx = P[0] - wx
                     qy = P[1] - wy
-                    if qy < by0 - Rk or qy > by1 + Rk:
-                        k = link[k]
+                    qz = P[2] - wz
+                    wn = wx * nx + wy * ny + wz * nz
+                    inside = (
+                        (qx >= bx0 - Rk)
+                        & (qx <= bx1 + Rk)
+                        & (qy >= by0 - Rk)
+                        & (qy <= by1 + Rk)
+                        & (qz >= bz0 - Rk)
+                        & (qz <= bz1 + Rk)
+                        & (wn * wn < Rk * Rk)
+                    )
+                    if not inside:
+                        k = nxt
                         continue
                     # w = P - c_k, relative to the origin o
                     w2 = wx * wx + wy * wy + wz * wz
@@ -402,8 +412,9 @@ def arc_contact(
                     if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
                         sq = math.sqrt(M2 - C * C)
                         # the point of the circle where f = A cos + B sin + C turns < 0
-                        ce = (-C * A - B * sq) / M2
-                        se = (-C * B + A * sq) / M2
+                        inv = 1.0 / M2
+                        ce = (-C * A - B * sq) * inv
+                        se = (-C * B + A * sq) * inv
                         cd = ce * c0 + se * s0
                         sd = se * c0 - ce * s0
                         use = True
