@@ -115,12 +115,14 @@ def test_image_options(pack, tmp_path):
 # --------------------------------------------------------------------------------- CLI
 
 
-@pytest.fixture
-def sphere_dir(pack, tmp_path, monkeypatch):
-    """A pack folder whose reader returns the sphere pack (pack files are another slice)."""
-    folder = tmp_path / "run"
-    folder.mkdir()
-    monkeypatch.setattr(packfiles, "read_packing", lambda path: pack)
+@pytest.fixture(scope="module")
+def sphere_dir(pack, tmp_path_factory):
+    """The folder `porepack simulate --dim 3` writes for the same pack as `pack`."""
+    folder = tmp_path_factory.mktemp("spheres") / "run"
+    argv = ["simulate", "--dim", "3", "--mu", "1", "--sigma", "0.2", "--width", "12",
+            "--height", "14", "--seed", "5", "--out", str(folder), "--no-plot", "-q"]  # fmt: skip
+    assert main(argv) == 0
+    _same_pack(packfiles.read_packing(folder), pack)
     return folder
 
 
