@@ -402,6 +402,43 @@ def test_floor_square_stream_17_rests_only_where_the_supports_balance_gravity():
     assert bad == [], bad[:5]
 
 
+#: Stream 1082 of seed 0 (floor-hex, unit radius x 1e6, box 1.4e7), reduced to 20
+#: spheres (radius 1e6): the last ends overlapping another by 0.23 r. Divided by 1e6
+#: (which rounds) the scene deposits soundly: a case that rounding decides.
+FLOOR_HEX_OPEN = [
+    (5000000.0, 875000.0, 3.141592653589793),
+    (7000000.0, 875000.0, 4.71238898038469),
+    (9000000.0, 875000.0, 4.71238898038469),
+    (5000000.0, 11375000.0, 4.71238898038469),
+    (7000000.0, 11375000.0, 3.253738749236571),
+    (9000000.0, 11375000.0, 1.5707963267948966),
+    (4000000.0, 13125000.0, 0.046280300593870574),
+    (6000000.0, 13125000.0, 1.5707963267948966),
+    (8000000.0, 13125000.0, 0.0),
+    (10000000.0, 13125000.0, 4.641556066732996),
+    (5500000.0, 12250000.0, 3.141592653589793),
+    (8000000.0, 13125000.0, 1.5707963267948966),
+    (8242652.019053232, 13963831.688012024, 1.5707963267948966),
+    (3000000.0, 3208333.3333333335, 2.438586377164998),
+    (6000000.0, 1458333.3333333335, 3.902874197813763),
+    (4292400.670237784, 2850627.3690923597, 4.498617901484685),
+    (8000000.0, 11958333.333333334, 0.0),
+    (8470761.888999786, 13155249.07859151, 0.0),
+    (5500000.0, 1750000.0, 0.0),
+    (7000000.0, 13125000.0, 3.4620902598529595),
+]  # fmt: skip
+
+
+@pytest.mark.xfail(strict=True, reason="kernel: overlap 0.23 r on a hexagonal floor at 1e6")
+def test_reduced_floor_hex_scene_at_scale_1e6_deposits_soundly():
+    s = np.array(FLOOR_HEX_OPEN)
+    p = deposit_sphere_sequence(
+        s[:, 0], s[:, 1], np.full(len(s), 1e6), s[:, 2], width=1.4e7, height=1e12
+    )
+    check = check_packing(p)
+    assert check.ok(), check
+
+
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="the findings above: floor lattices still fail")
 def test_a_long_sphere_campaign_has_no_failures():
