@@ -47,7 +47,19 @@ def add_sweep(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[t
         ),
     )
     grid = p.add_argument_group("grid")
-    grid.add_argument("--preset", choices=("paper",), help="the method note's 235 combinations")
+    grid.add_argument(
+        "--preset",
+        choices=("paper",),
+        help="the method note's 235 combinations (with --dim 3 in a periodic box of side 8 "
+        "and height 24 mean diameters)",
+    )
+    grid.add_argument(
+        "--dim",
+        type=int,
+        choices=(2, 3),
+        help="2: disks on a strip (default); 3: spheres in a periodic square box of side "
+        "--width (PSD weighted by 1/r^3)",
+    )
     grid.add_argument("--grid", type=Path, metavar="FILE", help="a TOML file with the sweep")
     grid.add_argument(
         "--mu", metavar="SPEC", help="mean radii: 'a,b,c' or 'start:stop:step' (inclusive)"
@@ -103,13 +115,13 @@ def _sweep_mapping(args: argparse.Namespace) -> dict[str, Any]:
         if args.preset and "preset" in data and data["preset"] != args.preset:
             raise InputError("--preset and the grid file's preset differ; give one of them")
     for key in ("mu", "sigma", "repeats", "seed", "law", "width", "height", "width_per_mu",
-                "height_per_mu", "boundary"):  # fmt: skip
+                "height_per_mu", "boundary", "dim"):  # fmt: skip
         value = getattr(args, key)
         if value is not None:
             data[key] = value
     if args.boundary is not None:
         data.pop("boundaries", None)
-    if not data:
+    if set(data) <= {"dim"}:
         raise InputError(
             "the grid is empty: give --preset paper, --grid FILE, or --mu and --sigma"
         )
@@ -147,15 +159,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         todo = store.missing()
         total = len(config.scenes())
         if todo and args.executor == "local":
-            _warm_up()  # forked workers inherit the loaded kernel
+            _warm_up(config.dim)  # forked workers inherit the loaded kernel
         disks = 0
+        unit = "spheres" if config.dim == 3 else "disks"
         with _progress(args, len(todo), total) as bar:
             for result in executor.map_unordered(run_scene, todo):
                 store.add(result)
                 disks += result.disks
                 bar.update(1)
                 elapsed = max(time.perf_counter() - start, 1e-9)
-                bar.set_postfix_str(f"{disks / elapsed:,.0f} disks/s", refresh=False)
+                bar.set_postfix_str(f"{disks / elapsed:,.0f} {unit}/s", refresh=False)
         seconds = time.perf_counter() - start
         rows = store.export_csv(args.out / RESULTS_CSV)
         summary = {
@@ -171,7 +184,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         from porepack.io.jsonfiles import write_json
 
         write_json(args.out / SWEEP_JSON, summary)
-    rate = f", {disks / seconds:,.0f} disks/s" if todo else ""
+    rate = f", {disks / seconds:,.0f} {unit}/s" if todo else ""
     text = (
         f"scenes {rows}/{total} stored ({len(todo)} computed now, {total - len(todo)} "
         f"already there)  time {seconds:.2f} s{rate}  -> {args.out / RESULTS_CSV}"
@@ -191,12 +204,17 @@ def _exit_without_final_collection() -> None:
     atexit.register(gc.freeze)
 
 
-def _warm_up() -> None:
-    """Load the compiled kernel and porosity functions from numba's cache once, here."""
+def _warm_up(dim: int = 2) -> None:
+    """Load the compiled kernel and porosity functions from numba's cache once, here
+    (for spheres also the top surface of the bulk window)."""
     from porepack.engines.native.deposit import simulate
-    from porepack.measure import porosity
+    from porepack.measure import default_window, porosity
 
-    porosity(simulate(mu=1.0, sigma=0.1, width=40.0, height=20.0, seed=0))
+    if dim == 3:
+        p = simulate(mu=1.0, sigma=0.1, width=12.0, height=30.0, seed=0, dim=3)
+        porosity(p, default_window(p))
+    else:
+        porosity(simulate(mu=1.0, sigma=0.1, width=40.0, height=20.0, seed=0))
 
 
 def _progress(args: argparse.Namespace, todo: int, total: int) -> Any:
@@ -246,8 +264,8 @@ def cmd_fit(args: argparse.Namespace) -> int:
     from porepack.study.fit import fit_study
     from porepack.study.store import read_results
 
-    _, rows = read_results(args.dir)
-    result = fit_study(rows, args.boundary, s_min=args.s_min)
+    config, rows = read_results(args.dir)
+    result = fit_study(rows, args.boundary, s_min=args.s_min, dim=_dim_of(config, rows))
     target = args.out or (args.dir if args.dir.is_dir() else args.dir.parent) / FIT_JSON
     write_json(target, result)
 
@@ -255,7 +273,16 @@ def cmd_fit(args: argparse.Namespace) -> int:
     return 0
 
 
+def _dim_of(config: Any, rows: list[dict[str, Any]]) -> int:
+    """The dimension of a sweep's results: its configuration's, or the CSV's dim column."""
+    if config is not None:
+        return int(config.dim)
+    return int(rows[0].get("dim", 2)) if rows else 2
+
+
 def _fit_table(result: dict[str, Any]) -> str:
+    if result.get("dim", 2) == 3:
+        return _sphere_fit_table(result)
     fit = result["fit"]
     cmp_ = result["comparison"]
     note = cmp_["note"]
@@ -299,6 +326,63 @@ def _fit_table(result: dict[str, Any]) -> str:
         lines.append(
             f"{single['studies']} one-pack-per-combination studies (one per repeat): std of "
             f"a {sd['a']:.4f}, b {sd['b']:.4f}, c {sd['c']:.5f}"
+        )
+    return "\n".join(lines)
+
+
+def _sphere_fit_table(result: dict[str, Any]) -> str:
+    """The text of ``porepack fit`` for a study of spheres: the fits in porosity and in
+    packing fraction with intervals, equal spheres against the literature, the dip."""
+    fit = result["fit"]
+    sph = result["spheres"]
+    frac = sph["fraction_fit"]
+    lines = [
+        f"{result['scenes']} scenes ({result['combinations']} combinations, spheres, "
+        f"{result['boundary']}), R^2 = {fit['r2']:.4f}, residual std {fit['residual_std']:.5f}",
+        "",
+        f"{'coef':<5} {'porosity':>10} {'95% interval':>23} {'fraction':>10} "
+        f"{'95% interval':>23} {'std err':>9}",
+    ]
+    for name in ("a", "b", "c"):
+        lo, hi = fit["ci95"][name]
+        flo, fhi = frac["ci95"][name]
+        lines.append(
+            f"{name:<5} {fit[name]:>10.5f} [{lo:>9.5f}, {hi:>9.5f}] {frac[name]:>10.5f} "
+            f"[{flo:>9.5f}, {fhi:>9.5f}] {fit['se'][name]:>9.5f}"
+        )
+    lines.append("")
+    ref = sph["literature_equal_spheres"]
+    eq = sph.get("equal_spheres")
+    if eq:
+        spread = (
+            f" +- {eq['fraction_std']:.4f} (std of {eq['packs']} packs)"
+            if eq["fraction_std"] is not None
+            else f" ({eq['packs']} pack)"
+        )
+        lines.append(
+            f"equal spheres: packing fraction {eq['fraction_mean']:.4f}{spread}; literature "
+            f"{ref['fraction']:.3f} +- {ref['uncertainty']:.3f} (difference "
+            f"{eq['minus_literature']:+.4f})"
+        )
+    dip = sph["dip"]
+    lines.append(
+        f"fitted packing fraction: lowest {dip['fraction_at_minimum']:.4f} at s = "
+        f"{dip['s_at_minimum']:.3f} ({dip['depth_below_s0']:.4f} below s = 0), then a rise of "
+        f"{dip['rise_to_s_max']:.4f} to s = {dip['s_max']:.3f}"
+    )
+    dep = result["mu_dependence"]
+    if dep.get("slope") is not None:
+        lines.append(
+            f"residuals against mu: slope {dep['slope']:.2e} per unit mu "
+            f"(p = {dep['p_value']:.2f}), {dep['change_over_mu_range']:+.5f} over the mu range"
+        )
+    rep = result.get("replicate_means")
+    if rep:
+        f2 = rep["fit"]
+        lines.append(
+            f"on replicate means ({rep['repeats_min']}-{rep['repeats_max']} repeats, spread "
+            f"{rep['spread_mean_std']:.5f}): a = {f2['a']:.5f} +- {f2['se']['a']:.5f}, "
+            f"b = {f2['b']:.5f} +- {f2['se']['b']:.5f}, c = {f2['c']:.5f} +- {f2['se']['c']:.5f}"
         )
     return "\n".join(lines)
 

@@ -3,7 +3,9 @@
 `fit_quadratic` is an ordinary least-squares fit of ``phi = a s^2 + b s + c`` (numpy's
 ``lstsq``) with the classical covariance ``sigma_hat^2 (X^T X)^-1`` and Student-t 95%
 intervals (scipy.stats). `confidence_band` is the 95% band of the fitted mean curve.
-`compare_with_note` measures how far the method note's parabola lies from a fit.
+`compare_with_note` measures how far the method note's parabola lies from a fit (a 2D
+study); `sphere_summary` holds a 3D study against the literature instead (the packing
+fraction of equal spheres, the dip at small s and the rise after it).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 from porepack.errors import InputError
 
 __all__ = [
+    "EQUAL_SPHERES_FRACTION",
     "NOTE_COEFFICIENTS",
     "QuadraticFit",
     "compare_with_note",
@@ -24,12 +27,16 @@ __all__ = [
     "fit_study",
     "mu_dependence",
     "replicate_means",
+    "sphere_summary",
 ]
 
 #: The method note's coefficients (a, b, c) of phi = a s^2 + b s + c.
 NOTE_COEFFICIENTS: tuple[float, float, float] = (-0.1611, 0.06882, 0.1818)
 #: The range of s over which parabolas are compared.
 S_RANGE: tuple[float, float] = (0.0, 0.35)
+#: Bulk packing fraction of equal spheres under this rule, and its uncertainty: 0.582 +-
+#: 0.005 (Gotoh, Jodrey & Tory, Powder Technol. 20, 1978; Tory et al.).
+EQUAL_SPHERES_FRACTION: tuple[float, float] = (0.582, 0.005)
 
 
 def _design(s: np.ndarray) -> np.ndarray:
@@ -222,8 +229,74 @@ def mu_dependence(mu: np.ndarray, residuals: np.ndarray, *, level: float = 0.95)
 # ----------------------------------------------------------------- the fit of a sweep
 
 
-def fit_study(rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0) -> dict[str, Any]:
-    """The content of ``fit.json`` for the sweep rows of one boundary with s >= s_min."""
+def sphere_summary(s: np.ndarray, phi: np.ndarray, fit: QuadraticFit) -> dict[str, Any]:
+    """A 3D study against the literature: packing fraction ``1 - phi`` of equal spheres,
+    the fit in packing fraction, and where the fitted packing fraction is lowest.
+
+    Returns the equal-sphere packs' mean packing fraction with its standard deviation and
+    standard error, the literature's `EQUAL_SPHERES_FRACTION` and the distance to it in
+    combined standard errors; the parabola of the packing fraction (``-a, -b, 1 - c``);
+    the mean packing fraction in classes of s (`S_CLASSES`); and the dip: the s of the
+    fitted curve's minimum in ``[0, max s]`` and how far it lies below the value at 0.
+    """
+    s = np.asarray(s, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    fraction = 1.0 - phi
+    ref, ref_err = EQUAL_SPHERES_FRACTION
+    equal = fraction[s == 0.0]
+    out: dict[str, Any] = {"literature_equal_spheres": {"fraction": ref, "uncertainty": ref_err}}
+    if equal.size:
+        err = float(np.std(equal, ddof=1) / np.sqrt(equal.size)) if equal.size > 1 else None
+        out["equal_spheres"] = {
+            "packs": int(equal.size),
+            "fraction_mean": float(equal.mean()),
+            "fraction_std": float(np.std(equal, ddof=1)) if equal.size > 1 else None,
+            "fraction_se": err,
+            "minus_literature": float(equal.mean() - ref),
+            "within_literature_uncertainty": bool(abs(equal.mean() - ref) <= ref_err),
+        }
+    a, b, c = (float(v) for v in fit.coef)
+    se = fit.se
+    out["fraction_fit"] = {
+        "a": -a, "b": -b, "c": 1.0 - c,
+        "se": {"a": float(se[0]), "b": float(se[1]), "c": float(se[2])},
+        "ci95": {n: [1.0 - hi if n == "c" else -hi, 1.0 - lo if n == "c" else -lo]
+                 for n, (lo, hi) in zip("abc", fit.ci, strict=True)},
+    }  # fmt: skip
+    classes = []
+    half = 0.5 * (S_CLASSES[1] - S_CLASSES[0])
+    for centre in S_CLASSES:
+        sel = s == 0.0 if centre == 0.0 else (s > 0.0) & (np.abs(s - centre) <= half)
+        if sel.any():
+            classes.append({"s": centre, "packs": int(sel.sum()),
+                            "fraction_mean": float(fraction[sel].mean()),
+                            "porosity_mean": float(phi[sel].mean())})  # fmt: skip
+    out["classes"] = classes
+    grid = np.linspace(0.0, float(s.max()), 701)
+    curve = 1.0 - fit(grid)
+    k = int(np.argmin(curve))
+    out["dip"] = {
+        "s_at_minimum": float(grid[k]),
+        "fraction_at_minimum": float(curve[k]),
+        "depth_below_s0": float(curve[0] - curve[k]),
+        "rise_to_s_max": float(curve[-1] - curve[k]),
+        "s_max": float(grid[-1]),
+    }
+    return out
+
+
+#: Centres of the s classes of `sphere_summary` (each +- half the spacing; 0 exactly).
+S_CLASSES: tuple[float, ...] = (0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35)
+
+
+def fit_study(
+    rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0, dim: int = 2
+) -> dict[str, Any]:
+    """The content of ``fit.json`` for the sweep rows of one boundary with s >= s_min.
+
+    A 2D study (``dim=2``) is compared with the method note's parabola; a 3D study
+    (spheres) with the literature instead (`sphere_summary`, key ``"spheres"``).
+    """
     rows = [r for r in rows if r.get("boundary", "periodic") == boundary]
     if not rows:
         raise InputError(f"the sweep has no {boundary} scenes; choose --boundary")
@@ -241,7 +314,7 @@ def fit_study(rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0) 
         "scenes": len(rows),
         "combinations": int(np.unique(np.column_stack([mu, sigma]), axis=0).shape[0]),
         "fit": scenes.to_dict(),
-        "comparison": compare_with_note(scenes),
+        **({"comparison": compare_with_note(scenes)} if dim == 2 else {"dim": dim}),
         "mu_dependence": mu_dependence(mu, scenes.residuals),
         "residuals": [
             {
@@ -253,6 +326,8 @@ def fit_study(rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0) 
             for m, g, r, e in zip(mu, sigma, rows, scenes.residuals, strict=True)
         ],
     }
+    if dim == 3:
+        out["spheres"] = sphere_summary(s, phi, scenes)
     means = replicate_means(mu, sigma, phi)
     if means["n"].max() > 1:
         on_means = fit_quadratic(means["s"], means["mean"])
@@ -262,14 +337,15 @@ def fit_study(rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0) 
             "spread_mean_std": float(np.nanmean(means["std"])),
             "spread_median_std": float(np.nanmedian(means["std"])),
             "fit": on_means.to_dict(),
-            "comparison": compare_with_note(on_means),
         }
-        out["single_pack_studies"] = _single_pack_studies(rows, mu, sigma, phi)
+        if dim == 2:
+            out["replicate_means"]["comparison"] = compare_with_note(on_means)
+        out["single_pack_studies"] = _single_pack_studies(rows, mu, sigma, phi, note=dim == 2)
     return out
 
 
 def _single_pack_studies(
-    rows: list[dict[str, Any]], mu: Any, sigma: Any, phi: Any
+    rows: list[dict[str, Any]], mu: Any, sigma: Any, phi: Any, *, note: bool = True
 ) -> dict[str, Any]:
     """Fit every repeat index on its own: each is a one-pack-per-combination study like
     the note's, and their spread is the statistical error of such a study."""
@@ -285,9 +361,11 @@ def _single_pack_studies(
     if len(coefs) < 2:
         return {"studies": len(coefs)}
     c = np.array(coefs)
-    return {
+    out: dict[str, Any] = {
         "studies": len(coefs),
         "coefficients": {n: c[:, i].tolist() for i, n in enumerate("abc")},
         "std": {n: float(np.std(c[:, i], ddof=1)) for i, n in enumerate("abc")},
-        "max_abs_difference_to_note": diffs,
     }
+    if note:
+        out["max_abs_difference_to_note"] = diffs
+    return out

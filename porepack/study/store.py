@@ -8,9 +8,11 @@ records the sweep it belongs to and refuses results of another sweep.
 Schema (version :data:`SCHEMA_VERSION`): the ``sweep`` table holds the configuration, the
 porepack version, the stream version and sampler tag (`porepack.stream.stream_version`)
 and the numpy, scipy and numba versions; every ``scenes`` row names its engine and its
-domain (a JSON record with ``kind``, today ``"strip"`` with ``width`` and ``boundary``), so
-another engine or a box domain needs no new column. A store written with another stream
-version is refused when a sweep would resume it (its scenes came from other particles);
+domain (a JSON record with ``kind``: ``"strip"`` for disks, ``"box"`` for spheres, with
+``width`` and ``boundary``), so another engine or domain needs no new column; a sweep of
+spheres records ``dim: 3`` in its configuration. A store written with another stream
+version, or in the other dimension, is refused when a sweep would resume it (its scenes
+came from other particles);
 stores without version columns (schema 1) are stream version 0 and can still be read, to
 fit or plot their results.
 """
@@ -35,6 +37,7 @@ __all__ = [
     "STORE_NAME",
     "SWEEP_ENGINE",
     "ResultStore",
+    "csv_columns",
     "read_results",
     "scene_domain",
 ]
@@ -74,8 +77,18 @@ CREATE TABLE IF NOT EXISTS scenes (
 
 
 def scene_domain(scene: Scene) -> dict[str, Any]:
-    """The domain record of a scene: ``{"kind": "strip", "width": ..., "boundary": ...}``."""
-    return {"kind": "strip", "width": scene.width, "boundary": scene.boundary}
+    """The domain record of a scene: ``{"kind": "strip", "width": ..., "boundary": ...}``
+    for disks, ``{"kind": "box", ...}`` for spheres."""
+    return scene.domain.to_dict()
+
+
+def csv_columns(dim: int) -> tuple[str, ...]:
+    """Columns of a sweep's ``results.csv``: `CSV_COLUMNS`, and ``dim`` for spheres (whose
+    ``window_y0, window_y1`` are heights z and whose ``disks`` counts spheres)."""
+    return CSV_COLUMNS if dim == 2 else (*CSV_COLUMNS, "dim")
+
+
+_KINDS = {2: "disks", 3: "spheres"}
 
 
 def _canonical(config: SweepConfig) -> str:
@@ -140,6 +153,12 @@ class ResultStore:
                     "choose a new --out folder"
                 )
             stored = SweepConfig(**_config_kwargs(json.loads(row[0])))
+            if config is not None and stored.dim != config.dim:
+                raise InputError(
+                    f"the results store {self.path} holds a sweep of {_KINDS[stored.dim]} "
+                    f"(dim {stored.dim}), this one is of {_KINDS[config.dim]} (dim "
+                    f"{config.dim}); a sweep cannot resume it, choose another --out"
+                )
             if config is not None and _canonical(config) != row[0]:
                 raise InputError(
                     f"the results store {self.path} was written by another sweep "
@@ -201,24 +220,26 @@ class ResultStore:
         return [(str(e), json.loads(d)) for e, d in rows]
 
     def rows(self) -> list[dict[str, Any]]:
-        """Every stored scene as a dict with the `CSV_COLUMNS`, in grid order."""
+        """Every stored scene as a dict with the columns of `csv_columns`, in grid order."""
         order = {scene.key: i for i, scene in enumerate(self.config.scenes())}
         cur = self._db.execute(
             "SELECT mu, sigma, repeat, boundary, seed, width, height, law, porosity, "
             "window_y0, window_y1, disks, seconds, stop FROM scenes"
         )
         names = [d[0] for d in cur.description]
+        columns = csv_columns(self.config.dim)
         out = []
         for values in cur:
             row = dict(zip(names, values, strict=True))
             row["s"] = row["sigma"] / row["mu"]
-            out.append({key: row[key] for key in CSV_COLUMNS})
+            row["dim"] = self.config.dim
+            out.append({key: row[key] for key in columns})
         out.sort(key=lambda r: order.get((r["mu"], r["sigma"], r["repeat"], r["boundary"]), -1))
         return out
 
     def export_csv(self, path: Path) -> int:
         """Write ``results.csv`` (atomically) and return the number of rows."""
-        return write_csv(path, self.rows(), columns=CSV_COLUMNS)
+        return write_csv(path, self.rows(), columns=csv_columns(self.config.dim))
 
 
 def _config_kwargs(d: dict[str, Any]) -> dict[str, Any]:
@@ -274,5 +295,5 @@ def _read_csv(path: Path) -> list[dict[str, Any]]:
         what="results",
         required=("mu", "sigma", "porosity"),
         texts={"boundary", "law", "stop"},
-        ints={"repeat", "seed", "disks"},
+        ints={"repeat", "seed", "disks", "dim"},
     )

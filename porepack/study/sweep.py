@@ -1,7 +1,8 @@
 """Sweeps: grids of (mu, sigma) combinations, their scenes, seeds and results.
 
 A sweep is a `SweepConfig`: the (mu, sigma) combinations, the number of independent
-repeats of each, the domain (fixed, or scaled with mu), the boundaries and the PSD law.
+repeats of each, the domain (fixed, or scaled with mu), the boundaries, the PSD law and
+the dimension (disks on a strip, ``dim=2``, or spheres in a periodic box, ``dim=3``).
 It expands into `Scene` objects, one pack each. A scene's stream seed is derived from the
 base seed, mu, sigma and the repeat index only, so any scene can be rerun alone and the
 periodic and walled versions of a scene deposit the same stream. `run_scene` deposits one
@@ -21,19 +22,22 @@ import numpy as np
 
 from porepack import measure
 from porepack.checks import check_integer, check_positive, check_seed
-from porepack.domain import BOUNDARIES, Strip
+from porepack.domain import BOUNDARIES, Box, Strip
 from porepack.errors import InputError
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 
 __all__ = [
+    "DIMS",
     "PAPER",
+    "PAPER_3D",
     "Scene",
     "SceneResult",
     "SweepConfig",
     "paper_combinations",
     "paper_sigma_max",
     "parse_values",
+    "preset",
     "run_scene",
     "scene_seed",
 ]
@@ -134,9 +138,23 @@ def scene_seed(base_seed: int, mu: float, sigma: float, repeat: int) -> int:
     return (int(state[0]) << 31) ^ int(state[1])
 
 
+#: The dimensions a sweep deposits in: 2 (disks on a strip), 3 (spheres in a box).
+DIMS: tuple[int, ...] = (2, 3)
+
+
+def _check_dim(dim: object) -> int:
+    if isinstance(dim, bool) or dim not in DIMS:
+        raise InputError(f"dim must be 2 (disks) or 3 (spheres) (got {dim!r})")
+    return int(dim)  # type: ignore[call-overload]
+
+
 @dataclass(frozen=True)
 class Scene:
-    """One pack of a sweep: a PSD, a stream seed, a domain and a boundary."""
+    """One pack of a sweep: a PSD, a stream seed, a domain and a boundary.
+
+    ``dim`` 2 deposits disks on a strip of the given width; 3 deposits spheres in the
+    periodic square box of side ``width`` (radii weighted by ``1/r^3``).
+    """
 
     mu: float
     sigma: float
@@ -146,6 +164,7 @@ class Scene:
     height: float
     boundary: str
     law: str
+    dim: int = 2
 
     @property
     def s(self) -> float:
@@ -153,8 +172,10 @@ class Scene:
         return self.sigma / self.mu
 
     @property
-    def domain(self) -> Strip:
-        """The strip the scene is deposited on (its width and boundary)."""
+    def domain(self) -> Strip | Box:
+        """The strip (its width and boundary) or the box the scene is deposited in."""
+        if self.dim == 3:
+            return Box(self.width)
         return Strip(self.width, self.boundary)  # type: ignore[arg-type]
 
     @property
@@ -206,6 +227,9 @@ class SweepConfig:
         ``("periodic",)``, ``("walls",)`` or both.
     law : str
         PSD law.
+    dim : {2, 3}
+        Disks on a strip (2) or spheres in a periodic square box of side ``width`` (3),
+        with the PSD weighted by ``1/r^dim``. Only periodic sides in 3D.
 
     Examples
     --------
@@ -214,6 +238,8 @@ class SweepConfig:
     (235, 4000.0, 3000.0)
     >>> len(replace(cfg, repeats=8).scenes())
     1880
+    >>> PAPER_3D.dim, PAPER_3D.domain(20.0)
+    (3, (320.0, 960.0))
     """
 
     combinations: tuple[tuple[float, float], ...]
@@ -225,9 +251,11 @@ class SweepConfig:
     height_per_mu: float | None = None
     boundaries: tuple[str, ...] = ("periodic",)
     law: str = "weighted-normal"
+    dim: int = 2
     name: str = field(default="custom", compare=False)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "dim", _check_dim(self.dim))
         combos = tuple((float(m), float(s)) for m, s in self.combinations)
         if not combos:
             raise InputError("the grid is empty: give at least one (mu, sigma) combination")
@@ -259,10 +287,15 @@ class SweepConfig:
                 f"boundaries must be distinct values from {', '.join(BOUNDARIES)} "
                 f"(got {self.boundaries!r})"
             )
+        if self.dim == 3 and bounds != ("periodic",):
+            raise InputError(
+                f"a box of spheres is periodic in x and y (got boundaries {', '.join(bounds)}); "
+                "drop the walls for a sweep of spheres (dim 3)"
+            )
         object.__setattr__(self, "boundaries", bounds)
         for mu, sigma in combos:
             try:
-                psd = make_psd(self.law, mu, sigma)
+                psd = make_psd(self.law, mu, sigma, weight_exponent=self.dim)
             except InputError as exc:
                 raise InputError(f"combination mu={mu:g}, sigma={sigma:g}: {exc}") from None
             width, _ = self.domain(mu)
@@ -287,15 +320,26 @@ class SweepConfig:
             for repeat in range(self.repeats):
                 seed = scene_seed(self.seed, mu, sigma, repeat)
                 for boundary in self.boundaries:
-                    out.append(Scene(mu, sigma, repeat, seed, width, height, boundary, self.law))
+                    out.append(
+                        Scene(
+                            mu, sigma, repeat, seed, width, height, boundary, self.law,
+                            self.dim,
+                        )
+                    )  # fmt: skip
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-serialisable record of the sweep (what a results store is tied to)."""
+        """A JSON-serialisable record of the sweep (what a results store is tied to).
+
+        ``dim`` appears only for spheres, so a disk sweep's record is the one stores
+        written before spheres existed hold (and they resume unchanged).
+        """
         out = asdict(self)
         out["combinations"] = [list(c) for c in self.combinations]
         out["boundaries"] = list(self.boundaries)
         del out["name"]
+        if self.dim == 2:
+            del out["dim"]
         return out
 
     @classmethod
@@ -305,25 +349,26 @@ class SweepConfig:
         Keys: ``mu`` and ``sigma`` (lists, ``"start:stop:step"`` ranges or numbers; sigma
         may also be ``"paper"`` for 0..sigma_max(mu) of the note), or ``combinations``
         (a list of [mu, sigma] pairs); ``repeats``, ``seed``, ``width``, ``height``,
-        ``width_per_mu``, ``height_per_mu``, ``boundaries`` (or ``boundary``), ``law``.
+        ``width_per_mu``, ``height_per_mu``, ``boundaries`` (or ``boundary``), ``law``,
+        ``dim`` (2 or 3; a preset then means its version in that dimension).
         """
         known = {
             "mu", "sigma", "combinations", "repeats", "seed", "width", "height",
             "width_per_mu", "height_per_mu", "boundaries", "boundary", "law", "preset",
+            "dim",
         }  # fmt: skip
         unknown = sorted(set(data) - known)
         if unknown:
             raise InputError(
                 f"unknown sweep key {unknown[0]!r}; known keys: {', '.join(sorted(known))}"
             )
+        dim = _check_dim(data.get("dim", 2))
         base: dict[str, Any] = {}
         if "preset" in data:
-            preset = PRESETS.get(str(data["preset"]))
-            if preset is None:
-                raise InputError(f"unknown preset {data['preset']!r}; known: {', '.join(PRESETS)}")
-            base = preset.to_dict()
+            base = preset(str(data["preset"]), dim=dim).to_dict()
             name = str(data["preset"])
         merged = dict(base)
+        merged["dim"] = dim
         if "combinations" in data:
             if "mu" in data or "sigma" in data:
                 raise InputError("give either combinations or mu and sigma, not both")
@@ -403,15 +448,45 @@ PAPER = SweepConfig(
     name="paper",
 )
 
+#: The note's 235 combinations in 3D: one pack each in a periodic box of side 8 mean
+#: diameters (16 mu) and target height 24 mean diameters (48 mu). Why this box:
+#: docs/benchmarks.md, "Spheres (3D)": a single pack's porosity error of about 0.002.
+PAPER_3D = SweepConfig(
+    combinations=paper_combinations(),
+    repeats=1,
+    seed=0,
+    width_per_mu=16.0,
+    height_per_mu=48.0,
+    boundaries=("periodic",),
+    dim=3,
+    name="paper",
+)
+
 PRESETS: dict[str, SweepConfig] = {"paper": PAPER}
+PRESETS_3D: dict[str, SweepConfig] = {"paper": PAPER_3D}
+
+
+def preset(name: str, *, dim: int = 2) -> SweepConfig:
+    """The preset sweep ``name`` in dimension ``dim`` (``"paper"``: `PAPER`, `PAPER_3D`).
+
+    Examples
+    --------
+    >>> preset("paper", dim=3) is PAPER_3D
+    True
+    """
+    table = PRESETS_3D if _check_dim(dim) == 3 else PRESETS
+    if name not in table:
+        raise InputError(f"unknown preset {name!r}; known: {', '.join(table)}")
+    return table[name]
 
 
 def run_scene(scene: Scene) -> SceneResult:
-    """Deposit one scene and measure its bulk porosity."""
+    """Deposit one scene and measure its bulk porosity (for spheres: ``y0, y1`` are the
+    window's heights z0, z1 and ``disks`` counts spheres)."""
     from porepack.engines.native.deposit import deposit_stream
 
     start = time.perf_counter()
-    psd = make_psd(scene.law, scene.mu, scene.sigma)
+    psd = make_psd(scene.law, scene.mu, scene.sigma, weight_exponent=scene.dim)
     stream = ParticleStream(seed=scene.seed, psd=psd, domain=scene.domain)
     packing = deposit_stream(stream, height=scene.height)
     window = measure.default_window(packing)
