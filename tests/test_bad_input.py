@@ -29,6 +29,7 @@ from porepack.packing import NONE, Packing
 from porepack.psd import TruncatedNormalPSD, WeightedNormalPSD, make_psd
 from porepack.stream import ParticleStream
 from porepack.study.stress import StressConfig
+from porepack.study.sweep import SweepConfig
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "bad-input.md"
 SIM = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "40", "--height", "30"]
@@ -73,6 +74,12 @@ def with_file(
         return args(tmp)
 
     return make
+
+
+def disk_store(tmp: Path) -> list[str]:
+    """Write a small sweep of disks into ``tmp/disks`` (quietly); no arguments."""
+    assert cli.main([*SWEEP, "--executor", "serial", "-q", "--out", str(tmp / "disks")]) == 0
+    return []
 
 
 def out_of(tmp: Path) -> str:
@@ -280,6 +287,21 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         with_file("notes.txt", "mine", lambda tmp: [*SWEEP, "--out", str(tmp)]),
         "holds no sweep",
     ),
+    (
+        "sweep-dim-unknown",
+        lambda tmp: [*SWEEP, "--dim", "4", "--out", out_of(tmp)],
+        "argument --dim: invalid choice: 4",
+    ),
+    (
+        "sweep-walls-in-3d",
+        lambda tmp: [*SWEEP, "--dim", "3", "--boundary", "walls", "--out", out_of(tmp)],
+        "a box of spheres is periodic in x and y",
+    ),
+    (
+        "sweep-resume-disks-as-spheres",
+        lambda tmp: [*disk_store(tmp), *SWEEP, "--dim", "3", "--out", str(tmp / "disks")],
+        "holds a sweep of disks (dim 2), this one is of spheres (dim 3)",
+    ),
     # fit
     ("fit-no-results", lambda tmp: ["fit", str(tmp)], "holds no sweep results"),
     (
@@ -333,6 +355,11 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "plot-too-few-scenes",
         with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp)]),
         "the figures need at least 4",
+    ),
+    (
+        "plot-beside-from-disks",
+        with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp), "--beside", str(tmp)]),
+        "--beside draws a study of spheres beside one of disks",
     ),
     (
         "plot-s-too-large",
@@ -585,6 +612,11 @@ API_CASES: list[tuple[str, Callable[[], object], str]] = [
     ),
     ("api-stress-config-streams", lambda: StressConfig(streams=0), "streams must be at least 1"),
     ("api-stress-config-tol", lambda: StressConfig(tol=NAN), "tol must be finite"),
+    (
+        "api-sweep-dim-unknown",
+        lambda: SweepConfig(combinations=((1.0, 0.0),), width=40.0, height=30.0, dim=4),
+        "dim must be 2 (disks) or 3 (spheres)",
+    ),
 ]
 
 

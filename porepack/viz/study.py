@@ -1,4 +1,5 @@
-"""The study's figures: porosity against sigma/mu and mu, the boundary effect, profiles.
+"""The study's figures: porosity against sigma/mu and mu, the boundary effect, profiles,
+and a study of spheres beside a study of disks (`dimensions`).
 
 Every function writes one figure as PNG and SVG (``stem.png``, ``stem.svg``) and returns
 the paths. matplotlib is imported inside the functions only (through `porepack.viz.pack`).
@@ -20,6 +21,7 @@ from porepack.viz.pack import draw_packing, new_figure, save_figure
 __all__ = [
     "S_BINS",
     "boundary_effect",
+    "dimensions",
     "porosity_against_mu",
     "porosity_against_s",
     "porosity_profiles",
@@ -48,10 +50,13 @@ def _columns(rows: Sequence[dict[str, Any]], boundary: str) -> dict[str, np.ndar
 
 
 def porosity_against_s(
-    rows: Sequence[dict[str, Any]], stem: Path, *, boundary: str = "periodic"
+    rows: Sequence[dict[str, Any]], stem: Path, *, boundary: str = "periodic", dim: int = 2
 ) -> list[Path]:
     """Porosity against s = sigma/mu: scenes coloured by mu, the fit and its 95% band,
-    the note's parabola; replicate means with their standard deviation when repeated."""
+    the note's parabola; replicate means with their standard deviation when repeated.
+
+    For spheres (``dim=3``) the note's (2D) parabola gives way to the literature's
+    packing fraction of equal spheres, and a right axis reads the packing fraction."""
     c = _columns(rows, boundary)
     fit = pfit.fit_quadratic(c["s"], c["phi"])
     s_max = max(pfit.S_RANGE[1], float(c["s"].max()))
@@ -79,13 +84,24 @@ def porosity_against_s(
         grid, fit(grid), color="tab:blue",
         label=f"fit: {a:.4f} s² + {b:.4f} s + {cc:.4f} (R² = {fit.r2:.3f})",
     )  # fmt: skip
-    ax.plot(
-        grid, np.column_stack([grid**2, grid, np.ones_like(grid)]) @ note, "--",
-        color="tab:red", label=f"note: {note[0]:.4f} s² + {note[1]:.5f} s + {note[2]:.4f}",
-    )  # fmt: skip
+    if dim == 2:
+        ax.plot(
+            grid, np.column_stack([grid**2, grid, np.ones_like(grid)]) @ note, "--",
+            color="tab:red", label=f"note: {note[0]:.4f} s² + {note[1]:.5f} s + {note[2]:.4f}",
+        )  # fmt: skip
+    else:
+        ref, err = pfit.EQUAL_SPHERES_FRACTION
+        ax.errorbar(
+            [0.0], [1.0 - ref], yerr=[err], fmt="s", ms=6, color="tab:red", capsize=4,
+            label=f"equal spheres, literature: packing fraction {ref} ± {err}",
+        )  # fmt: skip
+        ax.secondary_yaxis("right", functions=(lambda v: 1.0 - v, lambda v: 1.0 - v)).set_ylabel(
+            "packing fraction (1 - porosity)"
+        )
+    kind = "sphere" if dim == 3 else boundary
     ax.set_xlabel("s = sigma / mu")
     ax.set_ylabel("bulk porosity")
-    ax.set_title(f"Porosity against relative spread ({c['s'].size} {boundary} packs)")
+    ax.set_title(f"Porosity against relative spread ({c['s'].size} {kind} packs)")
     ax.legend(fontsize="small", loc="lower center")
     ax.grid(alpha=0.3)
     return _save(fig, stem)
@@ -124,7 +140,8 @@ def porosity_against_mu(
     left.set_xlabel("mu (mean radius)")
     left.set_ylabel("bulk porosity")
     left.set_title("Porosity against mu in classes of s")
-    left.legend(fontsize="x-small", ncols=2)
+    if left.get_legend_handles_labels()[0]:  # no class with two packs: nothing to label
+        left.legend(fontsize="x-small", ncols=2)
     left.grid(alpha=0.3)
 
     right.scatter(c["mu"], fit.residuals, c=c["s"], cmap="plasma", s=10, linewidths=0)
@@ -198,15 +215,17 @@ def porosity_profiles(
     height: float,
     seed: int,
     stem: Path,
+    dim: int = 2,
 ) -> list[Path]:
     """Porosity in horizontal slices against height for a few PSDs: floor layer, bulk,
-    rough top, with each pack's default window marked."""
+    rough top, with each pack's default window marked (disks, or spheres with
+    ``dim=3`` in the box of side ``width``)."""
     from porepack.engines.native.deposit import simulate
 
     fig = new_figure(8.0, 6.0)
     ax = fig.add_subplot()
     for s in s_values:
-        p = simulate(mu=mu, sigma=s * mu, width=width, height=height, seed=seed)
+        p = simulate(mu=mu, sigma=s * mu, width=width, height=height, seed=seed, dim=dim)
         edges, phi = porosity_profile(p, mu / 2.0)
         centres = 0.5 * (edges[:-1] + edges[1:])
         (line,) = ax.plot(phi, centres / (2 * mu), label=f"s = {s:g} (bulk {porosity(p):.4f})")
@@ -215,7 +234,51 @@ def porosity_profiles(
     ax.set_xlim(0.0, 1.0)
     ax.set_xlabel(f"porosity in slices of thickness {mu / 2:g} (mu / 2)")
     ax.set_ylabel("height / mean diameter (2 mu)")
-    ax.set_title(f"Porosity profiles, mu = {mu:g} (dotted: default windows)")
+    kind = "Porosity profiles of spheres" if dim == 3 else "Porosity profiles"
+    ax.set_title(f"{kind}, mu = {mu:g} (dotted: default windows)")
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    return _save(fig, stem)
+
+
+def dimensions(
+    spheres: Sequence[dict[str, Any]], disks: Sequence[dict[str, Any]], stem: Path
+) -> list[Path]:
+    """A study of spheres beside a study of disks: porosity against s with each fit and
+    its 95% band (volume porosity left, areal porosity middle), and the packing fraction
+    relative to equal particles, ``f(s) / f(0) - 1`` of both fits, on one axis (right)."""
+    studies = {"spheres (3D)": _columns(spheres, "periodic"),
+               "disks (2D)": _columns(disks, "periodic")}  # fmt: skip
+    fig = new_figure(15.0, 4.8)
+    axes = fig.subplots(1, 3)
+    colors = {"spheres (3D)": "tab:blue", "disks (2D)": "tab:orange"}
+    for ax, (name, c) in zip(axes[:2], studies.items(), strict=True):
+        fit = pfit.fit_quadratic(c["s"], c["phi"])
+        grid = np.linspace(0.0, float(c["s"].max()), 300)
+        lo, hi = pfit.confidence_band(fit, grid)
+        ax.scatter(c["s"], c["phi"], s=8, color=colors[name], alpha=0.5, linewidths=0)
+        ax.fill_between(grid, lo, hi, color=colors[name], alpha=0.25, label="95% band")
+        a, b, cc = fit.coef
+        ax.plot(grid, fit(grid), color=colors[name],
+                label=f"{a:.3f} s² + {b:.4f} s + {cc:.4f}")  # fmt: skip
+        ax.set_title(f"{name}: {c['s'].size} packs")
+        ax.set_xlabel("s = sigma / mu")
+        ax.set_ylabel("bulk porosity")
+        ax.legend(fontsize="small")
+        ax.grid(alpha=0.3)
+    ax = axes[2]
+    for name, c in studies.items():
+        fit = pfit.fit_quadratic(c["s"], c["phi"])
+        grid = np.linspace(0.0, float(c["s"].max()), 300)
+        lo, hi = pfit.confidence_band(fit, grid)
+        f0 = 1.0 - fit(0.0)[0]
+        ax.plot(grid, (1.0 - fit(grid)) / f0 - 1.0, color=colors[name], label=name)
+        ax.fill_between(grid, (1.0 - hi) / f0 - 1.0, (1.0 - lo) / f0 - 1.0,
+                        color=colors[name], alpha=0.2)  # fmt: skip
+    ax.axhline(0.0, color="gray", linewidth=0.8)
+    ax.set_xlabel("s = sigma / mu")
+    ax.set_ylabel("packing fraction / its value at s = 0  - 1")
+    ax.set_title("Packing fraction relative to equal particles (fits)")
     ax.legend(fontsize="small")
     ax.grid(alpha=0.3)
     return _save(fig, stem)
