@@ -19,11 +19,17 @@ empty numba cache) and the next one, as ``porepack bench first-run`` does. ``--p
 DIR`` runs the timed commands on another source tree (for example ``git archive`` of an
 older commit unpacked into DIR), for before-and-after figures in the same minutes.
 
+``--dim 3`` times the paper study of spheres instead (``porepack sweep --preset paper
+--dim 3``, 235 boxes); its ``--phases`` split the scenes into the deposition (the stream
+and the kernel, `porepack.deposit_stream`) and the bulk window (the top surface's lowest
+point) with the porosity.
+
 Run::
 
     python benchmarks/bench_sweep.py                 # the table in docs/benchmarks.md
     python benchmarks/bench_sweep.py --workers 2 --repeat 5 --phases
     python benchmarks/bench_sweep.py --workers 2 --first-run --pythonpath /tmp/old
+    python benchmarks/bench_sweep.py --dim 3 --workers 2 --repeat 5 --phases
 """
 
 from __future__ import annotations
@@ -70,6 +76,38 @@ for scene, (x, r, t) in zip(scenes, streams, strict=True):
 print("kernel", time.process_time() - start)
 """
 
+#: The scene phases of the paper study of spheres, as `_SCENES` for disks.
+_SCENES_3D = """
+import time
+from porepack.cli.study import _warm_up
+from porepack.engines.native.deposit import deposit_stream
+from porepack.measure import default_window, porosity
+from porepack.psd import make_psd
+from porepack.stream import ParticleStream
+from porepack.study.sweep import PAPER_3D, run_scene
+
+_warm_up(3)
+scenes = PAPER_3D.scenes()
+start = time.process_time()
+results = [run_scene(scene) for scene in scenes]
+print("scenes", time.process_time() - start)
+start = time.process_time()
+results = [run_scene(scene) for scene in scenes]  # the PSDs' set-up is cached now
+print("scenes_again", time.process_time() - start)
+streams = [
+    ParticleStream(seed=s.seed, psd=make_psd(s.law, s.mu, s.sigma, weight_exponent=3),
+                   domain=s.domain)
+    for s in scenes
+]
+start = time.process_time()
+packs = [deposit_stream(st, height=s.height) for s, st in zip(scenes, streams, strict=True)]
+print("kernel", time.process_time() - start)
+start = time.process_time()
+for p in packs:
+    porosity(p, default_window(p))
+print("window", time.process_time() - start)
+"""
+
 _WARM_UP = (
     "import time; t = time.perf_counter(); import porepack.cli.study as s; "
     "t1 = time.perf_counter(); s._warm_up(); print(time.perf_counter() - t1)"
@@ -88,27 +126,47 @@ def _output(code: str) -> str:
     ).stdout
 
 
-def phases(repeat: int) -> list[tuple[str, float]]:
+def phases(repeat: int, dim: int = 2) -> list[tuple[str, float]]:
     """Best-of-``repeat`` seconds of the pieces of the paper sweep (see the module doc)."""
     start = min(_wall(["-c", "pass"]) for _ in range(repeat))
     imports = min(_wall(["-c", "import porepack.cli.app"]) for _ in range(repeat)) - start
-    warm = min(float(_output(_WARM_UP)) for _ in range(repeat))
+    warm_up = _WARM_UP.replace("s._warm_up()", f"s._warm_up({dim})")
+    warm = min(float(_output(warm_up)) for _ in range(repeat))
     best: dict[str, float] = {}
     for _ in range(repeat):
-        for line in _output(_SCENES).splitlines():
+        for line in _output(_SCENES_3D if dim == 3 else _SCENES).splitlines():
             name, value = line.split()
             best[name] = min(best.get(name, float("inf")), float(value))
-    return [
+    out = [
         ("interpreter start (wall)", start),
         ("imports of porepack.cli.app (wall)", imports),
         ("warm-up: numba cache loading (wall)", warm),
         ("235 scenes on one core (CPU)", best["scenes"]),
-        ("  of which the kernel (CPU)", best["kernel"]),
+        (
+            "  of which the stream and the kernel (CPU)" if dim == 3
+            else "  of which the kernel (CPU)",
+            best["kernel"],
+        ),
         (
             "  of which the PSD set-up (CPU, what a second pass saves)",
             best["scenes"] - best["scenes_again"],
         ),
-    ]
+    ]  # fmt: skip
+    if dim == 3:
+        out.append(("  of which the bulk window and porosity (CPU)", best["window"]))
+    return out
+
+
+def sweep_seconds(out: Path, workers: int, dim: int) -> float:
+    """Wall seconds of one paper sweep process (`paper_sweep_seconds` for disks; with
+    ``--dim 3`` for spheres)."""
+    if dim == 2:
+        return paper_sweep_seconds(out, workers)
+    cmd = [sys.executable, "-m", "porepack", "sweep", "--preset", "paper", "--dim", "3",
+           "--no-progress", "--workers", str(workers), "--out", str(out)]  # fmt: skip
+    start = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - start
 
 
 def main() -> None:
@@ -120,23 +178,27 @@ def main() -> None:
     ap.add_argument("--phases", action="store_true", help="also time the pieces")
     ap.add_argument("--first-run", action="store_true", help="also time the first simulate")
     ap.add_argument("--pythonpath", type=Path, help="time the commands of this source tree")
+    ap.add_argument("--dim", type=int, choices=(2, 3), default=2, help="3: the study of spheres")
     args = ap.parse_args()
     if args.pythonpath is not None:
         os.environ["PYTHONPATH"] = str(args.pythonpath.resolve())
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        paper_sweep_seconds(root / "warm-up", 2)
+        sweep_seconds(root / "warm-up", 2, args.dim)
         with (root / "warm-up" / "results.csv").open() as f:
             rows = list(csv.DictReader(f))
         disks = sum(int(r["disks"]) for r in rows)
+        unit = "spheres" if args.dim == 3 else "disks"
+        flag = " --dim 3" if args.dim == 3 else ""
         print(f"machine: {os.cpu_count()} cores; python {platform.python_version()}")
-        print(f"porepack sweep --preset paper: {len(rows)} scenes, {disks:,} disks")
+        print(f"porepack sweep --preset paper{flag}: {len(rows)} scenes, {disks:,} {unit}")
         print()
-        print("| workers | best s | median s | disks/s (best) |")
+        print(f"| workers | best s | median s | {unit}/s (best) |")
         print("|---:|---:|---:|---:|")
         for workers in args.workers:
             times = [
-                paper_sweep_seconds(root / f"w{workers}-{k}", workers) for k in range(args.repeat)
+                sweep_seconds(root / f"w{workers}-{k}", workers, args.dim)
+                for k in range(args.repeat)
             ]
             best = min(times)
             print(
@@ -160,7 +222,7 @@ def main() -> None:
         print()
         print("| phase | seconds (best) |")
         print("|---|---:|")
-        for name, seconds in phases(args.repeat):
+        for name, seconds in phases(args.repeat, args.dim):
             print(f"| {name} | {seconds:.3f} |")
 
 

@@ -150,6 +150,11 @@ def test_sphere_summary_on_a_known_parabola() -> None:
     assert out["dip"]["s_at_minimum"] == pytest.approx(0.05, abs=1e-3)
     assert out["dip"]["depth_below_s0"] == pytest.approx(0.0005, rel=1e-3)
     assert [c["s"] for c in out["classes"]] == [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3]
+    # the packing fraction 0.58 - 0.02 s + 0.2 s^2 dips: the lowest class with s > 0 is
+    # s = 0.05, 0.0005 below equal spheres (whose two packs have a standard error 0.001)
+    assert out["class_dip"]["s"] == 0.05
+    assert out["class_dip"]["minus_s0"] == pytest.approx(-(0.02 * 0.05 - 0.2 * 0.05**2))
+    assert out["class_dip"]["in_se"] == pytest.approx(-0.5)
 
 
 def test_fit_study_of_disks_is_unchanged_by_the_dim_keyword(study: Path) -> None:

@@ -364,10 +364,18 @@ def _sphere_fit_table(result: dict[str, Any]) -> str:
             f"{ref['fraction']:.3f} +- {ref['uncertainty']:.3f} (difference "
             f"{eq['minus_literature']:+.4f})"
         )
+    cdip = sph.get("class_dip")
+    if cdip:
+        sig = f" ({cdip['in_se']:+.1f} standard errors)" if cdip["in_se"] is not None else ""
+        lines.append(
+            f"class means of the packing fraction: the lowest with s > 0 (s = {cdip['s']:.2f}) "
+            f"minus equal spheres: {cdip['minus_s0']:+.5f}{sig}"
+        )
     dip = sph["dip"]
     lines.append(
         f"fitted packing fraction: lowest {dip['fraction_at_minimum']:.4f} at s = "
-        f"{dip['s_at_minimum']:.3f} ({dip['depth_below_s0']:.4f} below s = 0), then a rise of "
+        f"{dip['s_at_minimum']:.3f} ({dip['depth_below_s0']:.4f} below the fit at s = 0), then a "
+        f"rise of "
         f"{dip['rise_to_s_max']:.4f} to s = {dip['s_max']:.3f}"
     )
     dep = result["mu_dependence"]

@@ -10,6 +10,7 @@ fraction of equal spheres, the dip at small s and the rise after it).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -236,8 +237,10 @@ def sphere_summary(s: np.ndarray, phi: np.ndarray, fit: QuadraticFit) -> dict[st
     Returns the equal-sphere packs' mean packing fraction with its standard deviation and
     standard error, the literature's `EQUAL_SPHERES_FRACTION` and the distance to it in
     combined standard errors; the parabola of the packing fraction (``-a, -b, 1 - c``);
-    the mean packing fraction in classes of s (`S_CLASSES`); and the dip: the s of the
-    fitted curve's minimum in ``[0, max s]`` and how far it lies below the value at 0.
+    the mean packing fraction in classes of s (`S_CLASSES`) and the lowest class with s > 0
+    against equal spheres (``class_dip``, in combined standard errors); and the dip of the
+    parabola: the s of the fitted curve's minimum in ``[0, max s]`` and how far it lies
+    below the fit at 0 (a parabola can dip where the class means only flatten).
     """
     s = np.asarray(s, dtype=float)
     phi = np.asarray(phi, dtype=float)
@@ -263,15 +266,30 @@ def sphere_summary(s: np.ndarray, phi: np.ndarray, fit: QuadraticFit) -> dict[st
         "ci95": {n: [1.0 - hi if n == "c" else -hi, 1.0 - lo if n == "c" else -lo]
                  for n, (lo, hi) in zip("abc", fit.ci, strict=True)},
     }  # fmt: skip
-    classes = []
+    classes: list[dict[str, Any]] = []
     half = 0.5 * (S_CLASSES[1] - S_CLASSES[0])
     for centre in S_CLASSES:
         sel = s == 0.0 if centre == 0.0 else (s > 0.0) & (np.abs(s - centre) <= half)
         if sel.any():
-            classes.append({"s": centre, "packs": int(sel.sum()),
+            n = int(sel.sum())
+            err = float(np.std(fraction[sel], ddof=1) / np.sqrt(n)) if n > 1 else None
+            classes.append({"s": centre, "packs": n,
                             "fraction_mean": float(fraction[sel].mean()),
+                            "fraction_se": err,
                             "porosity_mean": float(phi[sel].mean())})  # fmt: skip
     out["classes"] = classes
+    # the dip in the data: the lowest class mean with s > 0 against equal spheres
+    later = [c for c in classes if c["s"] > 0.0]
+    if classes and classes[0]["s"] == 0.0 and later:
+        low = min(later, key=lambda c: c["fraction_mean"])
+        errs = [classes[0]["fraction_se"], low["fraction_se"]]
+        diff = low["fraction_mean"] - classes[0]["fraction_mean"]
+        both = math.hypot(*errs) if None not in errs else None
+        out["class_dip"] = {
+            "s": low["s"],
+            "minus_s0": diff,
+            "in_se": diff / both if both else None,
+        }
     grid = np.linspace(0.0, float(s.max()), 701)
     curve = 1.0 - fit(grid)
     k = int(np.argmin(curve))
