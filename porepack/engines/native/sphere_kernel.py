@@ -61,7 +61,6 @@ GRAZE_TOL = 1e-12
 #: A sphere within ``TOUCH_TOL`` of ``r + r_k`` of sphere ``k`` still touches it.
 TOUCH_TOL = 1e-12
 _EPS = 2.220446049250313e-16
-_TWO_PI = 2.0 * math.pi
 
 STATUS_CONTINUE = 0
 STATUS_HEIGHT = 1
@@ -77,6 +76,18 @@ _EV_CONTACT = 0
 _EV_FLOOR = 1
 _EV_RELEASE = 2
 _EV_BOTTOM = 3
+
+
+@njit(cache=True, error_model="numpy")
+def _image(d: float, width: float) -> float:
+    """Minimum-image difference in a periodic direction (`porepack.domain.minimum_image`)."""
+    return minimum_image(d, width, True)
+
+
+@njit(cache=True, error_model="numpy")
+def _wrap(x: float, width: float) -> float:
+    """A periodic coordinate wrapped into ``[0, width)`` (`porepack.domain.wrap`)."""
+    return wrap(x, width, True)
 
 
 @njit(cache=True, error_model="numpy")
@@ -159,10 +170,10 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 dz = 0.0
             if size < 3:
                 for k in range(m):
-                    if not (mask >> k & 1):
-                        if nrm[k, 0] * dx + nrm[k, 1] * dy + nrm[k, 2] * dz < -ADM_TOL:
-                            valid = False
-                            break
+                    inward = nrm[k, 0] * dx + nrm[k, 1] * dy + nrm[k, 2] * dz < -ADM_TOL
+                    if inward and not (mask >> k & 1):
+                        valid = False
+                        break
             if valid:
                 best_mask = mask
                 bdx = dx
@@ -178,7 +189,7 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
     return best_mask, bdx, bdy, bdz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _cells(lo: float, hi: float, cw: float, n: int) -> tuple[int, int]:
     """Cell index range ``[c0, c1]`` (unwrapped) covering ``[lo, hi]``, at most ``n`` cells."""
     c0 = math.floor(lo / cw)
@@ -206,12 +217,16 @@ def fall(
     width: float,
     cw: float,
     rmax: float,
+    best: float,
+    bj: int,
 ) -> tuple[int, float]:
-    """First contact of a sphere falling vertically from ``(px, py, pz)``.
+    """First contact of a sphere falling vertically from ``(px, py, pz)`` in one size class.
 
-    Returns ``(j, z)``: the sphere ``j`` it lands on and the height of its centre then, or
-    ``(-1, r)`` when it reaches the floor first. Spheres ``skip[:nskip]`` are ignored (those
-    it just left).
+    ``head``, ``coltop``, ``cw`` and ``rmax`` are the grid of one class of settled spheres
+    and its largest radius; ``(bj, best)`` is the highest contact found so far (``(-1,
+    -inf)`` at first). Returns the highest contact ``(j, z)`` with this class included: the
+    sphere it lands on and the height of its centre then. Spheres ``skip[:nskip]`` are
+    ignored (those it just left).
     """
     ncols = coltop.shape[0]
     reach = r + rmax
@@ -224,21 +239,23 @@ def fall(
             if t > top:
                 top = t
     if top < 0:
-        return -1, r
+        return bj, best
     if pz < (top + 1) * cw:
-        top = int(pz // cw)
+        top = math.floor(pz / cw)
     limit = pz + HEIGHT_TOL * r
-    best = -np.inf
-    bj = -1
     for k in range(top, -1, -1):
         if best >= (k + 1) * cw + reach:
             break
         for cy in range(cy0, cy1 + 1):
+            cyw = cy % ncols
+            sy = py - (cy - cyw) // ncols * width
             for cx in range(cx0, cx1 + 1):
-                j = head[k, cy % ncols, cx % ncols]
+                cxw = cx % ncols
+                sx = px - (cx - cxw) // ncols * width
+                j = head[k, cyw, cxw]
                 while j >= 0:
-                    dx = minimum_image(px - X[j], width, True)
-                    dy = minimum_image(py - Y[j], width, True)
+                    dx = sx - X[j]
+                    dy = sy - Y[j]
                     contact = r + R[j]
                     q = contact * contact - dx * dx - dy * dy
                     small = min(r, R[j])
@@ -254,30 +271,37 @@ def fall(
                                 best = zc
                                 bj = j
                     j = link[j]
-    if bj < 0 or best <= r:
-        return -1, r
     return bj, best
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _extent(p: float, a1: float, a2: float, t0: float, t1: float) -> tuple[float, float]:
-    """Range of ``p + a1 cos t + a2 sin t`` over ``t`` in ``[t0, t1]`` (``t1 - t0 <= pi``)."""
-    v0 = p + a1 * math.cos(t0) + a2 * math.sin(t0)
-    v1 = p + a1 * math.cos(t1) + a2 * math.sin(t1)
+@njit(cache=True, error_model="numpy")
+def _extent(
+    p: float, a1: float, a2: float, c0: float, s0: float, c1: float, s1: float
+) -> tuple[float, float]:
+    """Range of ``p + a1 cos t + a2 sin t`` over an arc of at most ``pi`` from ``t0`` to
+    ``t1``, given by their cosines and sines: the end values, and the amplitude where the
+    derivative changes sign inside (at most once on such an arc)."""
+    v0 = p + a1 * c0 + a2 * s0
+    v1 = p + a1 * c1 + a2 * s1
     lo = min(v0, v1)
     hi = max(v0, v1)
-    amp = math.sqrt(a1 * a1 + a2 * a2)
-    if amp > 0.0:
-        phi = math.atan2(a2, a1)  # the maximum; the minimum is at phi + pi
-        for target in (phi, phi + math.pi):
-            s = target - t0
-            s -= _TWO_PI * math.floor(s / _TWO_PI)
-            if s <= t1 - t0:
-                if target == phi:
-                    hi = p + amp
-                else:
-                    lo = p - amp
+    g0 = a2 * c0 - a1 * s0
+    g1 = a2 * c1 - a1 * s1
+    if g0 > 0.0 >= g1:
+        hi = p + math.sqrt(a1 * a1 + a2 * a2)
+    elif g0 < 0.0 <= g1:
+        lo = p - math.sqrt(a1 * a1 + a2 * a2)
     return lo, hi
+
+
+@njit(cache=True, error_model="numpy")
+def arc_key(cd: float, sd: float) -> float:
+    """Monotone stand-in for the angle ``d`` in ``[0, pi]`` from ``(cos d, sin d)``.
+
+    ``sin d`` up to a right angle, ``2 - sin d`` beyond: exact near 0, where ties between
+    contacts need it, and free of trigonometry.
+    """
+    return sd if cd >= 0.0 else 2.0 - sd
 
 
 @njit(cache=True, error_model="numpy")
@@ -289,8 +313,10 @@ def arc_contact(
     Q: float,
     e1: np.ndarray,
     e2: np.ndarray,
-    t0: float,
-    t1: float,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
     r: float,
     skip: np.ndarray,
     nskip: int,
@@ -306,61 +332,110 @@ def arc_contact(
     width: float,
     cw: float,
     rmax: float,
-) -> tuple[int, float]:
+    bk: int,
+    bc: float,
+    bs: float,
+) -> tuple[int, float, float]:
     """First sphere the arc ``o + P + Q (cos t e1 + sin t e2)``, ``t0 <= t <= t1``, enters.
 
-    Returns ``(k, t)``, or ``(-1, t1)`` when no sphere is entered before ``t1``. Spheres
-    ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
-    tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
-    entered again strictly later.
+    The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
+    ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
+    when no sphere is entered before ``t1``, searching one size class (its grid ``head``,
+    ``cw`` and largest radius ``rmax``) on top of the earliest entry ``(bk, bc, bs)`` found
+    so far (``(-1, c1, s1)`` at first). Spheres ``skip[:nskip]`` are ignored (the
+    supports of the arc and those it just left at a tangent); spheres ``late[:nlate]``
+    (touched at ``t0`` and being left) count only when entered again strictly later.
     """
     ncols = head.shape[1]
     nlay = head.shape[0]
     reach = r + rmax
-    xlo, xhi = _extent(ox + P[0], Q * e1[0], Q * e2[0], t0, t1)
-    ylo, yhi = _extent(oy + P[1], Q * e1[1], Q * e2[1], t0, t1)
-    zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], t0, t1)
+    if toplayer < 0:
+        return bk, bc, bs
+    xlo, xhi = _extent(ox + P[0], Q * e1[0], Q * e2[0], c0, s0, c1, s1)
+    ylo, yhi = _extent(oy + P[1], Q * e1[1], Q * e2[1], c0, s0, c1, s1)
+    zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], c0, s0, c1, s1)
     cx0, cx1 = _cells(xlo - reach, xhi + reach, cw, ncols)
     cy0, cy1 = _cells(ylo - reach, yhi + reach, cw, ncols)
-    k0 = max(0, int((zlo - reach) // cw))
-    k1 = min(nlay - 1, toplayer, int((zhi + reach) // cw))
-    best = t1
-    bk = -1
-    for lay in range(k0, k1 + 1):
-        for cy in range(cy0, cy1 + 1):
-            for cx in range(cx0, cx1 + 1):
-                k = head[lay, cy % ncols, cx % ncols]
+    k0 = max(0, math.floor((zlo - reach) / cw))
+    k1 = min(nlay - 1, toplayer, math.floor((zhi + reach) / cw))
+    # the arc's bounding box relative to o
+    bx0 = xlo - ox
+    bx1 = xhi - ox
+    by0 = ylo - oy
+    by1 = yhi - oy
+    bz0 = zlo - oz
+    bz1 = zhi - oz
+    pz_rel = P[2] + oz
+    best = arc_key(bc * c0 + bs * s0, bs * c0 - bc * s0)
+    for cy in range(cy0, cy1 + 1):
+        cyw = cy % ncols
+        # the periodic image of a cell's spheres the arc can reach: shifted by whole widths
+        sy = P[1] - ((cy - cyw) // ncols * width - oy)
+        for cx in range(cx0, cx1 + 1):
+            cxw = cx % ncols
+            sx = P[0] - ((cx - cxw) // ncols * width - ox)
+            for lay in range(k0, k1 + 1):
+                k = head[lay, cyw, cxw]
                 while k >= 0:
-                    # w = P - c_k, relative to the origin o
-                    wx = P[0] - minimum_image(X[k] - ox, width, True)
-                    wy = P[1] - minimum_image(Y[k] - oy, width, True)
-                    wz = P[2] - (Z[k] - oz)
+                    # c_k - o must lie within Rk of the arc's bounding box (tested one
+                    # coordinate at a time: most candidates fail the first)
                     Rk = r + R[k]
+                    wx = sx - X[k]
+                    qx = P[0] - wx
+                    if qx < bx0 - Rk or qx > bx1 + Rk:
+                        k = link[k]
+                        continue
+                    wz = pz_rel - Z[k]
+                    qz = P[2] - wz
+                    if qz < bz0 - Rk or qz > bz1 + Rk:
+                        k = link[k]
+                        continue
+                    wy = sy - Y[k]
+                    qy = P[1] - wy
+                    if qy < by0 - Rk or qy > by1 + Rk:
+                        k = link[k]
+                        continue
+                    # w = P - c_k, relative to the origin o
                     w2 = wx * wx + wy * wy + wz * wz
-                    lim = Q + Rk
-                    if w2 < lim * lim:
-                        A = 2.0 * Q * (wx * e1[0] + wy * e1[1] + wz * e1[2])
-                        B = 2.0 * Q * (wx * e2[0] + wy * e2[1] + wz * e2[2])
-                        C = w2 + Q * Q - Rk * Rk
-                        M = math.sqrt(A * A + B * B)
-                        small = min(r, R[k])
-                        # an entering root needs min f = C - M < 0 beyond the graze
-                        if M > 0.0 and -2.0 * Rk * GRAZE_TOL * small > C - M and C + M > 0.0:
-                            te = math.atan2(B, A) + math.acos(max(-1.0, min(1.0, -C / M)))
-                            te -= _TWO_PI * math.floor((te - (t0 - ANGLE_TOL)) / _TWO_PI)
-                            use = True
+                    A = 2.0 * Q * (wx * e1[0] + wy * e1[1] + wz * e1[2])
+                    B = 2.0 * Q * (wx * e2[0] + wy * e2[1] + wz * e2[2])
+                    C = w2 + Q * Q - Rk * Rk
+                    M2 = A * A + B * B
+                    # an entering root needs the circle to cross the sphere: |C| < M, and
+                    # min f = C - M below minus the graze
+                    g = 2.0 * Rk * GRAZE_TOL * min(r, R[k])
+                    if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
+                        sq = math.sqrt(M2 - C * C)
+                        # the point of the circle where f = A cos + B sin + C turns < 0
+                        ce = (-C * A - B * sq) / M2
+                        se = (-C * B + A * sq) / M2
+                        cd = ce * c0 + se * s0
+                        sd = se * c0 - ce * s0
+                        use = True
+                        if sd < 0.0:
+                            # behind the start: only a contact right at it counts
+                            if sd >= -ANGLE_TOL and cd > 0.0:
+                                sd = 0.0
+                                ce = c0
+                                se = s0
+                            else:
+                                use = False
+                        key = arc_key(cd, sd)
+                        if use:
                             for s in range(nskip):
                                 if skip[s] == k:
                                     use = False
-                            if use:
-                                for s in range(nlate):
-                                    if late[s] == k and te <= t0 + ANGLE_TOL:
-                                        use = False
-                            if use and (te < best or (te == best and (bk < 0 or k < bk))):
-                                best = te
-                                bk = k
+                        if use:
+                            for s in range(nlate):
+                                if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
+                                    use = False
+                        if use and (key < best or (key == best and (bk < 0 or k < bk))):
+                            best = key
+                            bc = ce
+                            bs = se
+                            bk = k
                     k = link[k]
-    return bk, best
+    return bk, bc, bs
 
 
 @njit(cache=True, error_model="numpy")
@@ -384,61 +459,331 @@ def settle_on_three(
     answer; returns the point unchanged if the three centres are degenerate.
     """
     # coordinates relative to the current point
-    cx = np.empty(3)
-    cy = np.empty(3)
-    cz = np.empty(3)
-    rr = np.empty(3)
-    for c, k in enumerate((i0, i1, i2)):
-        cx[c] = minimum_image(X[k] - px, width, True)
-        cy[c] = minimum_image(Y[k] - py, width, True)
-        cz[c] = Z[k] - pz
-        rr[c] = r + R[k]
+    ax = _image(X[i0] - px, width)
+    ay = _image(Y[i0] - py, width)
+    az = Z[i0] - pz
+    bx = _image(X[i1] - px, width)
+    by = _image(Y[i1] - py, width)
+    bz = Z[i1] - pz
+    cx = _image(X[i2] - px, width)
+    cy = _image(Y[i2] - py, width)
+    cz = Z[i2] - pz
+    ra = r + R[i0]
+    rb = r + R[i1]
+    rc = r + R[i2]
     ux = 0.0
     uy = 0.0
     uz = 0.0
     for _ in range(2):
-        # J d = F with rows J_k = 2 (u - c_k), F_k = |u - c_k|^2 - R_k^2
-        a = np.empty((3, 3))
-        f = np.empty(3)
-        for c in range(3):
-            a[c, 0] = 2.0 * (ux - cx[c])
-            a[c, 1] = 2.0 * (uy - cy[c])
-            a[c, 2] = 2.0 * (uz - cz[c])
-            f[c] = (ux - cx[c]) ** 2 + (uy - cy[c]) ** 2 + (uz - cz[c]) ** 2 - rr[c] ** 2
-        det = (
-            a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-            - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-            + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
-        )
-        if abs(det) <= 1e-30:
+        # J d = F with rows J_k = 2 (u - c_k), F_k = |u - c_k|^2 - R_k^2 (Cramer's rule)
+        a0, a1, a2 = 2.0 * (ux - ax), 2.0 * (uy - ay), 2.0 * (uz - az)
+        b0, b1, b2 = 2.0 * (ux - bx), 2.0 * (uy - by), 2.0 * (uz - bz)
+        c0, c1, c2 = 2.0 * (ux - cx), 2.0 * (uy - cy), 2.0 * (uz - cz)
+        fa = 0.25 * (a0 * a0 + a1 * a1 + a2 * a2) - ra * ra
+        fb = 0.25 * (b0 * b0 + b1 * b1 + b2 * b2) - rb * rb
+        fc = 0.25 * (c0 * c0 + c1 * c1 + c2 * c2) - rc * rc
+        m0 = b1 * c2 - b2 * c1
+        m1 = b2 * c0 - b0 * c2
+        m2 = b0 * c1 - b1 * c0
+        det = a0 * m0 + a1 * m1 + a2 * m2
+        if abs(det) <= 1e-300:
             return px, py, pz
-        d0 = (
-            f[0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-            - a[0, 1] * (f[1] * a[2, 2] - a[1, 2] * f[2])
-            + a[0, 2] * (f[1] * a[2, 1] - a[1, 1] * f[2])
-        ) / det
-        d1 = (
-            a[0, 0] * (f[1] * a[2, 2] - a[1, 2] * f[2])
-            - f[0] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-            + a[0, 2] * (a[1, 0] * f[2] - f[1] * a[2, 0])
-        ) / det
-        d2 = (
-            a[0, 0] * (a[1, 1] * f[2] - f[1] * a[2, 1])
-            - a[0, 1] * (a[1, 0] * f[2] - f[1] * a[2, 0])
-            + f[0] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])
-        ) / det
-        ux -= d0
-        uy -= d1
-        uz -= d2
+        # the inverse's columns are (b x c, c x a, a x b) / det
+        n0 = c1 * a2 - c2 * a1
+        n1 = c2 * a0 - c0 * a2
+        n2 = c0 * a1 - c1 * a0
+        o0 = a1 * b2 - a2 * b1
+        o1 = a2 * b0 - a0 * b2
+        o2 = a0 * b1 - a1 * b0
+        ux -= (m0 * fa + n0 * fb + o0 * fc) / det
+        uy -= (m1 * fa + n1 * fb + o1 * fc) / det
+        uz -= (m2 * fa + n2 * fb + o2 * fc) / det
     if not (abs(ux) + abs(uy) + abs(uz) <= 1e-6 * r):
         return px, py, pz
-    return wrap(px + ux, width, True), wrap(py + uy, width, True), pz + uz
+    return _wrap(px + ux, width), _wrap(py + uy, width), pz + uz
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _unit_h(x: float, y: float) -> tuple[float, float, float]:
     n = math.sqrt(x * x + y * y)
     return x / n, y / n, n
+
+
+_MOVE = 0
+_BOTTOM = 1
+_DEGENERATE = 2
+
+
+@njit(cache=True, error_model="numpy")
+def _circle(
+    a: int,
+    b: int,
+    vx: float,
+    vy: float,
+    vz: float,
+    r: float,
+    balance: bool,
+    thx: float,
+    thy: float,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    width: float,
+    P: np.ndarray,
+    e1: np.ndarray,
+    e2: np.ndarray,
+) -> tuple[int, float, float, float, float]:
+    """The arc of a roll on ``a`` (``b < 0``) or in the groove of ``a`` and ``b``.
+
+    ``(vx, vy, vz)`` is the centre relative to ``a``. Fills ``P`` (the circle's centre
+    relative to ``a``), ``e1`` and ``e2`` (``e2`` horizontal, pointing downhill) and
+    returns ``(code, Q, rel_a, rel_b, forced)``: `_MOVE`, `_BOTTOM` (a balance at the
+    lowest point of a groove) or `_DEGENERATE` (a vertical groove axis); the circle's
+    radius; the values of ``cos t`` where the forces on ``a`` and ``b`` vanish (-2: never);
+    and +-1 when a balance is left in the stream's direction ``(thx, thy)`` (else 0).
+    """
+    Ra = r + R[a]
+    forced = 0.0
+    if b < 0:
+        hx, hy, rho = _unit_h(vx, vy)
+        if balance or rho <= 1e-10 * Ra:
+            hx = thx
+            hy = thy
+            forced = 1.0
+        P[0] = 0.0
+        P[1] = 0.0
+        P[2] = 0.0
+        e1[0] = 0.0
+        e1[1] = 0.0
+        e1[2] = 1.0
+        e2[0] = hx
+        e2[1] = hy
+        e2[2] = 0.0
+        # the force on a falls to zero at its equator
+        return _MOVE, Ra, 0.0, -2.0, forced
+    Rb = r + R[b]
+    bx = _image(X[b] - X[a], width)
+    by = _image(Y[b] - Y[a], width)
+    bz = Z[b] - Z[a]
+    D = math.sqrt(bx * bx + by * by + bz * bz)
+    ux = bx / D
+    uy = by / D
+    uz = bz / D
+    sa = (Ra * Ra - Rb * Rb + D * D) / (2.0 * D)
+    Q = math.sqrt(max(0.0, Ra * Ra - sa * sa))
+    P[0] = sa * ux
+    P[1] = sa * uy
+    P[2] = sa * uz
+    sw = math.sqrt(ux * ux + uy * uy)
+    if sw <= 1e-12:
+        return _DEGENERATE, Q, -2.0, -2.0, 0.0
+    # e1: the upward direction in the circle's plane; e2 = u x e1, horizontal
+    e1[0] = -uz * ux / sw
+    e1[1] = -uz * uy / sw
+    e1[2] = sw
+    e2[0] = -uy / sw
+    e2[1] = ux / sw
+    e2[2] = 0.0
+    wx = vx - P[0]
+    wy = vy - P[1]
+    wz = vz - P[2]
+    cs = wx * e1[0] + wy * e1[1] + wz * e1[2]
+    sn = wx * e2[0] + wy * e2[1]
+    if balance:
+        if cs < 0.0:
+            return _BOTTOM, Q, -2.0, -2.0, 0.0
+        # the top of the groove circle: leave it on the stream's side
+        forced = 1.0 if thx * e2[0] + thy * e2[1] >= 0.0 else -1.0
+        sn = 0.0
+    if sn < 0.0 or forced < 0.0:
+        e2[0] = -e2[0]
+        e2[1] = -e2[1]
+    # force on a (b): alpha + beta cos t, positive now; zero at cos t = -alpha/beta
+    cg = (sa * (sa - D) + Q * Q) / (Ra * Rb)
+    al_a = sa * uz / Ra - cg * (sa - D) * uz / Rb
+    be_a = Q * sw * (1.0 / Ra - cg / Rb)
+    al_b = (sa - D) * uz / Rb - cg * sa * uz / Ra
+    be_b = Q * sw * (1.0 / Rb - cg / Ra)
+    rel_a = -al_a / be_a if be_a > 0.0 else -2.0
+    rel_b = -al_b / be_b if be_b > 0.0 else -2.0
+    return _MOVE, Q, rel_a, rel_b, forced
+
+
+@njit(cache=True, error_model="numpy")
+def _held(nrm: np.ndarray, m: int, mask: int, e2: np.ndarray) -> bool:
+    """Leave a balance along ``e2``, or ``-e2`` if that moves into a touched sphere.
+
+    Flips ``e2`` when needed; True when both ways are blocked (the sphere is held).
+    """
+    for flip in range(2):
+        blocked = False
+        for i in range(m):
+            into = nrm[i, 0] * e2[0] + nrm[i, 1] * e2[1] < -ADM_TOL
+            if into and not (mask >> i & 1):
+                blocked = True
+        if not blocked:
+            return False
+        if flip == 0:
+            e2[0] = -e2[0]
+            e2[1] = -e2[1]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _arc_ends(
+    vx: float,
+    vy: float,
+    vz: float,
+    r: float,
+    az: float,
+    P: np.ndarray,
+    Q: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    rel_a: float,
+    rel_b: float,
+) -> tuple[float, float, float, float, int, int]:
+    """Start and end of an arc before any contact: ``(cos t0, sin t0, cos t1, sin t1, ev,
+    which)``, the end being the floor, a force vanishing (``which`` 0 for ``a``, 1 for
+    ``b``, else -1) or the circle's lowest point."""
+    wx = vx - P[0]
+    wy = vy - P[1]
+    wz = vz - P[2]
+    # where the arc starts: (cos t0, sin t0) with sin t0 >= 0 (e2 points downhill)
+    cs0 = wx * e1[0] + wy * e1[1] + wz * e1[2]
+    sn0 = wx * e2[0] + wy * e2[1] + wz * e2[2]
+    h0 = math.sqrt(cs0 * cs0 + sn0 * sn0)
+    if h0 > 0.0:
+        cs0 /= h0
+        sn0 /= h0
+    else:
+        cs0 = 1.0
+        sn0 = 0.0
+    if sn0 < 0.0:
+        sn0 = 0.0
+        cs0 = 1.0 if cs0 >= 0.0 else -1.0
+    cos_end = -1.0
+    ev = _EV_BOTTOM
+    which = -1
+    cz = Q * e1[2]
+    if cz > 0.0:
+        cf = (r - az - P[2]) / cz
+        if cf > cos_end:
+            cos_end = cf
+            ev = _EV_FLOOR
+    if rel_a > cos_end and rel_a < cs0 + 1e-15:
+        cos_end = rel_a
+        ev = _EV_RELEASE
+        which = 0
+    if rel_b > cos_end and rel_b < cs0 + 1e-15:
+        cos_end = rel_b
+        ev = _EV_RELEASE
+        which = 1
+    if cos_end >= cs0:
+        return cs0, sn0, cs0, sn0, ev, which
+    return cs0, sn0, cos_end, math.sqrt(max(0.0, 1.0 - cos_end * cos_end)), ev, which
+
+
+@njit(cache=True, error_model="numpy")
+def _retouch(
+    touch: np.ndarray,
+    nt: int,
+    left: np.ndarray,
+    released: int,
+    a: int,
+    b: int,
+    hit: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    width: float,
+) -> tuple[int, int]:
+    """The spheres touched after an event: the supports kept, the others still in contact,
+    the sphere ``hit`` (if any); the released support goes to ``left``. Returns
+    ``(nt, nleft)``."""
+    nleft = 0
+    keep = 0
+    for i in range(nt):
+        k = touch[i]
+        if k == released:
+            left[nleft] = k
+            nleft += 1
+            continue
+        if k != a and k != b:
+            ddx = _image(px - X[k], width)
+            ddy = _image(py - Y[k], width)
+            ddz = pz - Z[k]
+            Rk = r + R[k]
+            if ddx * ddx + ddy * ddy + ddz * ddz > (Rk * (1.0 + TOUCH_TOL)) ** 2:
+                continue
+        touch[keep] = k
+        keep += 1
+    if hit >= 0 and keep < touch.shape[0]:
+        for i in range(keep):
+            if touch[i] == hit:
+                return keep, nleft
+        touch[keep] = hit
+        keep += 1
+    return keep, nleft
+
+
+@njit(cache=True, error_model="numpy")
+def _store(
+    n: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    s0: int,
+    s1: int,
+    s2: int,
+    nev: int,
+    X: np.ndarray,
+    Y: np.ndarray,
+    Z: np.ndarray,
+    R: np.ndarray,
+    support: np.ndarray,
+    events: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    coltop: np.ndarray,
+    cw: float,
+) -> int:
+    """Record sphere ``n`` at rest and file it in its grid; returns its layer, or minus the
+    number of layers the grid needs when it is too low (nothing is written then)."""
+    lay = math.floor(pz / cw)
+    if lay >= head.shape[0]:
+        return -(lay + 1)
+    X[n] = px
+    Y[n] = py
+    Z[n] = pz
+    R[n] = r
+    # supports in increasing index order, NONE last
+    if s1 != _NONE and s0 > s1:
+        s0, s1 = s1, s0
+    if s2 != _NONE:
+        if s1 > s2:
+            s1, s2 = s2, s1
+        if s0 > s1:
+            s0, s1 = s1, s0
+    support[n, 0] = s0
+    support[n, 1] = s1
+    support[n, 2] = s2
+    events[n] = nev
+    ncols = coltop.shape[0]
+    cx = min(math.floor(px / cw), ncols - 1)
+    cy = min(math.floor(py / cw), ncols - 1)
+    link[n] = head[lay, cy, cx]
+    head[lay, cy, cx] = n
+    if lay > coltop[cy, cx]:
+        coltop[cy, cx] = lay
+    return lay
 
 
 @njit(cache=True, error_model="numpy")
@@ -454,31 +799,41 @@ def deposit_spheres_chunk(
     support: np.ndarray,
     events: np.ndarray,
     link: np.ndarray,
-    head: np.ndarray,
-    coltop: np.ndarray,
+    head0: np.ndarray,
+    coltop0: np.ndarray,
+    head1: np.ndarray,
+    coltop1: np.ndarray,
     n: int,
     width: float,
-    cw: float,
-    rmax: float,
+    cw0: float,
+    rmax0: float,
+    cw1: float,
+    rmax1: float,
     height: float,
     max_spheres: int,
 ) -> tuple[int, int, int, int]:
     """Deposit stream particles ``(xs, ys, rs, thetas)`` one by one onto ``n`` spheres.
 
     The state arrays ``X, Y, Z, R, support, events, link`` must have room for
-    ``n + len(xs)`` spheres. Returns ``(n, status, consumed, layers)`` as the disk kernel
-    does: the new count, why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`,
-    `STATUS_MAX_DISKS`, `STATUS_GRID` when particle ``consumed`` rests above the grid,
-    which must grow to ``layers`` layers before the call is repeated from that particle,
-    or an error `STATUS_EVENTS` / `STATUS_NAN` for particle ``consumed - 1``) and how many
-    particles it took.
+    ``n + len(xs)`` spheres. Settled spheres sit in one of two grids by size: radii up to
+    ``rmax0`` in ``head0`` (cells ``cw0`` wide), larger ones up to ``rmax1`` in ``head1``
+    (cells ``cw1``), so that a search reaches only as far as the largest sphere of each
+    class requires; with one size class the second grid stays empty.
+
+    Returns ``(n, status, consumed, layers)`` as the disk kernel does: the new count, why it
+    returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_DISKS`, `STATUS_GRID` when
+    particle ``consumed`` rests above the grid of its class, which must grow to ``layers``
+    layers before the call is repeated from that particle, or an error `STATUS_EVENTS` /
+    `STATUS_NAN` for particle ``consumed - 1``) and how many particles it took.
     """
-    ncols = coltop.shape[0]
-    toplayer = int(np.int64(-1))
-    for cy in range(ncols):
-        for cx in range(ncols):
-            if coltop[cy, cx] > toplayer:
-                toplayer = coltop[cy, cx]
+    top0 = int(np.int64(-1))
+    top1 = int(np.int64(-1))
+    for cy in range(coltop0.shape[0]):
+        for cx in range(coltop0.shape[1]):
+            top0 = max(top0, coltop0[cy, cx])
+    for cy in range(coltop1.shape[0]):
+        for cx in range(coltop1.shape[1]):
+            top1 = max(top1, coltop1[cy, cx])
     touch = np.empty(8, dtype=np.int64)  # spheres touched now
     left = np.empty(8, dtype=np.int64)  # supports just released at a tangent
     skip = np.empty(16, dtype=np.int64)
@@ -508,8 +863,16 @@ def deposit_spheres_chunk(
                 for s in range(nleft):
                     skip[s] = left[s]
                 j, zc = fall(
-                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head, coltop, width, cw, rmax
-                )
+                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head0, coltop0, width, cw0,
+                    rmax0, -np.inf, int(np.int64(-1)),
+                )  # fmt: skip
+                j, zc = fall(
+                    px, py, pz, r, skip, nleft, X, Y, Z, R, link, head1, coltop1, width, cw1,
+                    rmax1, zc, j,
+                )  # fmt: skip
+                if j < 0 or zc <= r:
+                    j = -1
+                    zc = r
                 pz = zc
                 nleft = 0
                 if j < 0:
@@ -522,8 +885,8 @@ def deposit_spheres_chunk(
             for i in range(m):
                 k = touch[i]
                 Rk = r + R[k]
-                nrm[i, 0] = minimum_image(px - X[k], width, True) / Rk
-                nrm[i, 1] = minimum_image(py - Y[k], width, True) / Rk
+                nrm[i, 0] = _image(px - X[k], width) / Rk
+                nrm[i, 1] = _image(py - Y[k], width) / Rk
                 nrm[i, 2] = (pz - Z[k]) / Rk
             mask, dx, dy, dz = project(nrm, m)
             na = 0
@@ -562,138 +925,34 @@ def deposit_spheres_chunk(
             ax = X[a]
             ay = Y[a]
             az = Z[a]
-            vx = minimum_image(px - ax, width, True)
-            vy = minimum_image(py - ay, width, True)
+            vx = _image(px - ax, width)
+            vy = _image(py - ay, width)
             vz = pz - az
-            Ra = r + R[a]
-            forced = 0.0  # +1 / -1: a balance left in the stream's direction
-            if na == 1:
-                hx, hy, rho = _unit_h(vx, vy)
-                if balance or rho <= 1e-10 * Ra:
-                    hx = thx
-                    hy = thy
-                    forced = 1.0
-                P[0] = 0.0
-                P[1] = 0.0
-                P[2] = 0.0
-                Q = Ra
-                e1[0] = 0.0
-                e1[1] = 0.0
-                e1[2] = 1.0
-                e2[0] = hx
-                e2[1] = hy
-                e2[2] = 0.0
-                # the force on a falls to zero at its equator
-                rel_a = 0.0
-                rel_b = -2.0
-            else:
-                Rb = r + R[b]
-                bx = minimum_image(X[b] - ax, width, True)
-                by = minimum_image(Y[b] - ay, width, True)
-                bz = Z[b] - az
-                D = math.sqrt(bx * bx + by * by + bz * bz)
-                ux = bx / D
-                uy = by / D
-                uz = bz / D
-                sa = (Ra * Ra - Rb * Rb + D * D) / (2.0 * D)
-                Q = math.sqrt(max(0.0, Ra * Ra - sa * sa))
-                P[0] = sa * ux
-                P[1] = sa * uy
-                P[2] = sa * uz
-                sw = math.sqrt(ux * ux + uy * uy)
-                if sw <= 1e-12:
-                    return n, STATUS_NAN, p + 1, 0
-                # e1: the upward direction in the circle's plane; e2 = u x e1, horizontal
-                e1[0] = -uz * ux / sw
-                e1[1] = -uz * uy / sw
-                e1[2] = sw
-                e2[0] = -uy / sw
-                e2[1] = ux / sw
-                e2[2] = 0.0
-                wx = vx - P[0]
-                wy = vy - P[1]
-                wz = vz - P[2]
-                cs = wx * e1[0] + wy * e1[1] + wz * e1[2]
-                sn = wx * e2[0] + wy * e2[1]
-                if balance:
-                    if cs < 0.0:
-                        # the lowest point of the groove: at rest on two
-                        s0 = min(a, b)
-                        s1 = max(a, b)
-                        break
-                    # the top of the groove circle: leave it on the stream's side
-                    forced = 1.0 if thx * e2[0] + thy * e2[1] >= 0.0 else -1.0
-                    sn = 0.0
-                if sn < 0.0 or forced < 0.0:
-                    e2[0] = -e2[0]
-                    e2[1] = -e2[1]
-                # force on a (b): alpha + beta cos t, positive now; zero at cos t = -alpha/beta
-                cg = (sa * (sa - D) + Q * Q) / (Ra * Rb)
-                al_a = sa * uz / Ra - cg * (sa - D) * uz / Rb
-                be_a = Q * sw * (1.0 / Ra - cg / Rb)
-                al_b = (sa - D) * uz / Rb - cg * sa * uz / Ra
-                be_b = Q * sw * (1.0 / Rb - cg / Ra)
-                rel_a = -al_a / be_a if be_a > 0.0 else -2.0
-                rel_b = -al_b / be_b if be_b > 0.0 else -2.0
-            if forced != 0.0:
-                # a balance: the forced direction must not move into a touched sphere
-                tx = e2[0]
-                ty = e2[1]
-                blocked = False
-                for i in range(m):
-                    if not (mask >> i & 1):
-                        if nrm[i, 0] * tx + nrm[i, 1] * ty < -ADM_TOL:
-                            blocked = True
-                if blocked:
-                    e2[0] = -tx
-                    e2[1] = -ty
-                    blocked = False
-                    for i in range(m):
-                        if not (mask >> i & 1):
-                            if nrm[i, 0] * e2[0] + nrm[i, 1] * e2[1] < -ADM_TOL:
-                                blocked = True
-                    if blocked:
-                        # held from both sides: at rest on its supports and a blocker
-                        s0 = a
-                        s1 = b if b >= 0 else _NONE
-                        for i in range(m):
-                            k = touch[i]
-                            if k != a and k != b:
-                                if s1 == _NONE:
-                                    s1 = k
-                                elif s2 == _NONE:
-                                    s2 = k
-                        break
-            wx = vx - P[0]
-            wy = vy - P[1]
-            wz = vz - P[2]
-            t0 = math.atan2(
-                wx * e2[0] + wy * e2[1] + wz * e2[2], wx * e1[0] + wy * e1[1] + wz * e1[2]
+            code, Q, rel_a, rel_b, forced = _circle(
+                a, b, vx, vy, vz, r, balance, thx, thy, X, Y, Z, R, width, P, e1, e2
             )
-            if t0 < 0.0:
-                t0 = 0.0
-            # the end of the arc before any contact: floor, a release, or the lowest point
-            cos_end = -1.0
-            ev = _EV_BOTTOM
-            released = -1
-            cz = Q * e1[2]
-            if cz > 0.0:
-                cf = (r - az - P[2]) / cz
-                if cf > cos_end:
-                    cos_end = cf
-                    ev = _EV_FLOOR
-            c0 = math.cos(t0)
-            for which in range(2):
-                rel = rel_a if which == 0 else rel_b
-                if rel > cos_end and rel < c0 + 1e-15:
-                    cos_end = rel
-                    ev = _EV_RELEASE
-                    released = a if which == 0 else b
-            if cos_end > c0:
-                cos_end = c0
-            t1 = math.acos(max(-1.0, min(1.0, cos_end)))
-            if t1 < t0:
-                t1 = t0
+            if code == _BOTTOM:
+                s0 = min(a, b)
+                s1 = max(a, b)
+                break
+            if code == _DEGENERATE:
+                return n, STATUS_NAN, p + 1, 0
+            if forced != 0.0 and _held(nrm, m, mask, e2):
+                # held from both sides: at rest on its supports and a blocker
+                s0 = a
+                s1 = b if b >= 0 else _NONE
+                for i in range(m):
+                    k = touch[i]
+                    if k != a and k != b:
+                        if s1 == _NONE:
+                            s1 = k
+                        elif s2 == _NONE:
+                            s2 = k
+                break
+            cs0, sn0, cs1, sn1, ev, which = _arc_ends(
+                vx, vy, vz, r, az, P, Q, e1, e2, rel_a, rel_b
+            )
+            released = a if which == 0 else (b if which == 1 else -1)
             # spheres skipped by the contact search: the supports and those just released
             ns = 0
             nl = 0
@@ -708,23 +967,19 @@ def deposit_spheres_chunk(
             for i in range(nleft):
                 skip[ns] = left[i]
                 ns += 1
-            hit, th = arc_contact(
-                ax, ay, az, P, Q, e1, e2, t0, t1, r, skip, ns, late, nl,
-                X, Y, Z, R, link, head, toplayer, width, cw, rmax,
+            hit, ct, st = arc_contact(
+                ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
+                X, Y, Z, R, link, head0, top0, width, cw0, rmax0, int(np.int64(-1)), cs1, sn1,
+            )  # fmt: skip
+            hit, ct, st = arc_contact(
+                ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
+                X, Y, Z, R, link, head1, top1, width, cw1, rmax1, hit, ct, st,
             )  # fmt: skip
             if hit >= 0:
                 ev = _EV_CONTACT
                 released = -1
-                t = max(th, t0)
-            else:
-                t = t1
-            ct = math.cos(t)
-            st = math.sin(t)
-            if ev == _EV_FLOOR:
-                ct = cos_end
-                st = math.sqrt(max(0.0, 1.0 - ct * ct))
-            px = wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width, True)
-            py = wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width, True)
+            px = _wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width)
+            py = _wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width)
             pz = az + P[2] + Q * (ct * e1[2] + st * e2[2])
             if ev == _EV_FLOOR:
                 pz = r
@@ -734,66 +989,23 @@ def deposit_spheres_chunk(
                 s0 = min(a, b)
                 s1 = max(a, b)
                 break
-            # the spheres still touched: the supports kept, the others still in contact
-            nleft = 0
-            keep = 0
-            for i in range(nt):
-                k = touch[i]
-                if k == released:
-                    left[nleft] = k
-                    nleft += 1
-                    continue
-                if k != a and k != b:
-                    ddx = minimum_image(px - X[k], width, True)
-                    ddy = minimum_image(py - Y[k], width, True)
-                    ddz = pz - Z[k]
-                    Rk = r + R[k]
-                    if ddx * ddx + ddy * ddy + ddz * ddz > (Rk * (1.0 + TOUCH_TOL)) ** 2:
-                        continue
-                touch[keep] = k
-                keep += 1
-            nt = keep
-            if ev == _EV_CONTACT:
-                known = False
-                for i in range(nt):
-                    if touch[i] == hit:
-                        known = True
-                if not known and nt < 8:
-                    touch[nt] = hit
-                    nt += 1
+            nt, nleft = _retouch(
+                touch, nt, left, released, a, b, hit, px, py, pz, r, X, Y, Z, R, width
+            )
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
             return n, STATUS_NAN, p + 1, 0
-        lay = int(pz // cw)
-        if lay >= head.shape[0]:
-            return n, STATUS_GRID, p, lay + 1
-        X[n] = px
-        Y[n] = py
-        Z[n] = pz
-        R[n] = r
-        # supports in increasing index order, NONE last
-        if s1 != _NONE and s0 > s1:
-            s0, s1 = s1, s0
-        if s2 != _NONE:
-            if s1 > s2:
-                s1, s2 = s2, s1
-            if s0 > s1:
-                s0, s1 = s1, s0
-        support[n, 0] = s0
-        support[n, 1] = s1
-        support[n, 2] = s2
-        events[n] = nev
-        cx = int(px // cw)
-        cy = int(py // cw)
-        if cx >= ncols:
-            cx = ncols - 1
-        if cy >= ncols:
-            cy = ncols - 1
-        link[n] = head[lay, cy, cx]
-        head[lay, cy, cx] = n
-        if lay > coltop[cy, cx]:
-            coltop[cy, cx] = lay
-        if lay > toplayer:
-            toplayer = lay
+        big = r > rmax0
+        lay = _store(
+            n, px, py, pz, r, s0, s1, s2, nev, X, Y, Z, R, support, events, link,
+            head1 if big else head0, coltop1 if big else coltop0, cw1 if big else cw0,
+        )  # fmt: skip
+        if lay < 0:
+            # the grid is too low: the caller grows it and calls again from this particle
+            return n, STATUS_GRID, p, -lay
+        if big:
+            top1 = max(top1, lay)
+        else:
+            top0 = max(top0, lay)
         n += 1
         if pz > height:
             return n, STATUS_HEIGHT, p + 1, 0
