@@ -225,3 +225,42 @@ def test_the_committed_3d_paper_study_is_reproduced(index: int) -> None:
     assert result.y0 == float(row["window_y0"])
     assert result.y1 == pytest.approx(float(row["window_y1"]), rel=1e-9)
     assert result.porosity == pytest.approx(float(row["porosity"]), rel=1e-9)
+
+
+def test_a_grid_file_mapping_with_dim_3() -> None:
+    cfg = SweepConfig.from_mapping(
+        {"mu": "20:21:1", "sigma": "paper", "dim": 3, "width_per_mu": 16, "height_per_mu": 48}
+    )
+    assert cfg.dim == 3 and len(cfg.scenes()) == 2 * 7
+    assert cfg.to_dict()["dim"] == 3
+    # a preset in 3D keeps its box when only the grid is narrowed
+    narrowed = SweepConfig.from_mapping({"preset": "paper", "dim": 3, "mu": "30"})
+    assert narrowed.domain(30.0) == PAPER_3D.domain(30.0) and narrowed.dim == 3
+    with pytest.raises(porepack.InputError, match=r"dim must be 2 \(disks\) or 3"):
+        SweepConfig.from_mapping({"mu": "1", "sigma": "0", "width": 40, "height": 30, "dim": True})
+
+
+def test_fit_reads_the_dim_of_a_results_csv(study: Path, tmp_path: Path) -> None:
+    """A results.csv alone (no store) still says it holds spheres: its dim column."""
+    csv_only = tmp_path / "results.csv"
+    csv_only.write_bytes((study / "results.csv").read_bytes())
+    assert cli.main(["fit", str(csv_only), "-q"]) == 0
+    assert json.loads((tmp_path / "fit.json").read_text())["dim"] == 3
+
+
+def test_the_error_study_is_dimension_aware() -> None:
+    """The same function measures disks on strips and spheres in boxes: each row's window
+    size is thickness x side^(dim-1), and the particles are those of `simulate`."""
+    from porepack.study.error3d import spread_against_size
+
+    for dim, side in ((2, 25.0), (3, 8.0)):
+        (row,) = spread_against_size(
+            s_values=(0.2,), sides=(side,), heights=(16.0,), seeds=2, mu=1.0, dim=dim
+        )
+        assert row["dim"] == dim and row["seeds"] == 2
+        assert row["window_size_d"] == pytest.approx(row["window_thickness_d"] * side ** (dim - 1))
+        packs = [porepack.simulate(mu=1.0, sigma=0.2, width=2 * side, height=32.0, seed=k,
+                                   dim=dim) for k in range(2)]  # fmt: skip
+        assert row["particles"] == np.mean([p.n for p in packs])
+        phis = [porosity(p, default_window(p)) for p in packs]
+        assert row["porosity_std"] == pytest.approx(np.std(phis, ddof=1), rel=1e-12)
