@@ -102,6 +102,7 @@ def out_of(tmp: Path) -> str:
 
 SWEEP = ["sweep", "--mu", "1", "--sigma", "0,0.2", "--width", "40", "--height", "30"]
 CSV4 = "mu,sigma,porosity\n1,0,0.18\n1,0.1,0.19\n1,0.2,0.19\n"
+CSV_SPHERES = "mu,sigma,porosity,dim\n1,0,0.42,3\n1,0.1,0.41,3\n1,0.2,0.41,3\n1,0.3,0.4,3\n"
 VALIDATE = [
     "validate",
     "--engine",
@@ -400,6 +401,11 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "plot-beside-from-disks",
         with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp), "--beside", str(tmp)]),
         "--beside draws a study of spheres beside one of disks",
+    ),
+    (
+        "plot-spheres-csv-without-box",
+        with_file("results.csv", CSV_SPHERES, lambda tmp: ["plot", str(tmp / "results.csv")]),
+        "a results.csv of spheres does not record the box",
     ),
     (
         "plot-s-too-large",

@@ -450,7 +450,9 @@ PAPER = SweepConfig(
 
 #: The note's 235 combinations in 3D: one pack each in a periodic box of side 8 mean
 #: diameters (16 mu) and target height 24 mean diameters (48 mu). Why this box:
-#: docs/benchmarks.md, "Spheres (3D)": a single pack's porosity error of about 0.002.
+#: docs/benchmarks.md, "Spheres (3D)": a single pack's porosity error of 0.0012 to 0.0020
+#: for s up to 0.4, and a side above the 4 largest diameters (6.8 d) of the grid's widest
+#: PSD.
 PAPER_3D = SweepConfig(
     combinations=paper_combinations(),
     repeats=1,
