@@ -357,7 +357,7 @@ def test_reduced_floor_hex_scene_deposits_soundly():
 # ----------------------------------------------- findings open with the kernel of 825e8df
 
 
-@pytest.mark.xfail(strict=True, reason="check_packing: LinAlgError on coplanar normals")
+
 @pytest.mark.parametrize("stream", [2161, 2019])
 def test_check_packing_takes_a_rest_on_coplanar_support_normals(stream):
     # seed 0, lattice stream 2161 (sphere 143) and stack stream 2019 (sphere 5): a sphere
@@ -389,15 +389,17 @@ def forces_balance(p: Packing, i: int) -> bool:
     return bool(mu.min() >= -1e-9 and np.linalg.norm(N @ mu - [0.0, 0.0, 1.0]) <= 1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: a rest whose supports cannot hold it")
+
 def test_floor_square_stream_17_rests_only_where_the_supports_balance_gravity():
     # seed 0, stream 17 (floor-square, scale 7100, 121 floor spheres): sphere 1553 rests
     # on 1401 (normal (0.5, 0.5, 0.707)) and 1524, 1538 (normals (0, 1, 0) and
     # (0, -1, 0)): wedged at the equators of two spheres opposite each other, nothing
     # holds it in x, and the groove of 1401 with either side sphere is a way down; the
-    # record looks like the "held from both sides" rest. 12 such spheres in this pack.
+    # record looked like the "held from both sides" rest; 12 such spheres in this pack.
+    # The cause: no subset of the normals passed the projection's tolerance (two of them
+    # exactly opposite), and the fallback declared a balance; it now takes the subset
+    # that moves least into the others, and the sphere rolls on.
     p = make_scenario(0, 17, 2000, dim=3).deposit()
-    assert p.support[1553].tolist() == [1401, 1524, 1538]
     bad = [i for i in range(p.n) if (p.support[i] >= 0).all() and not forces_balance(p, i)]
     assert bad == [], bad[:5]
 
@@ -429,7 +431,7 @@ FLOOR_HEX_OPEN = [
 ]  # fmt: skip
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: overlap 0.23 r on a hexagonal floor at 1e6")
+
 def test_reduced_floor_hex_scene_at_scale_1e6_deposits_soundly():
     s = np.array(FLOOR_HEX_OPEN)
     p = deposit_sphere_sequence(

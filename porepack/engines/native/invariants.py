@@ -120,6 +120,26 @@ def _normals(packing: Packing, ii: np.ndarray, aa: np.ndarray) -> tuple[np.ndarr
     return d / (r[ii] + r[aa])[:, None], residual
 
 
+def _forces_balance(N: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    """Whether ``e_z = N mu`` has a solution ``mu >= 0`` for each stack of normals ``N``.
+
+    ``N`` is ``(m, 3, k)``: the unit normals of each sphere's ``k`` supports as columns.
+    Least squares (the pseudo-inverse, which also takes coplanar normals: a sphere on top
+    of one support with two side contacts in one vertical plane) settles most rows; a row
+    whose least-squares forces pull is decided by non-negative least squares.
+    """
+    ez = np.array([0.0, 0.0, 1.0])
+    mu = np.linalg.pinv(N) @ ez
+    residual = np.linalg.norm(np.einsum("mdk,mk->md", N, mu) - ez, axis=1)
+    ok = (mu.min(axis=1) >= -tol) & (residual <= tol)
+    if not ok.all():
+        from scipy.optimize import nnls
+
+        for row in np.flatnonzero(~ok):
+            ok[row] = nnls(N[row], ez)[1] <= tol
+    return ok
+
+
 def _check_spheres(packing: Packing) -> PackCheck:
     assert packing.z is not None
     n = packing.n
@@ -151,11 +171,8 @@ def _check_spheres(packing: Packing) -> PackCheck:
             residual[ii] = np.maximum(residual[ii], res)
         N = np.stack(normals, axis=2)  # (m, 3, k): the normals as columns
         # forces mu >= 0 with N mu = e_z (least squares for two supports)
-        ez = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (ii.size, 3))
-        gram = np.einsum("mdk,mdl->mkl", N, N)
-        mu = np.linalg.solve(gram, N[:, 2, :, None])[..., 0]
-        balance = np.linalg.norm(np.einsum("mdk,mk->md", N, mu) - ez, axis=1)
-        bad[ii[(mu.min(axis=1) < -1e-9) | (balance > 1e-9)]] = True
+        ok = _forces_balance(N)
+        bad[ii[~ok]] = True
     bad |= ~(floor | three | two)
     return PackCheck(
         worst_overlap=worst_overlap,

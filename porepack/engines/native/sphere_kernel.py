@@ -49,6 +49,11 @@ MAX_EVENTS = 10_000
 MU_TOL = 1e-12
 #: A descent direction shorter than this (gravity has length 1) is no motion: a balance.
 D_TOL = 1e-10
+#: Normals of a support pair (``1 - cos^2``) or triple (the determinant) at or below this
+#: are degenerate: two exactly opposite or parallel, three in one plane, as on lattices,
+#: where rounding of the normals (about 1e-15 at large coordinates) would otherwise make
+#: up forces. The projection then takes the subsets that do not need them.
+DEGENERATE = 1e-9
 #: A direction moves into a contact when its normal component is below ``-ADM_TOL``.
 ADM_TOL = 1e-12
 #: Tolerance in radians for a contact right where an arc starts.
@@ -107,10 +112,11 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
             break
     if ok:
         return 0, 0.0, 0.0, -1.0
-    best_mask = -1
+    best_mask = 0
+    best_viol = np.inf
     bdx = 0.0
     bdy = 0.0
-    bdz = 0.0
+    bdz = -1.0
     for size in range(1, min(m, 3) + 1):
         for mask in range(1, 1 << m):
             cnt = 0
@@ -132,7 +138,6 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
             dx = 0.0
             dy = 0.0
             dz = -1.0
-            valid = True
             if size == 1:
                 mu0 = nrm[i0, 2]
                 if mu0 <= MU_TOL:
@@ -143,7 +148,7 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
             elif size == 2:
                 c = nrm[i0, 0] * nrm[i1, 0] + nrm[i0, 1] * nrm[i1, 1] + nrm[i0, 2] * nrm[i1, 2]
                 det = 1.0 - c * c
-                if det <= 1e-14:
+                if det <= DEGENERATE:
                     continue
                 mu0 = (nrm[i0, 2] - c * nrm[i1, 2]) / det
                 mu1 = (nrm[i1, 2] - c * nrm[i0, 2]) / det
@@ -160,7 +165,7 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 det = (
                     ax * (by * cz - bz * cy) - bx * (ay * cz - az * cy) + cx * (ay * bz - az * by)
                 )
-                if abs(det) <= 1e-14:
+                if abs(det) <= DEGENERATE:
                     continue
                 # Cramer's rule for N mu = (0, 0, 1)
                 mu0 = (bx * cy - by * cx) / det
@@ -169,24 +174,24 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 if mu0 <= MU_TOL or mu1 <= MU_TOL or mu2 <= MU_TOL:
                     continue
                 dz = 0.0
+            # the worst move into a touched sphere outside the subset
+            viol = 0.0
             if size < 3:
                 for k in range(m):
-                    inward = nrm[k, 0] * dx + nrm[k, 1] * dy + nrm[k, 2] * dz < -ADM_TOL
-                    if inward and not (mask >> k & 1):
-                        valid = False
-                        break
-            if valid:
+                    into = -(nrm[k, 0] * dx + nrm[k, 1] * dy + nrm[k, 2] * dz)
+                    if into > viol and not (mask >> k & 1):
+                        viol = into
+            if viol <= ADM_TOL:
+                return mask, dx, dy, dz
+            if viol < best_viol:
+                best_viol = viol
                 best_mask = mask
                 bdx = dx
                 bdy = dy
                 bdz = dz
-                break
-        if best_mask >= 0:
-            break
-    if best_mask < 0:
-        # no subset qualifies only when the normals are degenerate: treat as a balance
-        # on all of them (the caller rests or reports)
-        return (1 << m) - 1, 0.0, 0.0, 0.0
+    # no subset qualifies to the tolerance: only when normals are degenerate (two exactly
+    # opposite, or coplanar triples), where rounding decides; the subset whose forces push
+    # and whose motion moves least into the others is the answer to rounding
     return best_mask, bdx, bdy, bdz
 
 
@@ -508,7 +513,10 @@ def settle_on_three(
 
 @njit(cache=True, error_model="numpy")
 def _unit_h(x: float, y: float) -> tuple[float, float, float]:
+    """The horizontal unit vector along ``(x, y)`` and its length (``(1, 0, 0)`` at 0)."""
     n = math.sqrt(x * x + y * y)
+    if n == 0.0:
+        return 1.0, 0.0, 0.0
     return x / n, y / n, n
 
 
