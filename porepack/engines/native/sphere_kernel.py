@@ -54,6 +54,9 @@ D_TOL = 1e-10
 #: where rounding of the normals (about 1e-15 at large coordinates) would otherwise make
 #: up forces. The projection then takes the subsets that do not need them.
 DEGENERATE = 1e-9
+#: Where no active set passes `MU_TOL` and `ADM_TOL` (degenerate normals), forces of three
+#: supports down to ``-RELAX_MU`` balancing gravity still make a rest.
+RELAX_MU = 1e-6
 #: A direction moves into a contact when its normal component is below ``-ADM_TOL``.
 ADM_TOL = 1e-12
 #: Tolerance in radians for a contact right where an arc starts.
@@ -63,6 +66,12 @@ HEIGHT_TOL = 1e-10
 #: A contact whose overlap, were it passed, would stay below ``GRAZE_TOL`` of the smaller
 #: radius holds nothing (the path only grazes it) and is passed.
 GRAZE_TOL = 1e-12
+#: Spheres entered within ``TIE_TOL`` (arc key, about radians) of the first entry along
+#: an arc, or met within ``TIE_TOL`` of the radius below the highest contact of a fall,
+#: are touched at the same event: the projection must see them all (on lattices the
+#: motion after a contact can be tangent to a second sphere touched at the same point
+#: and curve into it).
+TIE_TOL = 1e-9
 #: A sphere within ``TOUCH_TOL`` of ``r + r_k`` of sphere ``k`` still touches it.
 TOUCH_TOL = 1e-12
 _EPS = 2.220446049250313e-16
@@ -114,6 +123,7 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
         return 0, 0.0, 0.0, -1.0
     best_mask = 0
     best_viol = np.inf
+    relaxed = -1
     bdx = 0.0
     bdy = 0.0
     bdz = -1.0
@@ -171,6 +181,8 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 mu0 = (bx * cy - by * cx) / det
                 mu1 = (cx * ay - cy * ax) / det
                 mu2 = (ax * by - ay * bx) / det
+                if min(mu0, mu1, mu2) >= -RELAX_MU and relaxed < 0:
+                    relaxed = mask
                 if mu0 <= MU_TOL or mu1 <= MU_TOL or mu2 <= MU_TOL:
                     continue
                 dz = 0.0
@@ -183,15 +195,18 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                         viol = into
             if viol <= ADM_TOL:
                 return mask, dx, dy, dz
-            if viol < best_viol:
+            if viol < best_viol and dz <= 0.0:
                 best_viol = viol
                 best_mask = mask
                 bdx = dx
                 bdy = dy
                 bdz = dz
     # no subset qualifies to the tolerance: only when normals are degenerate (two exactly
-    # opposite, or coplanar triples), where rounding decides; the subset whose forces push
-    # and whose motion moves least into the others is the answer to rounding
+    # opposite, coplanar triples, a sphere caged by many at a lattice site), where rounding
+    # decides. Gravity within the cone of three of them up to RELAX_MU is a rest; else the
+    # subset whose forces push and whose descent moves least into the others
+    if relaxed >= 0:
+        return relaxed, 0.0, 0.0, 0.0
     return best_mask, bdx, bdy, bdz
 
 
@@ -222,14 +237,19 @@ def fall(
     rmax: float,
     best: float,
     bj: int,
-) -> tuple[int, float]:
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+    ntie: int,
+) -> tuple[int, float, int]:
     """First contact of a sphere falling vertically from ``(px, py, pz)`` in one size class.
 
     ``head``, ``coltop``, ``cw`` and ``rmax`` are the grid of one class of settled spheres
     and its largest radius; ``(bj, best)`` is the highest contact found so far (``(-1,
     -inf)`` at first). Returns the highest contact ``(j, z)`` with this class included: the
-    sphere it lands on and the height of its centre then. Spheres ``skip[:nskip]`` are
-    ignored (those it just left).
+    sphere it lands on and the height of its centre then, and the number of spheres met
+    within `TIE_TOL` of the radius below the highest so far (recorded in ``tie_k`` with
+    their heights in ``tie_key``). Spheres ``skip[:nskip]`` are ignored (those it just
+    left).
     """
     ncols = coltop.shape[0]
     reach = r + rmax
@@ -242,7 +262,7 @@ def fall(
             if t > top:
                 top = t
     if top < 0:
-        return bj, best
+        return bj, best, ntie
     if pz < (top + 1) * cw:
         top = math.floor(pz / cw)
     limit = pz + HEIGHT_TOL * r
@@ -265,16 +285,20 @@ def fall(
                     if q > 2.0 * contact * GRAZE_TOL * small + 16.0 * _EPS * contact * contact:
                         zc = pos[j, 2] + math.sqrt(q)
                         # ties go to the lower index, so the cell layout never matters
-                        if zc <= limit and (zc > best or (zc == best and j < bj)):
+                        if zc <= limit and zc >= best - TIE_TOL * r:
                             passed = False
                             for s in range(nskip):
                                 if skip[s] == j:
                                     passed = True
-                            if not passed:
+                            if not passed and ntie < tie_k.shape[0]:
+                                tie_k[ntie] = j
+                                tie_key[ntie] = zc
+                                ntie += 1
+                            if not passed and (zc > best or (zc == best and j < bj)):
                                 best = zc
                                 bj = j
                     j = link[j]
-    return bj, best
+    return bj, best, ntie
 
 
 @njit(cache=True, error_model="numpy")
@@ -335,22 +359,28 @@ def arc_contact(
     bk: int,
     bc: float,
     bs: float,
-) -> tuple[int, float, float]:
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+    ntie: int,
+) -> tuple[int, float, float, int]:
     """First sphere the arc ``o + P + Q (cos t e1 + sin t e2)``, ``t0 <= t <= t1``, enters.
 
     The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
     ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
     when no sphere is entered before ``t1``, searching one size class (its grid ``head``,
     ``cw`` and largest radius ``rmax``) on top of the earliest entry ``(bk, bc, bs)`` found
-    so far (``(-1, c1, s1)`` at first). Spheres ``skip[:nskip]`` are ignored (the
-    supports of the arc and those it just left at a tangent); spheres ``late[:nlate]``
-    (touched at ``t0`` and being left) count only when entered again strictly later.
+    so far (``(-1, c1, s1)`` at first). Every sphere entered up to `TIE_TOL` after the
+    earliest entry so far is recorded in ``tie_k, tie_key`` (``ntie`` of them, returned
+    updated), so that the caller can take all spheres touched at the event. Spheres
+    ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
+    tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
+    entered again strictly later.
     """
     ncols = head.shape[1]
     nlay = head.shape[0]
     reach = r + rmax
     if toplayer < 0:
-        return bk, bc, bs
+        return bk, bc, bs, ntie
     xlo, xhi = _extent(ox + P[0], Q * e1[0], Q * e2[0], c0, s0, c1, s1)
     ylo, yhi = _extent(oy + P[1], Q * e1[1], Q * e2[1], c0, s0, c1, s1)
     zlo, zhi = _extent(oz + P[2], Q * e1[2], Q * e2[2], c0, s0, c1, s1)
@@ -440,13 +470,17 @@ def arc_contact(
                             for s in range(nlate):
                                 if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
                                     use = False
+                        if use and key <= best + TIE_TOL and ntie < tie_k.shape[0]:
+                            tie_k[ntie] = k
+                            tie_key[ntie] = key
+                            ntie += 1
                         if use and (key < best or (key == best and (bk < 0 or k < bk))):
                             best = key
                             bc = ce
                             bs = se
                             bk = k
                     k = link[k]
-    return bk, bc, bs
+    return bk, bc, bs, ntie
 
 
 @njit(cache=True, error_model="numpy")
@@ -506,7 +540,7 @@ def settle_on_three(
         ux -= (m0 * fa + n0 * fb + o0 * fc) / det
         uy -= (m1 * fa + n1 * fb + o1 * fc) / det
         uz -= (m2 * fa + n2 * fb + o2 * fc) / det
-    if not (abs(ux) + abs(uy) + abs(uz) <= 1e-6 * r):
+    if not (abs(ux) + abs(uy) + abs(uz) <= 1e-3 * r):
         return px, py, pz
     return _wrap(px + ux, width), _wrap(py + uy, width), pz + uz
 
@@ -789,6 +823,113 @@ def _store(
 
 
 @njit(cache=True, error_model="numpy")
+def _curves_into(
+    a: int,
+    b: int,
+    k: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    pos: np.ndarray,
+    width: float,
+) -> bool:
+    """Whether the roll on ``a`` (``b < 0``) or in the groove of ``a, b`` from ``(px, py,
+    pz)`` curves into sphere ``k``, touched there with the motion tangent to it.
+
+    Along the arc ``f(t) = |c(t) - c_k|^2 - R_k^2 = A cos t + B sin t + C``; where ``f``
+    and ``f'`` vanish, ``f'' = C - f = C``, so the arc enters ``k`` at once when ``C < 0``.
+    """
+    Ra = r + pos[a, 3]
+    ox = 0.0
+    oy = 0.0
+    oz = 0.0
+    Q = Ra
+    if b >= 0:
+        bx = _image(pos[b, 0] - pos[a, 0], width)
+        by = _image(pos[b, 1] - pos[a, 1], width)
+        bz = pos[b, 2] - pos[a, 2]
+        D = math.sqrt(bx * bx + by * by + bz * bz)
+        Rb = r + pos[b, 3]
+        sa = (Ra * Ra - Rb * Rb + D * D) / (2.0 * D)
+        Q = math.sqrt(max(0.0, Ra * Ra - sa * sa))
+        ox = sa * bx / D
+        oy = sa * by / D
+        oz = sa * bz / D
+    wx = ox - _image(pos[k, 0] - pos[a, 0], width)
+    wy = oy - _image(pos[k, 1] - pos[a, 1], width)
+    wz = oz - (pos[k, 2] - pos[a, 2])
+    Rk = r + pos[k, 3]
+    C = wx * wx + wy * wy + wz * wz + Q * Q - Rk * Rk
+    return -1e-9 * Rk * Rk > C
+
+
+@njit(cache=True, error_model="numpy")
+def _second_order(
+    touch: np.ndarray,
+    nrm: np.ndarray,
+    m: int,
+    mask: int,
+    a: int,
+    b: int,
+    dx: float,
+    dy: float,
+    dz: float,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    pos: np.ndarray,
+    width: float,
+) -> tuple[int, int]:
+    """The supports of the next arc, checked to second order.
+
+    The projection's direction ``d`` can be tangent to a touched sphere ``k`` outside the
+    active set (symmetric scenes: the active set is then not unique, ``d`` is). If the arc
+    of ``(a, b)`` curves into ``k``, the arc keeps ``k`` instead: the groove of ``k`` with
+    one of the supports whose two forces push and which curves into no other tangent
+    sphere. Returns the supports ``(a, b)`` of the arc to run.
+    """
+    dn = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if dn == 0.0:
+        return a, b
+    for i in range(m):
+        k = touch[i]
+        if mask >> i & 1:
+            continue
+        tangent = abs(nrm[i, 0] * dx + nrm[i, 1] * dy + nrm[i, 2] * dz) <= 1e-9 * dn
+        if not (tangent and _curves_into(a, b, k, px, py, pz, r, pos, width)):
+            continue
+        for keep in (a, b):
+            if keep < 0:
+                continue
+            # the forces of the pair (keep, k) must push
+            ik = -1
+            for q in range(m):
+                if touch[q] == keep:
+                    ik = q
+            c = nrm[ik, 0] * nrm[i, 0] + nrm[ik, 1] * nrm[i, 1] + nrm[ik, 2] * nrm[i, 2]
+            det = 1.0 - c * c
+            if det <= DEGENERATE:
+                continue
+            if (nrm[ik, 2] - c * nrm[i, 2]) / det < -MU_TOL:
+                continue
+            if (nrm[i, 2] - c * nrm[ik, 2]) / det < -MU_TOL:
+                continue
+            good = True
+            for q in range(m):
+                kq = touch[q]
+                if kq in (keep, k):
+                    continue
+                tq = abs(nrm[q, 0] * dx + nrm[q, 1] * dy + nrm[q, 2] * dz) <= 1e-9 * dn
+                if tq and _curves_into(keep, k, kq, px, py, pz, r, pos, width):
+                    good = False
+            if good:
+                return keep, k
+    return a, b
+
+
+@njit(cache=True, error_model="numpy")
 def deposit_spheres_chunk(
     xs: np.ndarray,
     ys: np.ndarray,
@@ -838,6 +979,8 @@ def deposit_spheres_chunk(
     left = np.empty(8, dtype=np.int64)  # supports just released at a tangent
     skip = np.empty(16, dtype=np.int64)
     late = np.empty(8, dtype=np.int64)
+    tie_k = np.empty(16, dtype=np.int64)  # spheres touched at the same event
+    tie_key = np.empty(16)
     nrm = np.empty((8, 3))
     P = np.empty(3)
     e1 = np.empty(3)
@@ -865,13 +1008,13 @@ def deposit_spheres_chunk(
             if nt == 0:
                 for s in range(nleft):
                     skip[s] = left[s]
-                j, zc = fall(
+                j, zc, ntie = fall(
                     px, py, pz, r, skip, nleft, pos, link, head0, coltop0, width, cw0,
-                    rmax0, -np.inf, int(np.int64(-1)),
+                    rmax0, -np.inf, int(np.int64(-1)), tie_k, tie_key, zero,
                 )  # fmt: skip
-                j, zc = fall(
+                j, zc, ntie = fall(
                     px, py, pz, r, skip, nleft, pos, link, head1, coltop1, width, cw1,
-                    rmax1, zc, j,
+                    rmax1, zc, j, tie_k, tie_key, ntie,
                 )  # fmt: skip
                 if j < 0 or zc <= r:
                     j = int(np.int64(-1))
@@ -883,14 +1026,25 @@ def deposit_spheres_chunk(
                     break
                 touch[0] = j
                 nt = 1
+                # the spheres met at the same height are touched too
+                for i in range(ntie):
+                    k = tie_k[i]
+                    if k != j and tie_key[i] >= zc - TIE_TOL * r and nt < touch.shape[0]:
+                        touch[nt] = k
+                        nt += 1
             # normals of all the touched spheres (at most eight are kept)
             m = nt
             for i in range(m):
+                # unit normals: a sphere touched within a tie's tolerance is not quite at
+                # r + r_k, and the projection's formulas assume unit vectors
                 k = touch[i]
-                Rk = r + pos[k, 3]
-                nrm[i, 0] = _image(px - pos[k, 0], width) / Rk
-                nrm[i, 1] = _image(py - pos[k, 1], width) / Rk
-                nrm[i, 2] = (pz - pos[k, 2]) / Rk
+                ux = _image(px - pos[k, 0], width)
+                uy = _image(py - pos[k, 1], width)
+                uz = pz - pos[k, 2]
+                un = math.sqrt(ux * ux + uy * uy + uz * uz)
+                nrm[i, 0] = ux / un
+                nrm[i, 1] = uy / un
+                nrm[i, 2] = uz / un
             mask, dx, dy, dz = project(nrm, m)
             na = 0
             a = int(np.int64(-1))
@@ -924,6 +1078,10 @@ def deposit_spheres_chunk(
                         c += 1
                 px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
                 break
+            if not balance and na <= 2 and m > na:
+                a, b = _second_order(
+                    touch, nrm, m, mask, a, b, dx, dy, dz, px, py, pz, r, pos, width
+                )
             # the arc: origin at support a
             ax = pos[a, 0]
             ay = pos[a, 1]
@@ -951,6 +1109,8 @@ def deposit_spheres_chunk(
                             s1 = k
                         elif s2 == _NONE:
                             s2 = k
+                if s2 != _NONE:
+                    px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
                 break
             cs0, sn0, cs1, sn1, ev, which = _arc_ends(
                 vx, vy, vz, r, az, P, Q, e1, e2, rel_a, rel_b
@@ -970,13 +1130,14 @@ def deposit_spheres_chunk(
             for i in range(nleft):
                 skip[ns] = left[i]
                 ns += 1
-            hit, ct, st = arc_contact(
+            hit, ct, st, ntie = arc_contact(
                 ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
                 pos, link, head0, top0, width, cw0, rmax0, int(np.int64(-1)), cs1, sn1,
+                tie_k, tie_key, zero,
             )  # fmt: skip
-            hit, ct, st = arc_contact(
+            hit, ct, st, ntie = arc_contact(
                 ax, ay, az, P, Q, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                pos, link, head1, top1, width, cw1, rmax1, hit, ct, st,
+                pos, link, head1, top1, width, cw1, rmax1, hit, ct, st, tie_k, tie_key, ntie,
             )  # fmt: skip
             if hit >= 0:
                 ev = _EV_CONTACT
@@ -993,6 +1154,19 @@ def deposit_spheres_chunk(
                 s1 = max(a, b)
                 break
             nt, nleft = _retouch(touch, nt, left, released, a, b, hit, px, py, pz, r, pos, width)
+            if hit >= 0:
+                # the spheres entered at the same point of the arc are touched too
+                hit_key = arc_key(ct * cs0 + st * sn0, st * cs0 - ct * sn0)
+                for i in range(ntie):
+                    k = tie_k[i]
+                    if tie_key[i] <= hit_key + TIE_TOL and nt < touch.shape[0]:
+                        known = False
+                        for q in range(nt):
+                            if touch[q] == k:
+                                known = True
+                        if not known:
+                            touch[nt] = k
+                            nt += 1
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
             return n, STATUS_NAN, p + 1, 0
         big = r > rmax0
