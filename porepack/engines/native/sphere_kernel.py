@@ -54,6 +54,14 @@ D_TOL = 1e-10
 #: where rounding of the normals (about 1e-15 at large coordinates) would otherwise make
 #: up forces. The projection then takes the subsets that do not need them.
 DEGENERATE = 1e-9
+#: The same for three normals (their determinant): three supports with normals within
+#: about 1e-6 of one plane would need forces of 1e6 weights to hold a sphere, which only
+#: rounding on a lattice produces (normals exactly in one horizontal plane, off by 1e-7).
+DEGENERATE_TRIPLE = 1e-6
+#: Support forces above ``MU_MAX`` weights come only from near-degenerate normals: a
+#: sphere squeezed between two spheres at their equators (exactly horizontal contacts on
+#: a lattice, tilted by rounding) is not held by them.
+MU_MAX = 1e4
 #: Where no active set passes `MU_TOL` and `ADM_TOL` (degenerate normals), forces of three
 #: supports down to ``-RELAX_MU`` balancing gravity still make a rest.
 RELAX_MU = 1e-6
@@ -162,7 +170,7 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                     continue
                 mu0 = (nrm[i0, 2] - c * nrm[i1, 2]) / det
                 mu1 = (nrm[i1, 2] - c * nrm[i0, 2]) / det
-                if mu0 <= MU_TOL or mu1 <= MU_TOL:
+                if mu0 <= MU_TOL or mu1 <= MU_TOL or max(mu0, mu1) > MU_MAX:
                     continue
                 dx += mu0 * nrm[i0, 0] + mu1 * nrm[i1, 0]
                 dy += mu0 * nrm[i0, 1] + mu1 * nrm[i1, 1]
@@ -175,12 +183,14 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 det = (
                     ax * (by * cz - bz * cy) - bx * (ay * cz - az * cy) + cx * (ay * bz - az * by)
                 )
-                if abs(det) <= DEGENERATE:
+                if abs(det) <= DEGENERATE_TRIPLE:
                     continue
                 # Cramer's rule for N mu = (0, 0, 1)
                 mu0 = (bx * cy - by * cx) / det
                 mu1 = (cx * ay - cy * ax) / det
                 mu2 = (ax * by - ay * bx) / det
+                if max(mu0, mu1, mu2) > MU_MAX:
+                    continue
                 if min(mu0, mu1, mu2) >= -RELAX_MU and relaxed < 0:
                     relaxed = mask
                 if mu0 <= MU_TOL or mu1 <= MU_TOL or mu2 <= MU_TOL:
