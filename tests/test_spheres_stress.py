@@ -354,7 +354,7 @@ def test_reduced_floor_hex_scene_deposits_soundly():
     assert check.ok(), check
 
 
-# ----------------------------------------------- findings open with the kernel of 825e8df
+# ------------------------ findings of the first campaigns (kernel of 825e8df), now fixed
 
 
 
@@ -442,7 +442,6 @@ def test_reduced_floor_hex_scene_at_scale_1e6_deposits_soundly():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the findings above: floor lattices still fail")
 def test_a_long_sphere_campaign_has_no_failures():
     report = run_campaign(StressConfig(streams=1000, disks=1000, seed=2026, dim=3))
     assert report.disks > 700_000
