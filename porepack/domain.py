@@ -44,6 +44,15 @@ Boundary = Literal["periodic", "walls"]
 BOUNDARIES: tuple[str, ...] = ("periodic", "walls")
 
 
+def _side(w: object) -> float:
+    """A domain's width as a float, or `InputError` naming the problem."""
+    if not isinstance(w, int | float | np.floating | np.integer) or not np.isfinite(w):
+        raise InputError(f"width must be a finite number (got {w!r})")
+    if w <= 0:
+        raise InputError(f"width must be positive (got {w!r}); give a width > 0")
+    return float(w)
+
+
 @njit(cache=True, inline="always")
 def minimum_image(dx: float, width: float, periodic: bool) -> float:
     """Shortest signed x difference ``dx`` on a strip of the given width."""
@@ -109,12 +118,7 @@ class Strip:
             raise InputError(
                 f"unknown boundary {self.boundary!r}; use one of {', '.join(BOUNDARIES)}"
             )
-        w = self.width
-        if not isinstance(w, int | float | np.floating | np.integer) or not np.isfinite(w):
-            raise InputError(f"width must be a finite number (got {w!r})")
-        if w <= 0:
-            raise InputError(f"width must be positive (got {w!r}); give a width > 0")
-        object.__setattr__(self, "width", float(w))
+        object.__setattr__(self, "width", _side(self.width))
 
     @property
     def periodic(self) -> bool:
@@ -227,12 +231,7 @@ class Box:
                 f"a box of spheres is periodic in x and y (got boundary {self.boundary!r}); "
                 "drop the walls option for spheres"
             )
-        w = self.width
-        if not isinstance(w, int | float | np.floating | np.integer) or not np.isfinite(w):
-            raise InputError(f"width must be a finite number (got {w!r})")
-        if w <= 0:
-            raise InputError(f"width must be positive (got {w!r}); give a width > 0")
-        object.__setattr__(self, "width", float(w))
+        object.__setattr__(self, "width", _side(self.width))
 
     @property
     def periodic(self) -> bool:

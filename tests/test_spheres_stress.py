@@ -357,7 +357,6 @@ def test_reduced_floor_hex_scene_deposits_soundly():
 # ------------------------ findings of the first campaigns (kernel of 825e8df), now fixed
 
 
-
 @pytest.mark.parametrize("stream", [2161, 2019])
 def test_check_packing_takes_a_rest_on_coplanar_support_normals(stream):
     # seed 0, lattice stream 2161 (sphere 143) and stack stream 2019 (sphere 5): a sphere
@@ -387,7 +386,6 @@ def forces_balance(p: Packing, i: int) -> bool:
     N = np.array(normals).T
     mu = np.linalg.lstsq(N, np.array([0.0, 0.0, 1.0]), rcond=None)[0]
     return bool(mu.min() >= -1e-9 and np.linalg.norm(N @ mu - [0.0, 0.0, 1.0]) <= 1e-9)
-
 
 
 def test_floor_square_stream_17_rests_only_where_the_supports_balance_gravity():
@@ -429,7 +427,6 @@ FLOOR_HEX_OPEN = [
     (5500000.0, 1750000.0, 0.0),
     (7000000.0, 13125000.0, 3.4620902598529595),
 ]  # fmt: skip
-
 
 
 def test_reduced_floor_hex_scene_at_scale_1e6_deposits_soundly():
