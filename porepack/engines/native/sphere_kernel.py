@@ -81,7 +81,7 @@ GRAZE_TOL = 1e-12
 #: and curve into it).
 TIE_TOL = 1e-9
 #: A sphere within ``TOUCH_TOL`` of ``r + r_k`` of sphere ``k`` still touches it.
-TOUCH_TOL = 1e-12
+TOUCH_TOL = 1e-10
 _EPS = 2.220446049250313e-16
 
 STATUS_CONTINUE = 0
