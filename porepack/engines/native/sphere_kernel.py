@@ -833,6 +833,77 @@ def _store(
 
 
 @njit(cache=True, error_model="numpy")
+def _overlaps_touched(
+    touch: np.ndarray,
+    m: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    pos: np.ndarray,
+    width: float,
+) -> bool:
+    """Whether a centre overlaps any of the touched spheres by more than `TOUCH_TOL`."""
+    for i in range(m):
+        k = touch[i]
+        dx = _image(px - pos[k, 0], width)
+        dy = _image(py - pos[k, 1], width)
+        dz = pz - pos[k, 2]
+        Rk = r + pos[k, 3]
+        if dx * dx + dy * dy + dz * dz < (Rk * (1.0 - TOUCH_TOL)) ** 2:
+            return True
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def _rest(
+    touch: np.ndarray,
+    nrm: np.ndarray,
+    m: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    s0: int,
+    s1: int,
+    s2: int,
+    pos: np.ndarray,
+    width: float,
+) -> tuple[float, float, float, int, int, int]:
+    """The rest on three supports ``s0, s1, s2``, re-solved onto them exactly.
+
+    With four or more spheres touched (a sphere caged on a lattice), re-solving onto one
+    triple can push the centre into another touched sphere by the tolerance those were
+    touched to; then the first other triple whose forces hold the sphere (non-negative to
+    `RELAX_MU`, at most `MU_MAX`) and whose exact rest overlaps none is taken.
+    """
+    qx, qy, qz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
+    if m <= 3 or not _overlaps_touched(touch, m, qx, qy, qz, r, pos, width):
+        return qx, qy, qz, s0, s1, s2
+    for i in range(m):
+        for j in range(i + 1, m):
+            for k in range(j + 1, m):
+                ax, ay, az = nrm[i, 0], nrm[i, 1], nrm[i, 2]
+                bx, by, bz = nrm[j, 0], nrm[j, 1], nrm[j, 2]
+                cx, cy, cz = nrm[k, 0], nrm[k, 1], nrm[k, 2]
+                det = (
+                    ax * (by * cz - bz * cy) - bx * (ay * cz - az * cy) + cx * (ay * bz - az * by)
+                )
+                if abs(det) <= DEGENERATE_TRIPLE:
+                    continue
+                mu0 = (bx * cy - by * cx) / det
+                mu1 = (cx * ay - cy * ax) / det
+                mu2 = (ax * by - ay * bx) / det
+                if min(mu0, mu1, mu2) < -RELAX_MU or max(mu0, mu1, mu2) > MU_MAX:
+                    continue
+                t0, t1, t2 = touch[i], touch[j], touch[k]
+                ux, uy, uz = settle_on_three(px, py, pz, r, t0, t1, t2, pos, width)
+                if not _overlaps_touched(touch, m, ux, uy, uz, r, pos, width):
+                    return ux, uy, uz, t0, t1, t2
+    return qx, qy, qz, s0, s1, s2
+
+
+@njit(cache=True, error_model="numpy")
 def _curves_into(
     a: int,
     b: int,
@@ -1086,7 +1157,9 @@ def deposit_spheres_chunk(
                         else:
                             s2 = touch[i]
                         c += 1
-                px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
+                px, py, pz, s0, s1, s2 = _rest(
+                    touch, nrm, m, px, py, pz, r, s0, s1, s2, pos, width
+                )
                 break
             if not balance and na <= 2 and m > na:
                 a, b = _second_order(
