@@ -113,6 +113,26 @@ def _wrap(x: float, width: float) -> float:
 
 
 @njit(cache=True, error_model="numpy")
+def _triple_forces(nrm: np.ndarray, i: int, j: int, k: int) -> tuple[bool, float, float, float]:
+    """Forces ``mu`` with ``N mu = e_z`` for the normals ``i, j, k`` (Cramer's rule).
+
+    Returns ``(False, 0, 0, 0)`` when the three are degenerate (`DEGENERATE_TRIPLE`).
+    """
+    ax, ay, az = nrm[i, 0], nrm[i, 1], nrm[i, 2]
+    bx, by, bz = nrm[j, 0], nrm[j, 1], nrm[j, 2]
+    cx, cy, cz = nrm[k, 0], nrm[k, 1], nrm[k, 2]
+    det = ax * (by * cz - bz * cy) - bx * (ay * cz - az * cy) + cx * (ay * bz - az * by)
+    if abs(det) <= DEGENERATE_TRIPLE:
+        return False, 0.0, 0.0, 0.0
+    return (
+        True,
+        (bx * cy - by * cx) / det,
+        (cx * ay - cy * ax) / det,
+        (ax * by - ay * bx) / det,
+    )
+
+
+@njit(cache=True, error_model="numpy")
 def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
     """Steepest admissible descent for ``m <= 8`` contact normals ``nrm[:m]``.
 
@@ -177,19 +197,8 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 dz += mu0 * nrm[i0, 2] + mu1 * nrm[i1, 2]
             else:
                 # three independent normals: the forces balance gravity exactly, e_z = N mu
-                ax, ay, az = nrm[i0, 0], nrm[i0, 1], nrm[i0, 2]
-                bx, by, bz = nrm[i1, 0], nrm[i1, 1], nrm[i1, 2]
-                cx, cy, cz = nrm[i2, 0], nrm[i2, 1], nrm[i2, 2]
-                det = (
-                    ax * (by * cz - bz * cy) - bx * (ay * cz - az * cy) + cx * (ay * bz - az * by)
-                )
-                if abs(det) <= DEGENERATE_TRIPLE:
-                    continue
-                # Cramer's rule for N mu = (0, 0, 1)
-                mu0 = (bx * cy - by * cx) / det
-                mu1 = (cx * ay - cy * ax) / det
-                mu2 = (ax * by - ay * bx) / det
-                if max(mu0, mu1, mu2) > MU_MAX:
+                ok, mu0, mu1, mu2 = _triple_forces(nrm, i0, i1, i2)
+                if not ok or max(mu0, mu1, mu2) > MU_MAX:
                     continue
                 if min(mu0, mu1, mu2) >= -RELAX_MU and relaxed < 0:
                     relaxed = mask
@@ -883,18 +892,8 @@ def _rest(
     for i in range(m):
         for j in range(i + 1, m):
             for k in range(j + 1, m):
-                ax, ay, az = nrm[i, 0], nrm[i, 1], nrm[i, 2]
-                bx, by, bz = nrm[j, 0], nrm[j, 1], nrm[j, 2]
-                cx, cy, cz = nrm[k, 0], nrm[k, 1], nrm[k, 2]
-                det = (
-                    ax * (by * cz - bz * cy) - bx * (ay * cz - az * cy) + cx * (ay * bz - az * by)
-                )
-                if abs(det) <= DEGENERATE_TRIPLE:
-                    continue
-                mu0 = (bx * cy - by * cx) / det
-                mu1 = (cx * ay - cy * ax) / det
-                mu2 = (ax * by - ay * bx) / det
-                if min(mu0, mu1, mu2) < -RELAX_MU or max(mu0, mu1, mu2) > MU_MAX:
+                ok, mu0, mu1, mu2 = _triple_forces(nrm, i, j, k)
+                if not ok or min(mu0, mu1, mu2) < -RELAX_MU or max(mu0, mu1, mu2) > MU_MAX:
                     continue
                 t0, t1, t2 = touch[i], touch[j], touch[k]
                 ux, uy, uz = settle_on_three(px, py, pz, r, t0, t1, t2, pos, width)
