@@ -162,9 +162,10 @@ def project(nrm: np.ndarray, m: int) -> tuple[int, float, float, float]:
                 cnt += mask >> k & 1
             if cnt != size:
                 continue
-            i0 = -1
-            i1 = -1
-            i2 = -1
+            # not literals: they would type a first compilation of _triple_forces
+            i0 = int(np.int64(-1))
+            i1 = i0
+            i2 = i0
             for k in range(m):
                 if mask >> k & 1:
                     if i0 < 0:
