@@ -48,7 +48,7 @@ from porepack.errors import InputError
 from porepack.measure.pack import default_window, porosity
 from porepack.packing import Packing
 
-__all__ = ["MAX_PIXELS", "Raster", "Window", "rasterize"]
+__all__ = ["MAX_PIXELS", "Raster", "Window", "rasterize", "resolve_window"]
 
 #: Largest image rasterize makes (pixels); a larger one is an input error.
 MAX_PIXELS: Final[int] = 200_000_000
@@ -111,22 +111,25 @@ class Raster:
         }
 
 
-def _resolve_window(packing: Packing, window: Window) -> tuple[float, float]:
+def resolve_window(packing: Packing, window: Window) -> tuple[float, float]:
+    """The band (disks) or slab (spheres) an image covers: ``"bulk"`` (or None), ``"full"``
+    or two heights, checked; messages name the pack's height axis (y or z)."""
     if window is None or window == "bulk":
         return default_window(packing)
     if window == "full":
         return 0.0, packing.top
+    a = "z" if packing.dim == 3 else "y"
     if isinstance(window, str):
-        raise InputError(f"window must be 'bulk', 'full' or (y0, y1) (got {window!r})")
+        raise InputError(f"window must be 'bulk', 'full' or ({a}0, {a}1) (got {window!r})")
     try:
-        y0, y1 = (float(v) for v in window)
+        h0, h1 = (float(v) for v in window)
     except (TypeError, ValueError):
         raise InputError(
-            f"window must be 'bulk', 'full' or two numbers (y0, y1) (got {window!r})"
+            f"window must be 'bulk', 'full' or two numbers ({a}0, {a}1) (got {window!r})"
         ) from None
-    if not (math.isfinite(y0) and math.isfinite(y1) and 0.0 <= y0 < y1):
-        raise InputError(f"window must satisfy 0 <= y0 < y1, both finite (got {window!r})")
-    return y0, y1
+    if not (math.isfinite(h0) and math.isfinite(h1) and 0.0 <= h0 < h1):
+        raise InputError(f"window must satisfy 0 <= {a}0 < {a}1, both finite (got {window!r})")
+    return h0, h1
 
 
 def rasterize(
@@ -187,7 +190,7 @@ def rasterize(
         resolution = check_positive("resolution", resolution)
     except InputError as exc:
         raise InputError(f"{exc} (pixels per mean radius; try 10)") from None
-    y0, y1 = _resolve_window(packing, window)
+    y0, y1 = resolve_window(packing, window)
     width = float(packing.width)
     mean_r = float(np.mean(packing.r))
     nx = max(1, round(width * float(resolution) / mean_r))

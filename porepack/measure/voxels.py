@@ -43,8 +43,8 @@ from numba import njit
 
 from porepack.checks import check_positive
 from porepack.errors import InputError
-from porepack.measure.pack import default_window, porosity
-from porepack.measure.raster import Window
+from porepack.measure.pack import porosity
+from porepack.measure.raster import Window, resolve_window
 from porepack.packing import Packing
 
 __all__ = ["MAX_VOXELS", "Voxels", "voxelize"]
@@ -107,24 +107,6 @@ class Voxels:
         }
 
 
-def _resolve_window(packing: Packing, window: Window) -> tuple[float, float]:
-    if window is None or window == "bulk":
-        return default_window(packing)
-    if window == "full":
-        return 0.0, packing.top
-    if isinstance(window, str):
-        raise InputError(f"window must be 'bulk', 'full' or (z0, z1) (got {window!r})")
-    try:
-        z0, z1 = (float(v) for v in window)
-    except (TypeError, ValueError):
-        raise InputError(
-            f"window must be 'bulk', 'full' or two numbers (z0, z1) (got {window!r})"
-        ) from None
-    if not (math.isfinite(z0) and math.isfinite(z1) and 0.0 <= z0 < z1):
-        raise InputError(f"window must satisfy 0 <= z0 < z1, both finite (got {window!r})")
-    return z0, z1
-
-
 def voxelize(
     packing: Packing,
     *,
@@ -177,7 +159,7 @@ def voxelize(
             raise InputError(f"{exc} (voxels per mean radius; try 10)") from None
         n = max(1, round(width * res / mean_r))
     h = width / n
-    z0, z1 = _resolve_window(packing, window)
+    z0, z1 = resolve_window(packing, window)
     nz = round((z1 - z0) / h)
     if z0 + nz * h > packing.top:  # whole layers, but never above the pack (open air)
         nz = math.floor((packing.top - z0) / h)
