@@ -247,6 +247,27 @@ def _height(rng: np.random.Generator, n: int, width: float, mean_area: float) ->
     return float(rng.uniform(0.2, 1.2) * n * mean_area / (0.8 * width))
 
 
+def _family_radii(rng: np.random.Generator, family: str, n: int) -> tuple[np.ndarray, str] | None:
+    """The radii and note of the size families disks and spheres share (``two-size``,
+    ``log-uniform``, ``lattice``, ``stack``), None for another family."""
+    if family == "two-size":
+        ratio = float(rng.choice([2.0, 10.0, 100.0, rng.uniform(1.0, 100.0)]))
+        small = float(rng.uniform(0.05, 0.95))
+        r = np.where(rng.random(n) < small, 1.0, ratio)
+        return r, f"ratio {ratio:g}, small fraction {small:.3g}"
+    if family == "log-uniform":
+        ratio = float(rng.choice([10.0, 100.0, rng.uniform(1.0, 100.0)]))
+        return np.exp(rng.uniform(0.0, math.log(ratio), n)), f"ratio {ratio:g}"
+    if family == "lattice":
+        sizes = [np.array([1.0]), np.array([1.0, 2.0]), np.array([1.0, 3.0, 0.5])]
+        radii = sizes[int(rng.integers(len(sizes)))]
+        return rng.choice(radii, n), f"radii {radii.tolist()}"
+    if family == "stack":
+        ratio = float(rng.choice([1.0, 1.0, 2.0, 10.0, 100.0]))
+        return np.where(rng.random(n) < 0.5, 1.0, ratio), f"radii {{1, {ratio:g}}}"
+    return None
+
+
 def make_scenario(seed: int, index: int, disks: int, *, dim: int = 2) -> Scenario:
     """The stress stream ``index`` of the campaign ``seed``.
 
@@ -305,27 +326,11 @@ def make_scenario(seed: int, index: int, disks: int, *, dim: int = 2) -> Scenari
         )  # fmt: skip
 
     n = disks
-    note = ""
-    if family == "two-size":
-        ratio = float(rng.choice([2.0, 10.0, 100.0, rng.uniform(1.0, 100.0)]))
-        small = float(rng.uniform(0.05, 0.95))
-        r = np.where(rng.random(n) < small, 1.0, ratio)
-        note = f"ratio {ratio:g}, small fraction {small:.3g}"
-    elif family == "log-uniform":
-        ratio = float(rng.choice([10.0, 100.0, rng.uniform(1.0, 100.0)]))
-        r = np.exp(rng.uniform(0.0, math.log(ratio), n))
-        note = f"ratio {ratio:g}"
-    elif family == "lattice":
-        sizes = [np.array([1.0]), np.array([1.0, 2.0]), np.array([1.0, 3.0, 0.5])]
-        radii = sizes[int(rng.integers(len(sizes)))]
-        r = rng.choice(radii, n)
-        note = f"radii {radii.tolist()}"
-    elif family == "stack":
-        ratio = float(rng.choice([1.0, 1.0, 2.0, 10.0, 100.0]))
-        r = np.where(rng.random(n) < 0.5, 1.0, ratio)
-        note = f"radii {{1, {ratio:g}}}"
+    drawn = _family_radii(rng, family, n)
+    if drawn is not None:
+        r, note = drawn
     else:  # floor-row
-        r = np.ones(n)
+        r, note = np.ones(n), ""
     d_max = 2.0 * float(r.max())
 
     if family == "floor-row":
@@ -525,24 +530,9 @@ def make_sphere_scenario(seed: int, index: int, spheres: int) -> Scenario:
         note = f"{fx.size} floor spheres, {m} a row"
     else:
         note = ""
-        if family == "two-size":
-            ratio = float(rng.choice([2.0, 10.0, 100.0, rng.uniform(1.0, 100.0)]))
-            small = float(rng.uniform(0.05, 0.95))
-            r = np.where(rng.random(n) < small, 1.0, ratio)
-            note = f"ratio {ratio:g}, small fraction {small:.3g}"
-        elif family == "log-uniform":
-            ratio = float(rng.choice([10.0, 100.0, rng.uniform(1.0, 100.0)]))
-            r = np.exp(rng.uniform(0.0, math.log(ratio), n))
-            note = f"ratio {ratio:g}"
-        elif family == "lattice":
-            sizes = [np.array([1.0]), np.array([1.0, 2.0]), np.array([1.0, 3.0, 0.5])]
-            radii = sizes[int(rng.integers(len(sizes)))]
-            r = rng.choice(radii, n)
-            note = f"radii {radii.tolist()}"
-        elif family == "stack":
-            ratio = float(rng.choice([1.0, 1.0, 2.0, 10.0, 100.0]))
-            r = np.where(rng.random(n) < 0.5, 1.0, ratio)
-            note = f"radii {{1, {ratio:g}}}"
+        drawn = _family_radii(rng, family, n)
+        if drawn is not None:
+            r, note = drawn
         elif family == "seams":
             r = np.ones(n) if rng.random() < 0.5 else rng.uniform(0.5, 1.5, n)
         else:  # replay
