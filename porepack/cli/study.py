@@ -280,6 +280,26 @@ def _dim_of(config: Any, rows: list[dict[str, Any]]) -> int:
     return int(rows[0].get("dim", 2)) if rows else 2
 
 
+def _mu_and_replicate_lines(result: dict[str, Any]) -> list[str]:
+    """The fit table's lines on the residuals against mu and the fit on replicate means."""
+    lines: list[str] = []
+    dep = result["mu_dependence"]
+    if dep.get("slope") is not None:
+        lines.append(
+            f"residuals against mu: slope {dep['slope']:.2e} per unit mu "
+            f"(p = {dep['p_value']:.2f}), {dep['change_over_mu_range']:+.5f} over the mu range"
+        )
+    rep = result.get("replicate_means")
+    if rep:
+        f2 = rep["fit"]
+        lines.append(
+            f"on replicate means ({rep['repeats_min']}-{rep['repeats_max']} repeats, spread "
+            f"{rep['spread_mean_std']:.5f}): a = {f2['a']:.5f} +- {f2['se']['a']:.5f}, "
+            f"b = {f2['b']:.5f} +- {f2['se']['b']:.5f}, c = {f2['c']:.5f} +- {f2['se']['c']:.5f}"
+        )
+    return lines
+
+
 def _fit_table(result: dict[str, Any]) -> str:
     if result.get("dim", 2) == 3:
         return _sphere_fit_table(result)
@@ -306,20 +326,7 @@ def _fit_table(result: dict[str, Any]) -> str:
         f"s = {cmp_['at_s']:.3f}; the note's curve lies inside the 95% band over "
         f"{100 * cmp_['fraction_inside_band']:.0f}% of the range",
     ]
-    dep = result["mu_dependence"]
-    if dep.get("slope") is not None:
-        lines.append(
-            f"residuals against mu: slope {dep['slope']:.2e} per unit mu "
-            f"(p = {dep['p_value']:.2f}), {dep['change_over_mu_range']:+.5f} over the mu range"
-        )
-    rep = result.get("replicate_means")
-    if rep:
-        f2 = rep["fit"]
-        lines.append(
-            f"on replicate means ({rep['repeats_min']}-{rep['repeats_max']} repeats, spread "
-            f"{rep['spread_mean_std']:.5f}): a = {f2['a']:.5f} +- {f2['se']['a']:.5f}, "
-            f"b = {f2['b']:.5f} +- {f2['se']['b']:.5f}, c = {f2['c']:.5f} +- {f2['se']['c']:.5f}"
-        )
+    lines += _mu_and_replicate_lines(result)
     single = result.get("single_pack_studies", {})
     if "std" in single:
         sd = single["std"]
@@ -378,20 +385,7 @@ def _sphere_fit_table(result: dict[str, Any]) -> str:
         f"rise of "
         f"{dip['rise_to_s_max']:.4f} to s = {dip['s_max']:.3f}"
     )
-    dep = result["mu_dependence"]
-    if dep.get("slope") is not None:
-        lines.append(
-            f"residuals against mu: slope {dep['slope']:.2e} per unit mu "
-            f"(p = {dep['p_value']:.2f}), {dep['change_over_mu_range']:+.5f} over the mu range"
-        )
-    rep = result.get("replicate_means")
-    if rep:
-        f2 = rep["fit"]
-        lines.append(
-            f"on replicate means ({rep['repeats_min']}-{rep['repeats_max']} repeats, spread "
-            f"{rep['spread_mean_std']:.5f}): a = {f2['a']:.5f} +- {f2['se']['a']:.5f}, "
-            f"b = {f2['b']:.5f} +- {f2['se']['b']:.5f}, c = {f2['c']:.5f} +- {f2['se']['c']:.5f}"
-        )
+    lines += _mu_and_replicate_lines(result)
     return "\n".join(lines)
 
 
