@@ -14,7 +14,17 @@ __all__ = ["EXTRAS", "INSTALL_HINT", "install_hint", "require"]
 INSTALL_HINT = "install the validation extra: pip install -e '.[validation]'"
 
 #: The extra of pyproject.toml that installs each optional module.
-EXTRAS: dict[str, str] = {"pymunk": "validation", "shapely": "validation", "pyvista": "viz3d"}
+EXTRAS: dict[str, str] = {
+    "pymunk": "validation",
+    "shapely": "validation",
+    "pyvista": "viz3d",
+    "pybullet": "engine3d",
+    "porespy": "flow",
+    "openpnm": "flow",
+    "lbmpy": "flow",
+    "imageio_ffmpeg": "film",
+    "PIL": "film",
+}
 
 
 def install_hint(name: str) -> str:

@@ -41,6 +41,12 @@ class EngineRun:
         Number of contacts (disks, floor, walls) of each disk when it came to rest.
     info : dict
         Engine-specific diagnostics (steps taken, parameters, ...), JSON-serialisable.
+    rest_centres : numpy.ndarray, optional
+        Centre of each grain, shape (n, dim), at the moment it first came to rest (before
+        any later grain landed). ``None`` means the same as the final centres, which is
+        the case of every engine that freezes settled grains; an engine that lets
+        settled grains move (collective settling) fills it, so that
+        ``packing centres - rest_centres`` is how far each grain moved afterwards.
     """
 
     engine: str
@@ -49,6 +55,7 @@ class EngineRun:
     unsettled: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
     contacts: np.ndarray | None = None
     info: Mapping[str, Any] = field(default_factory=dict)
+    rest_centres: np.ndarray | None = None
 
 
 @runtime_checkable
