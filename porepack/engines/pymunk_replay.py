@@ -25,6 +25,14 @@ Large packs keep only the band of settled disks a moving disk can still reach: a
 disk whose top lies more than ``band_depth`` largest diameters below the lowest column top
 of the surface is removed from the space (its position is kept in the result). This keeps
 both the spatial index and the cost of an insertion flat as the pack grows.
+
+Collective settling (``settle="collective"``, design in ``docs/collective-design.md``):
+settled disks stay dynamic until their top lies more than ``freeze_depth`` largest
+diameters below the surface, so each new disk lands on a pack that can respond. A drop
+ends when the whole dynamic band is at rest; the new disk's centre then is its rest centre
+(`EngineRun.rest_centres`), the pack holds where the disks are at the end. A dynamic disk
+near the right seam has a kinematic ghost at ``x - L`` that follows it every pymunk step
+and passes the impulses it receives back to the disk.
 """
 
 from __future__ import annotations
@@ -53,7 +61,10 @@ from porepack.optional import require
 from porepack.packing import NONE, Packing
 from porepack.stream import BLOCK_SIZE, ParticleStream
 
-__all__ = ["PymunkConfig", "PymunkEngine", "UnsettledDiskWarning"]
+__all__ = ["SETTLE_MODES", "PymunkConfig", "PymunkEngine", "UnsettledDiskWarning"]
+
+#: The values of ``PymunkConfig.settle``: settled disks static, or dynamic near the top.
+SETTLE_MODES = ("frozen", "collective")
 
 #: The run records its wall-clock time after every this many disks (``info["clock"]``).
 _CLOCK_EVERY = 1000
@@ -110,7 +121,14 @@ class PymunkConfig:
         A body within this distance (units of ``rbar``) counts as a contact at rest.
     band_depth : float
         Settled disks whose top is more than this many largest diameters below the lowest
-        column top of the surface are removed from the space; ``inf`` keeps all.
+        column top of the surface are removed from the space; ``inf`` keeps all. In
+        collective mode the depth is counted below the freeze depth.
+    settle : str
+        ``"frozen"``: only the disk in motion is dynamic; ``"collective"``: settled disks
+        stay dynamic down to ``freeze_depth`` (``docs/collective-design.md``).
+    freeze_depth : float
+        Collective mode: a dynamic disk whose top is more than this many largest diameters
+        below the lowest column top of the surface is frozen; ``inf`` freezes none.
     """
 
     friction: float = 100.0
@@ -126,8 +144,16 @@ class PymunkConfig:
     start_gap: float = 1e-3
     contact_gap: float = 2e-3
     band_depth: float = 3.0
+    settle: str = "frozen"
+    freeze_depth: float = 4.0
 
     def __post_init__(self) -> None:
+        if self.settle not in SETTLE_MODES:
+            raise InputError(
+                f"pymunk parameter settle = {self.settle!r} is invalid; give "
+                f"{' or '.join(repr(m) for m in SETTLE_MODES)}"
+            )
+
         def check(name: str, ok: Callable[[float], bool], rule: str) -> None:
             value = getattr(self, name)
             number = check_number(f"pymunk parameter {name}", value)
@@ -146,6 +172,7 @@ class PymunkConfig:
         check("start_gap", lambda v: finite(v) and v >= 0, "give a start gap >= 0")
         check("contact_gap", lambda v: finite(v) and v >= 0, "give a contact gap >= 0")
         check("band_depth", lambda v: v >= 1, "give a band depth >= 1 (or inf)")
+        check("freeze_depth", lambda v: v > 0, "give a freeze depth > 0 (or inf)")
         for name in ("substeps", "iterations"):
             check_integer(f"pymunk parameter {name}", getattr(self, name), low=1)
         if self.max_time < self.dt:
@@ -160,10 +187,11 @@ class PymunkConfig:
         return tuple(f.name for f in fields(cls))
 
     def to_dict(self) -> dict[str, Any]:
-        """The parameters as a JSON-serialisable dict (``inf`` band depth as None)."""
+        """The parameters as a JSON-serialisable dict (``inf`` depths as None)."""
         d = asdict(self)
-        if math.isinf(d["band_depth"]):
-            d["band_depth"] = None
+        for name in ("band_depth", "freeze_depth"):
+            if math.isinf(d[name]):
+                d[name] = None
         return d
 
 
@@ -348,8 +376,26 @@ class _Scene:
                 self.coltop[c] = top
         return
 
+    def place(self, i: int, x: float, r: float) -> tuple[float, float, int, bool, float]:
+        """Drop disk ``i`` and settle it; returns ``(x, y, contacts, settled, time)``."""
+        px, py, contacts, settled, t = self.settle(x, r)
+        self.freeze(i, px, py, r)
+        return px, py, contacts, settled, t
+
+    def after_drop(self, trace: _Trace) -> None:
+        """Work after a drop came to rest (none: every settled disk is frozen)."""
+        return
+
+    def finish(self, trace: _Trace) -> None:
+        """Work at the end of the replay (none: every disk is frozen where it rested)."""
+        return
+
+    def bury_depth(self) -> float:
+        """Statics whose top is this many largest diameters below the surface are removed."""
+        return float(self.cfg.band_depth)
+
     def _drop_buried(self) -> None:
-        depth = self.cfg.band_depth
+        depth = self.bury_depth()
         if math.isinf(depth):
             return
         limit = float(self.coltop.min()) - depth * 2.0 * self.rmax
@@ -358,6 +404,214 @@ class _Scene:
             _, i = heapq.heappop(heap)
             self.space.remove(*self.statics.pop(i))
             self.removed += 1
+
+
+#: Collision categories of collective mode: static circles, the floor and walls collide
+#: with dynamic disks; a ghost collides with dynamic disks only (a static near the seam
+#: has its own static ghost, so the pair is counted once).
+_STATIC, _DYNAMIC, _GHOST = 1, 2, 4
+
+#: Mass of a dynamic disk's ghost, as a fraction of the disk's mass.
+_GHOST_MASS = 0.5
+
+
+def _weightless(body: Any, gravity: Any, damping: float, dt: float) -> None:
+    """A ghost's velocity update: damping as for every body, no gravity."""
+    type(body).update_velocity(body, (0.0, 0.0), damping, dt)
+
+
+@dataclass
+class _Grain:
+    """A settled disk that is still dynamic (collective mode), and its ghost if it has one."""
+
+    body: Any
+    shape: Any
+    r: float
+    ghost: tuple[Any, ...] | None = None
+
+
+@dataclass
+class _CollectiveScene(_Scene):
+    """The scene of collective settling: settled disks stay dynamic above the freeze depth.
+
+    ``dynamic`` maps a disk's index to its body; a dynamic disk within ``r + 2 r_max`` of
+    the right seam has a kinematic ghost at ``x - L`` (``docs/collective-design.md``).
+    """
+
+    dynamic: dict[int, _Grain] = field(default_factory=dict)
+    ghosted: dict[int, _Grain] = field(default_factory=dict)
+    max_dynamic: int = 0
+    frozen_by_depth: int = 0
+
+    def bury_depth(self) -> float:
+        return float(self.cfg.freeze_depth) + float(self.cfg.band_depth)
+
+    def place(self, i: int, x: float, r: float) -> tuple[float, float, int, bool, float]:
+        """Drop disk ``i`` and run the whole dynamic band to rest."""
+        body, shape = self._release(x, r)
+        grain = _Grain(body, shape, r)
+        self.dynamic[i] = grain
+        self.max_dynamic = max(self.max_dynamic, len(self.dynamic))
+        self._update_ghost(i, grain)
+        settled, contacts, t = self._run_band_to_rest(grain)
+        px, py = self._position(grain)
+        top = py + r
+        self.top = max(self.top, top)
+        self._raise_columns(px, r, top)
+        return px, py, contacts, settled, t
+
+    def after_drop(self, trace: _Trace) -> None:
+        """Freeze every dynamic disk buried deeper than the freeze depth."""
+        depth = float(self.cfg.freeze_depth)
+        if math.isinf(depth):
+            return
+        limit = float(self.coltop.min()) - depth * 2.0 * self.rmax
+        buried = [i for i, g in self.dynamic.items() if g.body.position[1] + g.r < limit]
+        for i in buried:
+            grain = self.dynamic.pop(i)
+            px, py = self._position(grain)
+            self._remove(i, grain)
+            trace.final[i] = (px, py)
+            self.freeze(i, px, py, grain.r)
+            self.frozen_by_depth += 1
+
+    def finish(self, trace: _Trace) -> None:
+        """Record where the disks still dynamic are at the end."""
+        for i, grain in self.dynamic.items():
+            trace.final[i] = self._position(grain)
+
+    def _position(self, grain: _Grain) -> tuple[float, float]:
+        px, py = grain.body.position
+        if self.periodic:
+            px = px % self.width
+            if px >= self.width:
+                px = 0.0
+        return float(px), float(py)
+
+    def grain_contacts(self, grain: _Grain) -> tuple[int, bool]:
+        """Contacts of a dynamic disk, those of its ghost across the seam included."""
+        contacts, floor = self.contacts(grain.body, grain.shape, grain.r)
+        if grain.ghost is not None:
+            pm = self.pm
+            probe_body = pm.Body(body_type=pm.Body.KINEMATIC)
+            px, py = grain.body.position
+            probe_body.position = (px - self.width, py)
+            probe = pm.Circle(probe_body, grain.r + self.cfg.contact_gap)
+            probe.filter = pm.ShapeFilter(mask=_DYNAMIC)
+            found = self.space.shape_query(probe)
+            contacts += sum(1 for q in found if q.shape is not grain.ghost[2])
+        return contacts, floor
+
+    def _wrap_grain(self, i: int, grain: _Grain) -> None:
+        """Wrap a dynamic disk into ``[0, L)``; its ghost goes with it or away."""
+        before = grain.body.position
+        self._wrap(grain.body)
+        if grain.ghost is not None and grain.body.position != before:
+            grain.ghost[0].position = grain.body.position
+            grain.ghost[1].position = grain.body.position - (self.width, 0.0)
+        self._update_ghost(i, grain)
+
+    def _remove(self, i: int, grain: _Grain) -> None:
+        self.space.remove(grain.body, grain.shape)
+        if grain.ghost is not None:
+            self.space.remove(*grain.ghost)
+            grain.ghost = None
+            del self.ghosted[i]
+
+    def build(self) -> None:
+        super().build()
+        for shape in (self.floor, *self.walls):
+            shape.filter = self._static_filter()
+
+    def freeze(self, i: int, x: float, y: float, r: float) -> None:
+        super().freeze(i, x, y, r)
+        for shape in self.statics[i]:
+            shape.filter = self._static_filter()
+
+    def _static_filter(self) -> Any:
+        return self.pm.ShapeFilter(categories=_STATIC)
+
+    def _update_ghost(self, i: int, grain: _Grain) -> None:
+        """Give a disk near the right seam its ghost at ``x - L`` (or take it away).
+
+        The ghost is a rotating copy of the disk at ``x - L`` that collides with dynamic
+        disks only, moves with the disk and turns with it: a non-rotating hinge body
+        pinned to the disk's centre carries the ghost's centre at ``(-L, 0)``
+        (two `pymunk.PivotJoint`), and a `pymunk.GearJoint` keeps the ghost's angle equal
+        to the disk's. Hinge and ghost have no weight and ``_GHOST_MASS`` of the disk's
+        mass and moment each.
+        """
+        if not self.periodic:
+            return
+        near = grain.body.position[0] > self.width - grain.r - 2.0 * self.rmax
+        if near and grain.ghost is None:
+            pm, body = self.pm, grain.body
+            mass, moment = _GHOST_MASS * float(body.mass), _GHOST_MASS * float(body.moment)
+            hinge = pm.Body(mass, math.inf)
+            hinge.position = body.position
+            ghost = pm.Body(mass, moment)
+            ghost.position = body.position - (self.width, 0.0)
+            ghost.angle = body.angle
+            for b in (hinge, ghost):
+                b.velocity = body.velocity
+                b.velocity_func = _weightless
+            ghost.angular_velocity = body.angular_velocity
+            shape = pm.Circle(ghost, grain.r)
+            self._material(shape)
+            shape.filter = pm.ShapeFilter(categories=_GHOST, mask=_DYNAMIC)
+            parts = (
+                hinge, ghost, shape,
+                pm.PivotJoint(body, hinge, (0.0, 0.0), (0.0, 0.0)),
+                pm.PivotJoint(hinge, ghost, (-self.width, 0.0), (0.0, 0.0)),
+                pm.GearJoint(body, ghost, 0.0, 1.0),
+            )  # fmt: skip
+            grain.ghost = parts
+            self.space.add(*parts)
+            self.ghosted[i] = grain
+        elif not near and grain.ghost is not None:
+            self.space.remove(*grain.ghost)
+            grain.ghost = None
+            del self.ghosted[i]
+
+    def _run_band_to_rest(self, grain: _Grain) -> tuple[bool, int, float]:
+        """Step until every dynamic disk is quiet and the new one is supported.
+
+        Returns ``(settled, contacts, time)`` of the new disk (``max_time`` bounds it).
+        """
+        cfg = self.cfg
+        h = cfg.dt / cfg.substeps
+        sub = range(cfg.substeps)
+        step = self.space.step
+        quiet = 0.0
+        t = 0.0
+        nchecks = 0
+        settled = False
+        contacts = 0
+        while t < cfg.max_time:
+            for _ in sub:
+                step(h)
+            t += cfg.dt
+            nchecks += 1
+            fastest = 0.0
+            for i, g in list(self.dynamic.items()):
+                body = g.body
+                if self.periodic:
+                    self._wrap_grain(i, g)
+                vx, vy = body.velocity
+                fastest = max(fastest, math.hypot(vx, vy) + abs(body.angular_velocity) * g.r)
+            if fastest < cfg.rest_speed:
+                quiet += cfg.dt
+                if quiet >= cfg.rest_time:
+                    contacts, floor = self.grain_contacts(grain)
+                    if floor or contacts >= 2:
+                        settled = True
+                        break
+            else:
+                quiet = 0.0
+        self.steps += nchecks * cfg.substeps
+        if not settled:
+            contacts, _ = self.grain_contacts(grain)
+        return settled, contacts, t
 
 
 @dataclass(frozen=True)
@@ -471,7 +725,8 @@ class PymunkEngine:
         pm = require("pymunk")
         start_clock = time.perf_counter()
         cfg = self.config
-        scene = _Scene(
+        collective = cfg.settle == "collective"
+        scene = (_CollectiveScene if collective else _Scene)(
             cfg=cfg, width=strip.width / unit, periodic=strip.periodic, rmax=rmax / unit, pm=pm
         )
         scene.build()
@@ -480,11 +735,18 @@ class PymunkEngine:
             scene, trace, source, length=length, max_disks=max_disks, unit=unit,
             height=height / unit,
         )  # fmt: skip
+        scene.finish(trace)
         packing = trace.packing(
             unit=unit, strip=strip, height=height, psd=psd, seed=seed, stop=stop
         )
         seconds = time.perf_counter() - start_clock
         _warn_unsettled(trace.unsettled, packing.n, cfg.max_time)
+        extra: dict[str, Any] = {}
+        if isinstance(scene, _CollectiveScene):
+            extra = {
+                "max_dynamic": scene.max_dynamic,
+                "frozen_by_depth": scene.frozen_by_depth,
+            }
         return EngineRun(
             engine=self.name,
             packing=packing,
@@ -501,7 +763,9 @@ class PymunkEngine:
                 "pymunk_version": str(pm.version),
                 "clock_every": _CLOCK_EVERY,
                 "clock": trace.clock,
+                **extra,
             },
+            rest_centres=trace.rest_centres(unit=unit, strip=strip) if collective else None,
         )
 
 
@@ -517,6 +781,7 @@ class _Trace:
     settle_time: list[float] = field(default_factory=list)
     unsettled: list[int] = field(default_factory=list)
     clock: list[float] = field(default_factory=list)
+    final: dict[int, tuple[float, float]] = field(default_factory=dict)
 
     @property
     def n(self) -> int:
@@ -538,13 +803,18 @@ class _Trace:
     def packing(
         self, *, unit: float, strip: Strip, height: float, psd: Any, seed: int | None, stop: str
     ) -> Packing:
-        """The pack in the stream's units."""
-        x = np.asarray(self.x) * unit
+        """The pack in the stream's units (where each disk is at the end)."""
+        xs, ys = np.asarray(self.x), np.asarray(self.y)
+        if self.final:
+            xs, ys = xs.copy(), ys.copy()
+            for i, (fx, fy) in self.final.items():
+                xs[i], ys[i] = fx, fy
+        x = xs * unit
         if strip.periodic:
             x = np.asarray(strip.wrap(x))
         return Packing(
             x=x,
-            y=np.asarray(self.y) * unit,
+            y=ys * unit,
             r=np.asarray(self.r),
             support=np.full((self.n, 2), NONE, dtype=np.int32),
             width=strip.width,
@@ -554,6 +824,13 @@ class _Trace:
             seed=seed,
             stop=stop,  # type: ignore[arg-type]
         )
+
+    def rest_centres(self, *, unit: float, strip: Strip) -> np.ndarray:
+        """Where each disk first came to rest, shape ``(n, 2)``, in the stream's units."""
+        x = np.asarray(self.x) * unit
+        if strip.periodic:
+            x = np.asarray(strip.wrap(x))
+        return np.column_stack((x, np.asarray(self.y) * unit)).reshape(self.n, 2)
 
 
 def _replay_blocks(
@@ -582,9 +859,9 @@ def _replay_blocks(
                                  strict=True):  # fmt: skip
             if not scene.periodic:
                 x = min(max(x, r), scene.width - r)
-            px, py, contacts, settled, t = scene.settle(x, r)
-            scene.freeze(trace.n, px, py, r)
+            px, py, contacts, settled, t = scene.place(trace.n, x, r)
             trace.add(px, py, r_given, contacts, settled, t)
+            scene.after_drop(trace)
             if py > height:
                 return "height"
 
