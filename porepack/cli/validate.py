@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import porepack.cli.collective as collective
 import porepack.cli.common as common
 from porepack.errors import InputError
 
@@ -180,6 +181,7 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     eng = p.add_argument_group("engine parameters (defaults: docs/validation.md)")
     for option, (_, kind, text) in ENGINE_OPTIONS.items():
         eng.add_argument(option, type=_finite(kind), default=None, help=text)
+    collective.add_settle_options(eng, _finite("float"))
     run = p.add_argument_group("measurement and output")
     run.add_argument(
         "--window",
@@ -212,6 +214,7 @@ def _engine(args: argparse.Namespace) -> Engine:
         for option, (field, _, _) in ENGINE_OPTIONS.items()
         if getattr(args, option[2:].replace("-", "_")) is not None
     }
+    params.update(collective.engine_params(args))
     engine = get_engine(args.engine, **params)
     if engine.name == "native":
         raise InputError("--engine native compares the rule with itself; use --engine pymunk")
@@ -316,6 +319,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     domain.check_width(2.0 * psd.rmax)
 
     rows: list[SeedComparison] = []
+    settled: list[collective.SeedSettling] = []
     first: tuple[EngineRun, EngineRun] | None = None
     with OutputFolder(args.out, force=args.force) as stage:
         with common.progress_bar(
@@ -323,7 +327,15 @@ def cmd_validate(args: argparse.Namespace) -> int:
         ) as bar:
             for seed in bar:
                 stream = ParticleStream(seed, psd, domain)
-                row, native, other = _replay_seed(engine, stream, args, area_tol)
+                if collective.is_collective(args):
+                    row, native, other, extra = collective.replay_seed(
+                        engine, stream, height=args.height, area_tol=area_tol,
+                        window=args.window,
+                    )  # fmt: skip
+                    collective.write_seed(stage / f"seed-{seed}", extra, other)
+                    settled.append(extra)
+                else:
+                    row, native, other = _replay_seed(engine, stream, args, area_tol)
                 _write_seed(stage / f"seed-{seed}", row, native, other)
                 rows.append(row)
                 first = first or (native, other)
@@ -331,11 +343,18 @@ def cmd_validate(args: argparse.Namespace) -> int:
         agg = aggregate(rows, confidence=args.confidence)
         write_comparison_csv(stage / "comparison.csv", [row.to_dict() for row in rows])
         record = _validation_record(args, engine, rows, agg, area_tol)
+        text = format_table(rows, agg)
+        if settled:
+            record["settling"], settling_agg = collective.settling_record(
+                settled, confidence=args.confidence
+            )
+            write_comparison_csv(stage / "settling.csv", record["settling"]["rows"])
+            text += "\n" + collective.format_lines(settling_agg)
         if not args.no_plot and first is not None:
             from porepack.viz.compare import plot_comparison
 
             plot_comparison(stage / "comparison.png", first[0], first[1], rows)
         write_json(stage / "comparison.json", record)
-    text = f"{format_table(rows, agg)}\n-> {args.out}"
+    text = f"{text}\n-> {args.out}"
     common.emit(args, text, {**record, "out": str(args.out)})
     return common.EXIT_OK

@@ -9,6 +9,13 @@ A ``porepack validate`` output folder holds::
     seed-<k>/native/      packing.csv, packing.json of the native pack (as `simulate` writes)
     seed-<k>/<engine>/    the same for the engine's pack
 
+and with ``--settle collective`` (the engine pack is then the collective replay)::
+
+    settling.csv          one row a seed: porosity of the rule, the frozen and the collective
+                          replay in one window, and the displacement statistics
+    seed-<k>/frozen/      the frozen replay of the same stream
+    seed-<k>/displacements.csv   every grain's rest centre, final centre and displacement
+
 The folder is a `porepack.io.atomic.OutputFolder` (written completely or not at all);
 the figure is drawn by `porepack.viz.compare.plot_comparison` and the printed table by
 `porepack.cli.validate.format_table`.
@@ -24,11 +31,12 @@ from typing import Any
 import numpy as np
 
 from porepack.engines.base import EngineRun
+from porepack.io.atomic import atomic_write_text
 from porepack.io.jsonfiles import write_json
 from porepack.io.packfiles import CSV_NAME, JSON_NAME, packing_metadata, write_packing_csv
-from porepack.io.tables import write_csv
+from porepack.io.tables import format_columns, write_csv
 
-__all__ = ["write_comparison_csv", "write_pack"]
+__all__ = ["write_comparison_csv", "write_displacements", "write_pack"]
 
 
 def write_comparison_csv(
@@ -69,3 +77,20 @@ def write_pack(
         run.packing, window=window, porosity=porosity, seconds=run.seconds, extra=record
     )
     write_json(folder / JSON_NAME, meta)
+
+
+def write_displacements(
+    path: str | os.PathLike[str], run: EngineRun, displacement: np.ndarray
+) -> None:
+    """Each grain's radius, rest centre, final centre and displacement (radii), as CSV.
+
+    Columns ``i,r,rest_x,rest_y[,rest_z],x,y[,z],displacement``; the rest centres are
+    ``run.rest_centres`` (the final centres when it is None).
+    """
+    p = run.packing
+    final = [p.x, p.y] if p.z is None else [p.x, p.y, p.z]
+    rest = np.column_stack(final) if run.rest_centres is None else run.rest_centres
+    axes = "xyz"[: len(final)]
+    header = ",".join(["i", "r", *(f"rest_{a}" for a in axes), *axes, "displacement"])
+    columns = [np.arange(p.n), p.r, *np.asarray(rest).T, *final, displacement]
+    atomic_write_text(path, format_columns(header, columns))

@@ -49,7 +49,7 @@ from porepack.study.settling import (
 
 HERE = Path(__file__).resolve().parent
 #: Engine and box per dimension: (engine, width and height in mean radii).
-SETUP = {2: ("pymunk", 16.0, 20.0), 3: ("bullet", 14.0, 16.0)}
+SETUP = {2: ("pymunk", 16.0, 28.0), 3: ("bullet", 14.0, 20.0)}
 
 
 def _floats(text: str) -> list[float]:
@@ -103,8 +103,8 @@ def main(argv: list[str] | None = None) -> None:
     args = parse(argv)
     jobs = [
         (args.dim, args.engine, s, seed, args.depths, args.width, args.height)
-        for s in args.s
         for seed in range(args.seeds)
+        for s in args.s
     ]
     start = time.perf_counter()
     results: list[Any] = []
@@ -112,6 +112,12 @@ def main(argv: list[str] | None = None) -> None:
         for k, out in enumerate(pool.map(one_stream, jobs), 1):
             results.extend(out)
             print(f"{k}/{len(jobs)} streams, {time.perf_counter() - start:.0f} s", flush=True)
+            write(args, results, time.perf_counter() - start)
+
+
+def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
+    """Write every output from the streams done so far (seeds first, so a stopped run
+    leaves complete blocks of fewer seeds)."""
     args.out.mkdir(parents=True, exist_ok=True)
     rows = [{"s": s, **row.to_dict()} for s, _, row, _ in results]
     with open(args.out / "results.csv", "w", newline="") as fh:
@@ -124,6 +130,8 @@ def main(argv: list[str] | None = None) -> None:
     for s in args.s:
         for depth in args.depths:
             sel = [(row, d) for s2, d2, row, d in results if s2 == s and d2 == depth]
+            if not sel:
+                continue
             agg = aggregate_settling([r for r, _ in sel], [d for _, d in sel])
             blocks.append({"s": s, "freeze_depth": depth, **agg.to_dict()})
     command = f"python validation/collective/study.py --dim {args.dim}"
@@ -136,7 +144,7 @@ def main(argv: list[str] | None = None) -> None:
         "s": args.s,
         "seeds": args.seeds,
         "depths": args.depths,
-        "seconds": time.perf_counter() - start,
+        "seconds": seconds,
         "blocks": blocks,
     }
     write_json(args.out / "summary.json", summary)
@@ -155,6 +163,8 @@ def figures(summary: dict[str, Any], arrays: dict[str, np.ndarray], out: Path) -
         for depth in depths:
             tag = (f"s{s:g}_", f"_depth{depth:g}")
             keys = [k for k in arrays if k.startswith(tag[0]) and k.endswith(tag[1])]
+            if not keys:
+                continue
             d = np.sort(np.concatenate([arrays[k] for k in keys]))
             tail = 1.0 - np.arange(d.size) / d.size
             ax.step(np.maximum(d, 1e-6), tail, where="post", label=f"freeze depth {depth:g}")
