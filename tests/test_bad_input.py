@@ -450,6 +450,25 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         lambda tmp: [*replace(VALIDATE, "--width", "100"), "--out", out_of(tmp)],
         "4 largest diameters",
     ),
+    (
+        "validate-settle-unknown",
+        lambda tmp: [*VALIDATE, "--settle", "melted", "--out", out_of(tmp)],
+        "invalid choice: 'melted'",
+    ),
+    (
+        "validate-freeze-depth-negative",
+        lambda tmp: [
+            *VALIDATE, "--settle", "collective", "--freeze-depth", "-1", "--out", out_of(tmp),
+        ],  # fmt: skip
+        "freeze_depth",
+    ),
+    (
+        "validate-freeze-depth-frozen",
+        lambda tmp: [
+            *VALIDATE, "--settle", "frozen", "--freeze-depth", "4", "--out", out_of(tmp),
+        ],  # fmt: skip
+        "--settle collective",
+    ),
     # export
     (
         "export-missing-pack",

@@ -38,6 +38,7 @@ import numpy as np
 
 from porepack.domain import Box, Strip
 from porepack.engines.registry import get_engine
+from porepack.errors import InputError
 from porepack.io.jsonfiles import write_json
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
@@ -49,7 +50,7 @@ from porepack.study.settling import (
 
 HERE = Path(__file__).resolve().parent
 #: Engine and box per dimension: (engine, width and height in mean radii).
-SETUP = {2: ("pymunk", 16.0, 28.0), 3: ("bullet", 14.0, 20.0)}
+SETUP = {2: ("pymunk", 16.0, 22.0), 3: ("bullet", 14.0, 20.0)}
 
 
 def _floats(text: str) -> list[float]:
@@ -94,7 +95,11 @@ def one_stream(job: tuple[int, str, float, int, list[float], float, float]) -> l
         for depth in depths:
             engine = get_engine(engine_name, settle="collective", freeze_depth=depth)
             run = engine.replay(stream, height=height)
-            row = compare_settling(native, frozen, run, seed=seed)
+            try:
+                row = compare_settling(native, frozen, run, seed=seed)
+            except InputError as exc:  # no common bulk window: the seed is left out
+                print(f"s {s:g} seed {seed} depth {depth:g} left out: {exc}", flush=True)
+                continue
             out.append((s, depth, row, displacements(run)))
     return out
 
