@@ -458,15 +458,27 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
     (
         "validate-freeze-depth-negative",
         lambda tmp: [
-            *VALIDATE, "--settle", "collective", "--freeze-depth", "-1", "--out", out_of(tmp),
-        ],  # fmt: skip
+            *VALIDATE,
+            "--settle",
+            "collective",
+            "--freeze-depth",
+            "-1",
+            "--out",
+            out_of(tmp),
+        ],
         "freeze_depth",
     ),
     (
         "validate-freeze-depth-frozen",
         lambda tmp: [
-            *VALIDATE, "--settle", "frozen", "--freeze-depth", "4", "--out", out_of(tmp),
-        ],  # fmt: skip
+            *VALIDATE,
+            "--settle",
+            "frozen",
+            "--freeze-depth",
+            "4",
+            "--out",
+            out_of(tmp),
+        ],
         "--settle collective",
     ),
     # export
