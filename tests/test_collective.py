@@ -240,3 +240,45 @@ def test_validate_settle_collective_writes_three_packs_and_displacements(tmp_pat
             assert float(row["displacement"]) == pytest.approx(
                 math.hypot(dx, dy) / float(row["r"]), abs=1e-12
             )
+
+
+# --- the study script -------------------------------------------------------------------
+
+
+def _study_module():
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[1] / "validation" / "collective" / "study.py"
+    spec = importlib.util.spec_from_file_location("collective_study", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_study_arguments_in_2d_and_3d():
+    study = _study_module()
+    two = study.parse([])
+    assert (two.engine, two.width, two.height, two.seeds) == ("pymunk", 16.0, 22.0, 10)
+    assert two.s == [0.0, 0.2, 0.35] and two.depths == [2.0, 4.0, 8.0]
+    three = study.parse(["--dim", "3", "--seeds", "3", "--depths", "2,4"])
+    assert (three.engine, three.width, three.out.name) == ("bullet", 14.0, "3d")
+    assert three.depths == [2.0, 4.0] and three.seeds == 3
+    with pytest.raises(SystemExit):
+        study.parse(["--dim", "4"])
+
+
+def test_study_runs_one_tiny_stream(tmp_path: Path):
+    study = _study_module()
+    study.main(["--s", "0.2", "--seeds", "1", "--depths", "2", "--width", "12",
+                "--height", "18", "--out", str(tmp_path)])  # fmt: skip
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    (block,) = summary["blocks"]
+    assert block["s"] == 0.2 and block["freeze_depth"] == 2.0 and block["n_seeds"] == 1
+    assert {p.name for p in tmp_path.iterdir()} == {
+        "results.csv", "summary.json", "displacements.npz", "displacement.png", "porosity.png",
+    }  # fmt: skip
+    arrays = np.load(tmp_path / "displacements.npz")
+    assert list(arrays) == ["s0.2_seed0_depth2"]
+    (row,) = _read_csv(tmp_path / "results.csv")
+    assert arrays["s0.2_seed0_depth2"].size == int(row["displacement_n"])

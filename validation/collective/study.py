@@ -114,7 +114,8 @@ def main(argv: list[str] | None = None) -> None:
     start = time.perf_counter()
     results: list[Any] = []
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        for k, out in enumerate(pool.map(one_stream, jobs), 1):
+        mapped = map(one_stream, jobs) if args.jobs == 1 else pool.map(one_stream, jobs)
+        for k, out in enumerate(mapped, 1):
             results.extend(out)
             print(f"{k}/{len(jobs)} streams, {time.perf_counter() - start:.0f} s", flush=True)
             write(args, results, time.perf_counter() - start)
