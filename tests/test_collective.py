@@ -260,7 +260,7 @@ def test_study_arguments_in_2d_and_3d():
     study = _study_module()
     two = study.parse([])
     assert (two.engine, two.width, two.height, two.seeds) == ("pymunk", 16.0, 22.0, 10)
-    assert two.s == [0.0, 0.2, 0.35] and two.depths == [2.0, 4.0, 8.0]
+    assert two.s == [0.0, 0.2, 0.35] and two.depths == [1.0, 2.0]
     three = study.parse(["--dim", "3", "--seeds", "3", "--depths", "2,4"])
     assert (three.engine, three.width, three.out.name) == ("bullet", 14.0, "3d")
     assert three.depths == [2.0, 4.0] and three.seeds == 3

@@ -258,7 +258,7 @@ def frozen_twin(engine: Engine) -> Engine:
     config = getattr(engine, "config", None)
     if config is None or not hasattr(config, "settle"):
         raise InputError(f"engine {engine.name!r} has no settle option; use pymunk or bullet")
-    return type(engine)(replace(config, settle="frozen"))  # type: ignore[call-arg]
+    return type(engine)(config=replace(config, settle="frozen"))  # type: ignore[call-arg]
 
 
 def mean_interval(

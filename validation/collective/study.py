@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import sys
 import math
 import time
 import warnings
@@ -64,7 +65,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--dim", type=int, choices=(2, 3), default=2)
     ap.add_argument("--s", type=_floats, default=[0.0, 0.2, 0.35], help="sigma/mu values")
     ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 per s")
-    ap.add_argument("--depths", type=_floats, default=[2.0, 4.0, 8.0], help="freeze depths")
+    ap.add_argument("--depths", type=_floats, default=[1.0, 2.0], help="freeze depths")
     ap.add_argument("--width", type=float, default=None, help="width (box side), mean radii")
     ap.add_argument("--height", type=float, default=None, help="target height, mean radii")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
@@ -140,7 +141,7 @@ def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
                 continue
             agg = aggregate_settling([r for r, _ in sel], [d for _, d in sel])
             blocks.append({"s": s, "freeze_depth": depth, **agg.to_dict()})
-    command = f"python validation/collective/study.py --dim {args.dim}"
+    command = "python validation/collective/study.py " + " ".join(sys.argv[1:])
     summary = {
         "command": command,
         "dim": args.dim,
