@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import argparse
 import csv
-import sys
 import math
+import sys
 import time
 import warnings
 from concurrent.futures import ProcessPoolExecutor
@@ -107,6 +107,7 @@ def one_stream(job: tuple[int, str, float, int, list[float], float, float]) -> l
 
 def main(argv: list[str] | None = None) -> None:
     args = parse(argv)
+    args.argv = sys.argv[1:] if argv is None else list(argv)
     jobs = [
         (args.dim, args.engine, s, seed, args.depths, args.width, args.height)
         for seed in range(args.seeds)
@@ -141,7 +142,7 @@ def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
                 continue
             agg = aggregate_settling([r for r, _ in sel], [d for _, d in sel])
             blocks.append({"s": s, "freeze_depth": depth, **agg.to_dict()})
-    command = "python validation/collective/study.py " + " ".join(sys.argv[1:])
+    command = " ".join(["python validation/collective/study.py", *args.argv])
     summary = {
         "command": command,
         "dim": args.dim,
