@@ -25,6 +25,7 @@ from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 from porepack.study.settling import (
     aggregate_settling,
+    bulk_displacements,
     compare_settling,
     displacement_stats,
     displacements,
@@ -168,6 +169,15 @@ def test_displacements_of_spheres_wrap_x_and_y():
     assert d[0] == pytest.approx(math.sqrt(0.36 + 0.49 + 0.09) / 0.5)
 
 
+def test_bulk_displacements_keep_the_grains_that_rested_in_the_window():
+    p = deposit_sequence(np.array([1.0, 9.0, 15.0]), np.ones(3), width=20, height=9)
+    rest = np.column_stack((p.x, p.y))
+    rest[:, 1] = [0.5, 3.0, 6.0]  # rest heights; the final heights are all 1
+    d = displacements(_run_with_rest(p, rest))
+    bulk = bulk_displacements(_run_with_rest(p, rest), (2.0, 6.0))
+    assert bulk.tolist() == pytest.approx([d[1], d[2]]) and d[2] == pytest.approx(5.0)
+
+
 def test_displacements_refuse_a_wrong_shape():
     p = deposit_sequence(np.array([1.0, 9.0]), np.ones(2), width=20, height=9)
     with pytest.raises(InputError, match="one rest centre per grain"):
@@ -187,10 +197,13 @@ def test_the_three_packs_of_a_stream_and_their_aggregate():
     assert row.freeze_depth == 2.0 and row.n_native == native.packing.n
     assert row.collective_minus_frozen == pytest.approx(row.phi_collective - row.phi_frozen)
     assert row.displacement.n == coll.packing.n
+    assert 0 < row.displacement_bulk.n < coll.packing.n
     assert 0.0 < row.phi_native < 1.0 and 0.0 < row.phi_collective < 1.0
     again = compare_settling(native, frozen, coll, seed=0, window=row.window)
     assert again == row
-    agg = aggregate_settling([row, row], [displacements(coll)] * 2)
+    bulk = bulk_displacements(coll, row.window)
+    agg = aggregate_settling([row, row], [displacements(coll)] * 2, bulk_arrays=[bulk] * 2)
+    assert agg.displacement_bulk is not None and agg.displacement_bulk.n == 2 * bulk.size
     assert agg.collective_minus_frozen[0] == pytest.approx(row.collective_minus_frozen)
     assert agg.collective_minus_frozen[1] == 0.0  # two equal rows: no spread
     assert agg.displacement.n == 2 * coll.packing.n
@@ -220,6 +233,7 @@ def test_validate_settle_collective_writes_three_packs_and_displacements(tmp_pat
     agg = record["settling"]["aggregate"]
     for key in ("displacement_median", "displacement_p90", "displacement_p99",
                 "displacement_max", "displacement_moved_001", "displacement_moved_01",
+                "displacement_bulk_median", "displacement_bulk_moved_01",
                 "collective_minus_frozen_ci_low", "collective_minus_native_mean"):  # fmt: skip
         assert agg[key] is not None, key
     assert agg["n_seeds"] == 2
@@ -279,6 +293,6 @@ def test_study_runs_one_tiny_stream(tmp_path: Path):
         "results.csv", "summary.json", "displacements.npz", "displacement.png", "porosity.png",
     }  # fmt: skip
     arrays = np.load(tmp_path / "displacements.npz")
-    assert list(arrays) == ["s0.2_seed0_depth2"]
+    assert list(arrays) == ["s0.2_seed0_depth2", "s0.2_seed0_depth2_rest_height"]
     (row,) = _read_csv(tmp_path / "results.csv")
     assert arrays["s0.2_seed0_depth2"].size == int(row["displacement_n"])

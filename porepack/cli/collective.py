@@ -88,6 +88,7 @@ class SeedSettling:
     row: SettlingComparison
     frozen: EngineRun
     displacement: np.ndarray
+    bulk: np.ndarray
 
 
 def replay_seed(
@@ -105,7 +106,12 @@ def replay_seed(
     """
     from porepack.engines import NativeEngine
     from porepack.study.compare import compare_runs
-    from porepack.study.settling import compare_settling, displacements, frozen_twin
+    from porepack.study.settling import (
+        bulk_displacements,
+        compare_settling,
+        displacements,
+        frozen_twin,
+    )
 
     native = NativeEngine().replay(stream, height=height)
     frozen = frozen_twin(engine).replay(stream, height=height)
@@ -114,7 +120,10 @@ def replay_seed(
         native, frozen, other, seed=stream.seed, area_tol=area_tol, window=window
     )
     row = compare_runs(native, other, seed=stream.seed, area_tol=area_tol, window=settling.window)
-    return row, native, other, SeedSettling(settling, frozen, displacements(other))
+    seed = SeedSettling(
+        settling, frozen, displacements(other), bulk_displacements(other, settling.window)
+    )
+    return row, native, other, seed
 
 
 def write_seed(folder: Path, seed: SeedSettling, run: EngineRun) -> None:
@@ -137,7 +146,10 @@ def settling_record(
     from porepack.study.settling import MOVED_LEVELS, aggregate_settling
 
     agg = aggregate_settling(
-        [s.row for s in seeds], [s.displacement for s in seeds], confidence=confidence
+        [s.row for s in seeds],
+        [s.displacement for s in seeds],
+        bulk_arrays=[s.bulk for s in seeds],
+        confidence=confidence,
     )
     record = {
         "moved_levels": list(MOVED_LEVELS),
@@ -156,15 +168,20 @@ def format_lines(agg: SettlingAggregate) -> str:
         ci = "" if lo is None else f" {level} CI [{lo:+.5f}, {hi:+.5f}]"
         return f"{label} {mean:+.5f}{ci}"
 
-    d = agg.displacement
-    return "\n".join(
-        [
-            f"collective settling: porosity rule {agg.phi_native_mean:.5f}, frozen "
-            f"{agg.phi_frozen_mean:.5f}, collective {agg.phi_collective_mean:.5f}",
-            f"  {diff('collective_minus_frozen', 'collective - frozen')}; "
-            f"{diff('collective_minus_native', 'collective - rule')}",
-            f"  displacement after first rest (radii, {d.n} grains): median {d.median:.2e}, "
-            f"90% {d.p90:.2e}, 99% {d.p99:.2e}, max {d.max:.2e}; moved > 0.01 r: "
-            f"{100 * d.moved_001:.1f}%, > 0.1 r: {100 * d.moved_01:.1f}%",
-        ]
-    )
+    def moved(d: Any, what: str) -> str:
+        return (
+            f"  displacement after first rest (radii, {what}, {d.n} grains): median "
+            f"{d.median:.2e}, 90% {d.p90:.2e}, 99% {d.p99:.2e}, max {d.max:.2e}; moved > "
+            f"0.01 r: {100 * d.moved_001:.1f}%, > 0.1 r: {100 * d.moved_01:.1f}%"
+        )
+
+    lines = [
+        f"collective settling: porosity rule {agg.phi_native_mean:.5f}, frozen "
+        f"{agg.phi_frozen_mean:.5f}, collective {agg.phi_collective_mean:.5f}",
+        f"  {diff('collective_minus_frozen', 'collective - frozen')}; "
+        f"{diff('collective_minus_native', 'collective - rule')}",
+        moved(agg.displacement, "all"),
+    ]
+    if agg.displacement_bulk is not None:
+        lines.append(moved(agg.displacement_bulk, "first rest in the window"))
+    return "\n".join(lines)

@@ -34,6 +34,7 @@ __all__ = [
     "SettlingAggregate",
     "SettlingComparison",
     "aggregate_settling",
+    "bulk_displacements",
     "centres",
     "displacement_stats",
     "displacements",
@@ -81,6 +82,18 @@ def displacements(run: EngineRun) -> np.ndarray:
     horizontal = d.shape[1] - 1
     d[:, :horizontal] = np.asarray(p.domain.minimum_image(d[:, :horizontal]))
     return np.asarray(np.sqrt((d * d).sum(axis=1)) / p.r)
+
+
+def bulk_displacements(run: EngineRun, window: tuple[float, float]) -> np.ndarray:
+    """The displacements of the grains that first came to rest inside ``window``.
+
+    The window bounds the vertical coordinate of the rest centre (``y`` of disks, ``z``
+    of spheres), so the floor layer and the rough top are left out as in the porosity.
+    """
+    d = displacements(run)
+    rest = centres(run.packing) if run.rest_centres is None else np.asarray(run.rest_centres)
+    height = rest[:, -1]
+    return d[(height >= window[0]) & (height <= window[1])]
 
 
 @dataclass(frozen=True)
@@ -135,7 +148,8 @@ class SettlingComparison:
 
     Porosities are of one ``window`` common to the three packs (the rule's exact, the
     engine packs' by union); ``displacement`` summarises how far the collective pack's
-    grains moved after they first came to rest.
+    grains moved after they first came to rest, ``displacement_bulk`` the same for the
+    grains that first came to rest inside the window (`bulk_displacements`).
     """
 
     seed: int
@@ -154,6 +168,7 @@ class SettlingComparison:
     seconds_frozen: float
     seconds_collective: float
     displacement: DisplacementStats
+    displacement_bulk: DisplacementStats
 
     @property
     def collective_minus_native(self) -> float:
@@ -174,11 +189,16 @@ class SettlingComparison:
         """A flat, JSON-serialisable record (the CSV row)."""
         d = asdict(self)
         d.pop("displacement")
+        d.pop("displacement_bulk")
         d["window_y0"], d["window_y1"] = d.pop("window")
         d["freeze_depth"] = None if math.isinf(self.freeze_depth) else self.freeze_depth
         for name in ("collective_minus_native", "collective_minus_frozen", "frozen_minus_native"):
             d[name] = getattr(self, name)
-        return {**d, **self.displacement.to_dict("displacement_")}
+        return {
+            **d,
+            **self.displacement.to_dict("displacement_"),
+            **self.displacement_bulk.to_dict("displacement_bulk_"),
+        }
 
 
 def _window3(a: Packing, b: Packing, c: Packing) -> tuple[float, float]:
@@ -228,6 +248,7 @@ def compare_settling(
         seconds_frozen=frozen.seconds,
         seconds_collective=collective.seconds,
         displacement=displacement_stats(displacements(collective)),
+        displacement_bulk=displacement_stats(bulk_displacements(collective, w)),
     )
 
 
@@ -282,7 +303,8 @@ class SettlingAggregate:
 
     Each ``*_mean`` difference has its standard deviation over seeds and Student-t
     interval at ``confidence`` (None for one seed); ``displacement`` pools the
-    displacements of every grain of every seed.
+    displacements of every grain of every seed, ``displacement_bulk`` (None unless given)
+    those of the grains that first came to rest in each seed's window.
     """
 
     n_seeds: int
@@ -296,6 +318,7 @@ class SettlingAggregate:
     unsettled_collective: int
     seconds_collective: float
     displacement: DisplacementStats
+    displacement_bulk: DisplacementStats | None = None
 
     def to_dict(self) -> dict[str, object]:
         """A flat, JSON-serialisable record."""
@@ -312,13 +335,17 @@ class SettlingAggregate:
                       f"{name}_ci_high": hi})  # fmt: skip
         d["unsettled_collective"] = self.unsettled_collective
         d["seconds_collective"] = self.seconds_collective
-        return {**d, **self.displacement.to_dict("displacement_")}
+        d.update(self.displacement.to_dict("displacement_"))
+        if self.displacement_bulk is not None:
+            d.update(self.displacement_bulk.to_dict("displacement_bulk_"))
+        return d
 
 
 def aggregate_settling(
     rows: Sequence[SettlingComparison],
     displacement_arrays: Sequence[np.ndarray],
     *,
+    bulk_arrays: Sequence[np.ndarray] | None = None,
     confidence: float = 0.95,
 ) -> SettlingAggregate:
     """Aggregate the comparisons of several seeds (see `SettlingAggregate`)."""
@@ -342,4 +369,7 @@ def aggregate_settling(
         unsettled_collective=int(sum(row.unsettled_collective for row in rows)),
         seconds_collective=float(sum(row.seconds_collective for row in rows)),
         displacement=displacement_stats(np.concatenate(list(displacement_arrays))),
+        displacement_bulk=None
+        if bulk_arrays is None
+        else displacement_stats(np.concatenate(list(bulk_arrays))),
     )

@@ -8,7 +8,8 @@ one window common to them (`porepack.study.settling`). Writes, into --out:
 
     results.csv        one row per (s, seed, freeze depth): porosities, differences,
                        displacement statistics (every field of SettlingComparison)
-    displacements.npz  every grain's displacement in radii, key "s<s>_seed<k>_depth<D>"
+    displacements.npz  every grain's displacement in radii, key "s<s>_seed<k>_depth<D>",
+                       and the height where it first rested, key "..._rest_height"
     summary.json       per (s, depth): mean differences with 95% Student-t intervals over
                        seeds and the pooled displacement statistics
     displacement.png   distribution of displacements (complementary CDF) per s and depth
@@ -101,7 +102,7 @@ def one_stream(job: tuple[int, str, float, int, list[float], float, float]) -> l
             except InputError as exc:  # no common bulk window: the seed is left out
                 print(f"s {s:g} seed {seed} depth {depth:g} left out: {exc}", flush=True)
                 continue
-            out.append((s, depth, row, displacements(run)))
+            out.append((s, depth, row, displacements(run), run.rest_centres[:, -1]))
     return out
 
 
@@ -127,20 +128,26 @@ def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
     """Write every output from the streams done so far (seeds first, so a stopped run
     leaves complete blocks of fewer seeds)."""
     args.out.mkdir(parents=True, exist_ok=True)
-    rows = [{"s": s, **row.to_dict()} for s, _, row, _ in results]
+    rows = [{"s": s, **row.to_dict()} for s, _, row, _, _ in results]
     with open(args.out / "results.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    arrays = {f"s{s:g}_seed{row.seed}_depth{depth:g}": d for s, depth, row, d in results}
-    np.savez_compressed(args.out / "displacements.npz", **arrays)
+    arrays = {f"s{s:g}_seed{row.seed}_depth{depth:g}": d for s, depth, row, d, _ in results}
+    heights = {
+        f"s{s:g}_seed{row.seed}_depth{depth:g}_rest_height": h for s, depth, row, _, h in results
+    }
+    np.savez_compressed(args.out / "displacements.npz", **arrays, **heights)
     blocks = []
     for s in args.s:
         for depth in args.depths:
-            sel = [(row, d) for s2, d2, row, d in results if s2 == s and d2 == depth]
+            sel = [(row, d, h) for s2, d2, row, d, h in results if s2 == s and d2 == depth]
             if not sel:
                 continue
-            agg = aggregate_settling([r for r, _ in sel], [d for _, d in sel])
+            bulk = [d[(h >= r.window[0]) & (h <= r.window[1])] for r, d, h in sel]
+            agg = aggregate_settling(
+                [r for r, _, _ in sel], [d for _, d, _ in sel], bulk_arrays=bulk
+            )
             blocks.append({"s": s, "freeze_depth": depth, **agg.to_dict()})
     command = " ".join(["python validation/collective/study.py", *args.argv])
     summary = {
