@@ -67,7 +67,7 @@ def test_config_rejects_bad_settle_and_freeze_depth(params, fragment):
 
 def test_config_defaults_and_record():
     cfg = PymunkConfig()
-    assert (cfg.settle, cfg.freeze_depth) == ("frozen", 4.0)
+    assert (cfg.settle, cfg.freeze_depth) == ("frozen", 1.0)
     d = PymunkConfig(settle="collective", freeze_depth=math.inf).to_dict()
     assert d["settle"] == "collective" and d["freeze_depth"] is None
     json.dumps(d)

@@ -56,7 +56,7 @@ def add_settle_options(group: Any, number: Any) -> None:
         default=None,
         metavar="D",
         help="with --settle collective: freeze grains D largest diameters below the "
-        "surface (> 0, or inf; default 4)",
+        "surface (> 0, or inf; default 1)",
     )
 
 

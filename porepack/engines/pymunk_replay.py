@@ -145,7 +145,7 @@ class PymunkConfig:
     contact_gap: float = 2e-3
     band_depth: float = 3.0
     settle: str = "frozen"
-    freeze_depth: float = 4.0
+    freeze_depth: float = 1.0
 
     def __post_init__(self) -> None:
         if self.settle not in SETTLE_MODES:
