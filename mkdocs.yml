@@ -31,6 +31,7 @@ nav:
   - Design:
       - Architecture: architecture.md
       - "Spheres: the 3D rule (design)": spheres-design.md
+      - "Spheres through Bullet (design)": engine3d-design.md
   - Reference:
       - Command line: reference/cli.md
       - Python API: reference/api.md
