@@ -25,7 +25,9 @@ if TYPE_CHECKING:
 
 __all__ = ["ENGINE_OPTIONS", "add_validate", "cmd_validate", "format_table", "parse_seeds"]
 
-#: Engine parameter options: option name -> (PymunkConfig field, type name, help).
+#: Engine parameter options: option name -> (config field, type name, help). Most are
+#: fields of PymunkConfig; --rolling-friction, --erp and --rest-move are BulletConfig's
+#: (an engine given a parameter it lacks says so).
 ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
     "--friction": ("friction", "float", "Coulomb friction of every contact (finite, >= 0)"),
     "--elasticity": ("elasticity", "float", "restitution in [0, 1]"),
@@ -38,7 +40,13 @@ ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
     "--rest-time": ("rest_time", "float", "time a disk must stay quiet to be at rest"),
     "--max-time": ("max_time", "float", "a disk still moving after this is frozen"),
     "--band-depth": ("band_depth", "float", "keep settled disks this many d_max deep"),
+    "--rolling-friction": ("rolling_friction", "float", "bullet: rolling resistance, in rbar"),
+    "--erp": ("erp", "float", "bullet: fraction of a penetration corrected per step"),
+    "--rest-move": ("rest_move", "float", "bullet: a sphere still within this many radii"),
 }
+
+#: The grains each physics engine replays: 2 (disks on a strip) or 3 (spheres in a box).
+ENGINE_DIMS: dict[str, int] = {"pymunk": 2, "bullet": 3}
 
 _SEED_LIMIT = 10_000
 
@@ -90,8 +98,8 @@ _COLUMNS = (
 )
 
 
-def format_table(rows: Sequence[SeedComparison], agg: Aggregate) -> str:
-    """The text table: one row a seed, then the aggregate lines."""
+def format_table(rows: Sequence[SeedComparison], agg: Aggregate, *, grains: str = "disks") -> str:
+    """The text table: one row a seed, then the aggregate lines (``grains`` per second)."""
     records = [row.to_dict() for row in rows]
     cells = [[fmt.format(rec[key]) for key, _, fmt in _COLUMNS] for rec in records]
     heads = [head for _, head, _ in _COLUMNS]
@@ -119,7 +127,7 @@ def format_table(rows: Sequence[SeedComparison], agg: Aggregate) -> str:
         f"union vs exact on the native packs: at most {agg.union_bias_max:.1e}; prefix "
         f"min {agg.prefix_min}, median {agg.prefix_median:g}; overlap max "
         f"{agg.overlap_max:.1e}, median {agg.overlap_median:.1e}; unsettled {agg.unsettled}",
-        f"disks per second: native {native_rate:.0f}, engine {engine_rate:.0f}",
+        f"{grains} per second: native {native_rate:.0f}, engine {engine_rate:.0f}",
     ]
     return "\n".join(lines)
 
@@ -159,9 +167,19 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
         ),
     )
     p.add_argument(
-        "--engine", required=True, metavar="NAME", help="physics engine (known: pymunk)"
+        "--engine",
+        required=True,
+        metavar="NAME",
+        help="physics engine: pymunk (disks) or bullet (spheres, with --dim 3)",
     )
-    psd = p.add_argument_group("size distribution and strip")
+    psd = p.add_argument_group("size distribution and strip (a box with --dim 3)")
+    psd.add_argument(
+        "--dim",
+        type=int,
+        choices=(2, 3),
+        default=2,
+        help="2: disks on a strip (default); 3: spheres in a periodic box of side --width",
+    )
     psd.add_argument(
         "--mu", type=common.positive_float, required=True, help="mean radius mu (> 0)"
     )
@@ -169,7 +187,9 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
         "--sigma", type=common.nonnegative_float, required=True, help="standard deviation (>= 0)"
     )
     psd.add_argument("--law", choices=common.LAWS, default="weighted-normal", help="radius law")
-    psd.add_argument("--width", type=common.positive_float, required=True, help="strip width L")
+    psd.add_argument(
+        "--width", type=common.positive_float, required=True, help="strip width L (box side)"
+    )
     psd.add_argument("--height", type=common.positive_float, required=True, help="target height")
     psd.add_argument(
         "--boundary", choices=common.BOUNDARIES, default="periodic", help="side boundary"
@@ -215,6 +235,11 @@ def _engine(args: argparse.Namespace) -> Engine:
     engine = get_engine(args.engine, **params)
     if engine.name == "native":
         raise InputError("--engine native compares the rule with itself; use --engine pymunk")
+    dim = ENGINE_DIMS.get(engine.name, 2)
+    if dim != args.dim:
+        fix = "add --dim 3" if dim == 3 else "drop --dim 3 (or use --engine bullet)"
+        grains = "spheres" if dim == 3 else "disks"
+        raise InputError(f"--engine {engine.name} replays {grains} (dim {dim}); {fix}")
     return engine
 
 
@@ -225,6 +250,11 @@ def _check_validate_args(args: argparse.Namespace) -> float:
 
     area_tol = DEFAULT_AREA_TOL if args.area_tol is None else args.area_tol
     quad_segs_for(area_tol)
+    if args.dim == 3 and args.boundary != "periodic":
+        raise InputError(
+            f"--boundary {args.boundary} cannot be used with --dim 3 (a box of spheres is "
+            "periodic in x and y); drop --boundary"
+        )
     if not 0.0 < args.confidence < 1.0:
         raise InputError(f"--confidence must lie in (0, 1) (got {args.confidence:g})")
     if args.window is not None and args.window[1] > args.height:
@@ -232,7 +262,7 @@ def _check_validate_args(args: argparse.Namespace) -> float:
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "
             "the packs end there, choose Y1 <= height"
         )
-    require("shapely")
+    require("shapely" if args.dim == 2 else "pybullet")
     return area_tol
 
 
@@ -249,8 +279,13 @@ def _replay_seed(
     return row, native, other
 
 
-def _write_seed(folder: Path, row: SeedComparison, native: EngineRun, other: EngineRun) -> None:
-    """Write the two packs of one seed into ``folder``/native and ``folder``/<engine>."""
+def _write_seed(
+    folder: Path, row: SeedComparison, native: EngineRun, other: EngineRun, *, plot: bool
+) -> None:
+    """Write the two packs of one seed into ``folder``/native and ``folder``/<engine>.
+
+    Packs of spheres also get a vertical section and a top view each (unless not ``plot``).
+    """
     from porepack.io.comparison import write_pack
 
     write_pack(
@@ -261,6 +296,12 @@ def _write_seed(folder: Path, row: SeedComparison, native: EngineRun, other: Eng
         folder / other.engine, other, window=row.window, porosity=row.phi_engine_union,
         porosity_union=row.phi_engine_union,
     )  # fmt: skip
+    if plot and native.packing.dim == 3:
+        from porepack.viz.spheres import plot_section, plot_top_view
+
+        for name, run in (("native", native), (other.engine, other)):
+            plot_section(run.packing, folder / name / "section.png", window=row.window)
+            plot_top_view(run.packing, folder / name / "top.png")
 
 
 def _validation_record(
@@ -287,6 +328,7 @@ def _validation_record(
         "law": args.law,
         "mu": args.mu,
         "sigma": args.sigma,
+        "dim": args.dim,
         "width": args.width,
         "height": args.height,
         "boundary": args.boundary,
@@ -301,7 +343,7 @@ def _validation_record(
 
 def cmd_validate(args: argparse.Namespace) -> int:
     """Run ``porepack validate`` (see the module docstring)."""
-    from porepack.domain import Strip
+    from porepack.domain import Box, Strip
     from porepack.io.atomic import OutputFolder
     from porepack.io.comparison import write_comparison_csv
     from porepack.io.jsonfiles import write_json
@@ -311,8 +353,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     engine = _engine(args)
     area_tol = _check_validate_args(args)
-    psd = make_psd(args.law, args.mu, args.sigma)
-    domain = Strip(args.width, args.boundary)
+    psd = make_psd(args.law, args.mu, args.sigma, weight_exponent=args.dim)
+    domain = Box(args.width) if args.dim == 3 else Strip(args.width, args.boundary)
     domain.check_width(2.0 * psd.rmax)
 
     rows: list[SeedComparison] = []
@@ -324,7 +366,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
             for seed in bar:
                 stream = ParticleStream(seed, psd, domain)
                 row, native, other = _replay_seed(engine, stream, args, area_tol)
-                _write_seed(stage / f"seed-{seed}", row, native, other)
+                _write_seed(stage / f"seed-{seed}", row, native, other, plot=not args.no_plot)
                 rows.append(row)
                 first = first or (native, other)
                 bar.set_postfix(diff=f"{row.difference:+.4f}", prefix=row.prefix)
@@ -336,6 +378,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
             plot_comparison(stage / "comparison.png", first[0], first[1], rows)
         write_json(stage / "comparison.json", record)
-    text = f"{format_table(rows, agg)}\n-> {args.out}"
+    grains = "spheres" if args.dim == 3 else "disks"
+    text = f"{format_table(rows, agg, grains=grains)}\n-> {args.out}"
     common.emit(args, text, {**record, "out": str(args.out)})
     return common.EXIT_OK

@@ -3,11 +3,12 @@
 An engine replays a `porepack.stream.ParticleStream` on its domain (same x, same radii, same
 order, same stop rule) and returns an `EngineRun`: the `porepack.packing.Packing` it built
 plus what the engine measured on the way. The native rule engine (`NativeEngine`) is the
-product; physics engines (``"pymunk"``, in `porepack.engines.pymunk_replay`) replay the
-same streams with rigid-body mechanics so the two can be compared.
+product; physics engines (``"pymunk"`` for disks, in `porepack.engines.pymunk_replay`, and
+``"bullet"`` for spheres, in `porepack.engines.bullet_replay`) replay the same streams with
+rigid-body mechanics so the two can be compared.
 
 Engines are looked up by name in `ENGINES`; a physics engine's module is imported only
-when it is asked for, so this module never imports pymunk.
+when it is asked for, so this module never imports pymunk or pybullet.
 
 Examples
 --------
@@ -45,8 +46,17 @@ def _pymunk(**params: Any) -> Engine:
     return module.PymunkEngine.from_params(**params)  # type: ignore[no-any-return]
 
 
+def _bullet(**params: Any) -> Engine:
+    module = importlib.import_module("porepack.engines.bullet_replay")
+    return module.BulletEngine.from_params(**params)  # type: ignore[no-any-return]
+
+
 #: Engine factories by name; each takes the engine's parameters as keywords.
-ENGINES: dict[str, Callable[..., Engine]] = {"native": _native, "pymunk": _pymunk}
+ENGINES: dict[str, Callable[..., Engine]] = {
+    "native": _native,
+    "pymunk": _pymunk,
+    "bullet": _bullet,
+}
 
 
 def engine_names() -> tuple[str, ...]:
@@ -68,7 +78,7 @@ def get_engine(name: str, **params: Any) -> Engine:
     >>> get_engine("box2d")
     Traceback (most recent call last):
     ...
-    porepack.errors.InputError: unknown engine 'box2d'; known engines: native, pymunk
+    porepack.errors.InputError: unknown engine 'box2d'; known engines: native, pymunk, bullet
     """
     factory = ENGINES.get(name)
     if factory is None:

@@ -8,6 +8,8 @@ A ``porepack validate`` output folder holds::
                           and porosity native against engine for all seeds
     seed-<k>/native/      packing.csv, packing.json of the native pack (as `simulate` writes)
     seed-<k>/<engine>/    the same for the engine's pack
+                          (spheres, --dim 3: each pack folder also holds section.png and
+                          top.png, a vertical section and a top view)
 
 The folder is a `porepack.io.atomic.OutputFolder` (written completely or not at all);
 the figure is drawn by `porepack.viz.compare.plot_comparison` and the printed table by
@@ -38,6 +40,13 @@ def write_comparison_csv(
     write_csv(path, records)
 
 
+def _method(run: EngineRun) -> str:
+    """How the porosity written with a pack was measured."""
+    if run.engine == "native":
+        return "exact"
+    return "caps-minus-lenses" if run.packing.dim == 3 else "shapely-union"
+
+
 def write_pack(
     folder: Path,
     run: EngineRun,
@@ -50,14 +59,16 @@ def write_pack(
     """Write one pack as ``packing.csv`` and ``packing.json`` into ``folder``.
 
     ``porosity`` is the exact band porosity for the native pack and the union porosity
-    for an engine pack (whose disks may overlap); ``porosity_method`` says which.
+    for an engine pack (whose grains may overlap: the shapely union of disks, or caps
+    minus lenses for spheres); ``porosity_method`` says which. Packs of spheres in a
+    ``validate --dim 3`` folder also hold ``section.png`` and ``top.png``.
     """
     folder.mkdir(parents=True, exist_ok=True)
     write_packing_csv(folder / CSV_NAME, run.packing)
     info = {k: v for k, v in run.info.items() if not isinstance(v, np.ndarray) or v.size < 64}
     record = {
         "engine": run.engine,
-        "porosity_method": "exact" if run.engine == "native" else "shapely-union",
+        "porosity_method": _method(run),
         "porosity_union": porosity_union,
         "unsettled": run.unsettled.tolist(),
         "engine_info": info,

@@ -89,9 +89,7 @@ def lens_volume(r1: float, r2: float, d: float) -> float:
     return math.pi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * (r1 - r2) ** 2) / (12.0 * d)
 
 
-def _lens_z_range(
-    h: float, dz: float, r1: float, r2: float
-) -> tuple[float, float, list[float]]:
+def _lens_z_range(h: float, dz: float, r1: float, r2: float) -> tuple[float, float, list[float]]:
     """z range of a proper lens (sphere 1 at height 0, sphere 2 at ``dz``) and its kinks."""
     d = math.hypot(h, dz)
     # intersection circle: centre at distance t from centre 1 along the axis, radius rho

@@ -2,10 +2,11 @@
 
 For one seed (`compare_seed`): the porosity of the native pack (exact, and via the shapely
 union), of the engine pack (via the union, so overlaps the engine allows are not counted
-twice), all in one window common to both packs; how many leading disks the two packs place
-at the same spot (within ``prefix_tol`` of the radius) before they first diverge, and the
-position error over that prefix; the engine's worst and median overlap; the disks that did
-not come to rest; the run time of each engine.
+twice; for spheres the "union" is caps minus exact lens volumes,
+`porepack.measure.overlaps3d`), all in one window common to both packs; how many leading
+disks the two packs place at the same spot (within ``prefix_tol`` of the radius) before
+they first diverge, and the position error over that prefix; the engine's worst and
+median overlap; the disks that did not come to rest; the run time of each engine.
 
 Over seeds (`aggregate`): the mean porosity difference engine - native with a Student-t
 confidence interval, so a user sees whether the rule is statistically indistinguishable
@@ -26,6 +27,7 @@ from porepack.engines import Engine, EngineRun, NativeEngine
 from porepack.engines.native.invariants import overlaps
 from porepack.errors import InputError
 from porepack.measure import default_window, porosity
+from porepack.measure.overlaps3d import union_slab_porosity
 from porepack.measure.union import DEFAULT_AREA_TOL, union_porosity
 from porepack.packing import Packing
 from porepack.stream import ParticleStream
@@ -40,6 +42,7 @@ __all__ = [
     "compare_seed",
     "displacement",
     "prefix_agreement",
+    "union_porosity_of",
 ]
 
 #: Two packs place a disk "at the same spot" when the centres differ by less than this
@@ -50,12 +53,36 @@ PREFIX_TOL = 0.01
 def displacement(a: Packing, b: Packing) -> np.ndarray:
     """Distance between the positions of disk ``i`` in ``a`` and in ``b``, over its radius.
 
-    Over the first ``min(a.n, b.n)`` disks (both packs are in stream order); x differences
-    use the minimum image.
+    Over the first ``min(a.n, b.n)`` grains (both packs are in stream order); x differences
+    (and y differences of spheres) use the minimum image.
     """
     m = min(a.n, b.n)
+    if a.z is not None and b.z is not None:
+        box = a.domain
+        d = np.c_[
+            box.minimum_image(b.x[:m] - a.x[:m]),
+            box.minimum_image(b.y[:m] - a.y[:m]),
+            b.z[:m] - a.z[:m],
+        ]
+        return np.asarray(np.linalg.norm(d, axis=1) / a.r[:m])
     dx = a.strip.minimum_image(b.x[:m] - a.x[:m])
     return np.hypot(dx, b.y[:m] - a.y[:m]) / a.r[:m]
+
+
+def union_porosity_of(
+    packing: Packing, window: tuple[float, float], *, area_tol: float = DEFAULT_AREA_TOL
+) -> float:
+    """Porosity of a pack whose grains may overlap, each overlap counted once.
+
+    Disks: the shapely union area (`porepack.measure.union.union_porosity`, polygon
+    tolerance ``area_tol``). Spheres: caps minus the exact lens volumes of overlapping
+    pairs (`porepack.measure.overlaps3d.union_slab_porosity`; ``area_tol`` unused).
+    """
+    if packing.z is not None:
+        return union_slab_porosity(
+            packing.x, packing.y, packing.z, packing.r, width=packing.width, window=window
+        )
+    return union_porosity(packing, window, area_tol=area_tol)
 
 
 def prefix_agreement(a: Packing, b: Packing, tol: float = PREFIX_TOL) -> tuple[int, float, float]:
@@ -162,8 +189,8 @@ def compare_runs(
         n_engine=b.n,
         window=w,
         phi_native=porosity(a, w),
-        phi_native_union=union_porosity(a, w, area_tol=area_tol),
-        phi_engine_union=union_porosity(b, w, area_tol=area_tol),
+        phi_native_union=union_porosity_of(a, w, area_tol=area_tol),
+        phi_engine_union=union_porosity_of(b, w, area_tol=area_tol),
         prefix=prefix,
         prefix_error_max=worst,
         prefix_error_mean=mean,
