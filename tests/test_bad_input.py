@@ -116,6 +116,10 @@ VALIDATE = [
     "--height",
     "900",
 ]
+VALIDATE3 = [
+    "validate", "--engine", "bullet", "--dim", "3", "--mu", "1", "--sigma", "0.2",
+    "--width", "12", "--height", "16",
+]  # fmt: skip
 
 STRESS = ["stress", "--streams", "2", "--disks", "50"]
 
@@ -449,6 +453,26 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "validate-width-narrow",
         lambda tmp: [*replace(VALIDATE, "--width", "100"), "--out", out_of(tmp)],
         "4 largest diameters",
+    ),
+    (
+        "validate-bullet-without-dim",
+        lambda tmp: [*replace(VALIDATE, "--engine", "bullet"), "--out", out_of(tmp)],
+        "add --dim 3",
+    ),
+    (
+        "validate-pymunk-dim3",
+        lambda tmp: [*VALIDATE, "--dim", "3", "--out", out_of(tmp)],
+        "replays disks",
+    ),
+    (
+        "validate-bullet-erp-zero",
+        lambda tmp: [*VALIDATE3, "--erp", "0", "--out", out_of(tmp)],
+        "erp",
+    ),
+    (
+        "validate-dim3-walls",
+        lambda tmp: [*VALIDATE3, "--boundary", "walls", "--out", out_of(tmp)],
+        "cannot be used with --dim 3",
     ),
     # export
     (

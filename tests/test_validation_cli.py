@@ -95,7 +95,7 @@ def test_engine_parameters_reach_the_engine(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("extra", "fragment"),
     [
-        (["--engine", "box2d"], "unknown engine 'box2d'; known engines: native, pymunk"),
+        (["--engine", "box2d"], "unknown engine 'box2d'; known engines: native, pymunk, bullet"),
         (["--dt", "0"], "dt = 0.0 is invalid; give a time step dt > 0"),
         (["--friction", "-1"], "friction = -1.0 is invalid"),
         (["--friction", "inf"], "friction = inf is invalid"),

@@ -29,7 +29,8 @@ the result), so the number of bodies, and the cost of a step, stay flat as the p
 Collective settling (``settle="collective"``): settled spheres stay dynamic, so each new
 sphere lands on a pack that can respond; a dynamic sphere whose top lies more than
 ``freeze_depth`` largest diameters below the lowest column top is frozen. A new sphere is
-at rest when it and every dynamic sphere have kept still for ``rest_time``. Ghosts of
+at rest when it has kept still for ``rest_time`` and every dynamic sphere has stayed within
+``pack_rest_move`` radii of one point meanwhile. Ghosts of
 dynamic spheres are static copies moved to follow their sphere every ``dt``: across a seam
 each of two dynamic spheres meets the other's ghost, held still for one ``dt``.
 `EngineRun.rest_centres` holds each sphere's centre when it first came to rest.
@@ -137,20 +138,21 @@ class BulletConfig:
     """
 
     friction: float = 1.0
-    rolling_friction: float = 0.1
+    rolling_friction: float = 0.01
     damping: float = 0.5
     dt: float = 0.1
-    substeps: int = 1
+    substeps: int = 2
     iterations: int = 10
-    erp: float = 0.8
-    rest_move: float = 5e-3
-    rest_time: float = 1.5
+    erp: float = 0.5
+    rest_move: float = 3e-3
+    rest_time: float = 1.0
     max_time: float = 100.0
     start_gap: float = 1e-3
     contact_gap: float = 1e-2
     band_depth: float = 2.0
     settle: Settle = "frozen"
     freeze_depth: float = 1.0
+    pack_rest_move: float = 0.01
 
     def __post_init__(self) -> None:
         def check(name: str, ok: Callable[[float], bool], rule: str) -> None:
@@ -172,6 +174,7 @@ class BulletConfig:
         check("contact_gap", lambda v: finite(v) and v >= 0, "give a contact gap >= 0")
         check("band_depth", lambda v: v >= 1, "give a band depth >= 1 (or inf)")
         check("freeze_depth", lambda v: finite(v) and v > 0, "give a finite freeze depth > 0")
+        check("pack_rest_move", lambda v: finite(v) and v > 0, "give a pack rest move > 0")
         for name in ("substeps", "iterations"):
             check_integer(f"bullet parameter {name}", getattr(self, name), low=1)
         if self.settle not in SETTLE_MODES:
@@ -424,7 +427,7 @@ class _Scene:
             centre, orn = pb.getBasePositionAndOrientation(b.ids[0], physicsClientId=cid)
             c = self._wrap(b.ids[0], centre, orn)
             self.pos[i] = c
-            if _moved(c, anchors[i], w) >= self.cfg.rest_move * self.rad[i]:
+            if _moved(c, anchors[i], w) >= self.cfg.pack_rest_move * self.rad[i]:
                 still = False
             offsets = _offsets(c[0], c[1], self.rad[i] + 3.0 * self.rmax, w)
             if offsets != b.offsets:

@@ -1,0 +1,252 @@
+"""The Bullet cross-check campaign: the sphere rule against mechanics over a grid of PSDs.
+
+For every relative width s = sigma/mu in GRID (mu = 1), SEEDS streams of spheres are
+replayed by the native rule and by the Bullet engine with its default parameters, and
+compared (`porepack.study.compare`: native porosity exact, Bullet porosity by caps minus
+lenses, in the bulk window common to both packs). The box side is the smallest allowed,
+4 d_max rounded up (at least 12), the target height 16. Sensitivity blocks repeat s = 0.2
+with other damping rates, friction and rolling friction (the time step is varied by
+benchmarks/bench_engine3d.py); the block "test" is the geometry of the regression test in
+tests/test_validation_bullet.py (s = 0.1, box 10, height 14), whose spread sets that
+test's tolerance. Writes, next to this file:
+
+    results.csv     one row per (block, s, seed): every field of SeedComparison
+    summary.json    per (block, s): the aggregate (mean difference, 95% CI, ...)
+    difference.png  mean porosity difference Bullet - native with its CI against s
+    porosity.png    porosity native against Bullet, every seed of the default block
+
+Regenerate (the full campaign, 30 seeds per s and 12 per sensitivity block: about 300
+packs, 1.5 to 2 hours on two free cores)::
+
+    python validation/engine3d/campaign.py --jobs 2
+
+``--seeds N``, ``--sensitivity-seeds N`` and ``--test-seeds N`` run fewer seeds;
+``--summary-only`` rebuilds summary.json and the figures from results.csv (rows are
+appended as packs finish, so an interrupted run keeps what it did).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from porepack.domain import Box
+from porepack.engines.bullet_replay import BulletConfig, BulletEngine
+from porepack.io.jsonfiles import write_json
+from porepack.psd import WeightedNormalPSD
+from porepack.stream import ParticleStream
+from porepack.study.compare import SeedComparison, aggregate, compare_seed
+from porepack.study.executors import LocalExecutor
+
+HERE = Path(__file__).resolve().parent
+MU = 1.0
+#: target height, in units of mu; the box side is `width(s)`
+HEIGHT = 16.0
+GRID = (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35)
+SEEDS = 30
+SENSITIVITY_SEEDS = 12
+TEST_SEEDS = 12
+#: (block name, s values, seeds, config overrides, width or None for width(s), height)
+Block = tuple[str, tuple[float, ...], int, dict[str, Any], float | None, float]
+#: (block name, config overrides) of the sensitivity blocks, all at s = 0.2
+SENSITIVITY: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("damping=0.2", {"damping": 0.2}),
+    ("damping=1.5", {"damping": 1.5}),
+    ("friction=0.5", {"friction": 0.5}),
+    ("rolling=0", {"rolling_friction": 0.0}),
+    ("rolling=0.03", {"rolling_friction": 0.03}),
+)
+
+
+def width(s: float) -> float:
+    """The box side at ``s``: the smallest allowed (4 d_max, rounded up), at least 12."""
+    return max(12.0, float(math.ceil(4.0 * 2.0 * MU * (1.0 + 2.0 * s))))
+
+
+def blocks(seeds: int, sensitivity_seeds: int, test_seeds: int) -> list[Block]:
+    return [
+        ("default", GRID, seeds, {}, None, HEIGHT),
+        ("test", (0.1,), test_seeds, {}, 10.0, 14.0),
+        *((name, (0.2,), sensitivity_seeds, over, None, HEIGHT) for name, over in SENSITIVITY),
+    ]
+
+
+def run_job(job: tuple[str, float, int, dict[str, Any], float, float]) -> dict[str, Any]:
+    """One pack of one block: the comparison row."""
+    name, s, seed, over, side, height = job
+    engine = BulletEngine(BulletConfig(**over))
+    psd = WeightedNormalPSD(MU, s * MU, weight_exponent=3)
+    stream = ParticleStream(seed, psd, Box(side))
+    c, _, _ = compare_seed(stream, engine, height=height)
+    info = {"block": name, "s": s, "mu": MU, "sigma": s * MU, "width": side, "height": height}
+    return {**info, **c.to_dict()}
+
+
+COMMAND = "python validation/engine3d/campaign.py --jobs 2"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawTextHelpFormatter
+    )
+    ap.add_argument("--seeds", type=int, default=SEEDS, help="seeds per s of the default block")
+    ap.add_argument("--sensitivity-seeds", type=int, default=SENSITIVITY_SEEDS)
+    ap.add_argument("--test-seeds", type=int, default=TEST_SEEDS)
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes")
+    ap.add_argument("--out", type=Path, default=HERE)
+    ap.add_argument("--no-sensitivity", action="store_true")
+    ap.add_argument("--summary-only", action="store_true", help="rebuild from results.csv")
+    args = ap.parse_args()
+    plan = blocks(args.seeds, args.sensitivity_seeds, args.test_seeds)
+    if args.no_sensitivity:
+        plan = plan[:1]
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / "results.csv"
+    start = time.perf_counter()
+    if not args.summary_only:
+        from tqdm import tqdm
+
+        jobs = [
+            (name, s, seed, over, width(s) if w is None else w, h)
+            for name, ss, n, over, w, h in plan
+            for s in ss
+            for seed in range(n)
+        ]
+        # small packs first, so a partial run covers every block
+        jobs.sort(key=lambda j: (j[2], j[0] != "default", j[1]))
+        with open(path, "w", newline="") as fh:
+            writer: csv.DictWriter[str] | None = None
+            done = LocalExecutor(args.jobs).map_unordered(run_job, jobs)
+            for row in tqdm(done, total=len(jobs), desc="campaign", unit="pack"):
+                if writer is None:
+                    writer = csv.DictWriter(fh, fieldnames=list(row))
+                    writer.writeheader()
+                writer.writerow(row)
+                fh.flush()
+    rows = read_rows(path)
+    command = " ".join(["python validation/engine3d/campaign.py", *sys.argv[1:]])
+    summarize(rows, plan, args.out, seconds=time.perf_counter() - start, command=command)
+
+
+def read_rows(path: Path) -> list[dict[str, Any]]:
+    """The rows of results.csv with numbers parsed."""
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    out = []
+    for r in rows:
+        d: dict[str, Any] = {}
+        for k, v in r.items():
+            if k in ("block", "engine"):
+                d[k] = v
+            elif k in ("seed", "n_native", "n_engine", "prefix", "unsettled"):
+                d[k] = int(v)
+            else:
+                d[k] = float(v)
+        out.append(d)
+    return out
+
+
+def comparison(row: dict[str, Any]) -> SeedComparison:
+    """The SeedComparison a CSV row was written from."""
+    keep = {k: v for k, v in row.items() if k in SeedComparison.__dataclass_fields__}
+    keep["window"] = (row["window_y0"], row["window_y1"])
+    return SeedComparison(**keep)
+
+
+def _block_order(item: tuple[tuple[str, float], Any]) -> tuple[bool, str, float]:
+    (name, s), _ = item
+    return name != "default", name, s
+
+
+def summarize(
+    rows: list[dict[str, Any]], plan: list[Block], out: Path, seconds: float, command: str
+) -> None:
+    groups: dict[tuple[str, float], list[SeedComparison]] = {}
+    for r in sorted(rows, key=lambda r: (r["block"], r["s"], r["seed"])):
+        groups.setdefault((r["block"], r["s"]), []).append(comparison(r))
+    overrides = {b[0]: b[3] for b in plan}
+    sides = {(r["block"], r["s"]): (r["width"], r["height"]) for r in rows}
+    summary = {
+        "command": command,
+        "full_campaign": COMMAND,
+        "mu": MU,
+        "default_config": BulletConfig().to_dict(),
+        "seconds": seconds,
+        "rows": len(rows),
+        "blocks": [
+            {
+                "block": name,
+                "s": s,
+                "overrides": overrides.get(name, {}),
+                "width": sides[(name, s)][0],
+                "height": sides[(name, s)][1],
+                "engine_spheres_per_second": sum(c.n_engine for c in cs)
+                / sum(c.seconds_engine for c in cs),
+                **aggregate(cs).to_dict(),
+            }
+            for (name, s), cs in sorted(groups.items(), key=_block_order)
+        ],
+    }
+    write_json(out / "summary.json", summary)
+    figures(summary, rows, out)
+
+
+def figures(summary: dict[str, Any], rows: list[dict[str, Any]], out: Path) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    base = [b for b in summary["blocks"] if b["block"] == "default"]
+    s = np.array([b["s"] for b in base])
+    m = np.array([b["difference_mean"] for b in base])
+    lo = np.array([b["ci_low"] if b["ci_low"] is not None else b["difference_mean"] for b in base])
+    hi = np.array(
+        [b["ci_high"] if b["ci_high"] is not None else b["difference_mean"] for b in base]
+    )
+    fig = Figure(figsize=(6.5, 4.2), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.axhline(0.0, color="black", lw=0.8)
+    ax.errorbar(s, m, yerr=[m - lo, hi - m], fmt="o-", capsize=3, label="default parameters")
+    others = [b for b in summary["blocks"] if b["block"] not in ("default", "test")]
+    for k, b in enumerate(others):
+        if b["ci_low"] is not None:
+            ax.errorbar(
+                b["s"] + 0.004 * (k + 1),
+                b["difference_mean"],
+                yerr=[[b["difference_mean"] - b["ci_low"]], [b["ci_high"] - b["difference_mean"]]],
+                fmt="s",
+                capsize=3,
+                label=b["block"],
+            )
+    ax.set_xlabel("sigma / mu")
+    ax.set_ylabel("porosity Bullet - native (95% CI)")
+    ax.legend(fontsize="small", ncol=2)
+    fig.savefig(out / "difference.png", dpi=130)
+
+    fig = Figure(figsize=(5.5, 5.0), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    d = [r for r in rows if r["block"] == "default"]
+    pn = np.array([r["phi_native"] for r in d])
+    pe = np.array([r["phi_engine_union"] for r in d])
+    sc = ax.scatter(pn, pe, c=[r["s"] for r in d], s=12, cmap="viridis")
+    lim = [min(pn.min(), pe.min()) - 0.005, max(pn.max(), pe.max()) + 0.005]
+    ax.plot(lim, lim, color="black", lw=0.8)
+    ax.set_xlim(lim)
+    ax.set_ylim(lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("porosity, native sphere rule (exact)")
+    ax.set_ylabel("porosity, Bullet (caps minus lenses)")
+    fig.colorbar(sc, ax=ax, label="sigma / mu")
+    fig.savefig(out / "porosity.png", dpi=130)
+
+
+if __name__ == "__main__":
+    main()
