@@ -52,7 +52,9 @@ VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
 def flatness(sizes: list[int], seed: int) -> dict[str, Any]:
     psd = WeightedNormalPSD(1.0, 0.2, weight_exponent=3)
     stream = ParticleStream(seed, psd, Box(14.0))
+    cpu = time.process_time()
     run = BulletEngine().replay(stream, height=1e9, max_disks=max(sizes))
+    cpu = time.process_time() - cpu
     clock = np.asarray(run.info["clock"])
     every = int(run.info["clock_every"])
     rate = every / np.diff(np.r_[0.0, clock])
@@ -66,6 +68,7 @@ def flatness(sizes: list[int], seed: int) -> dict[str, Any]:
         "block": every,
         "block_rates": rate.tolist(),
         "overall_rate": run.packing.n / run.seconds,
+        "cpu_rate": run.packing.n / cpu,
         "unsettled": int(run.unsettled.size),
         "unsettled_fraction": run.unsettled.size / run.packing.n,
         "overlap_max": float(ov.max()) if ov.size else 0.0,
@@ -74,7 +77,8 @@ def flatness(sizes: list[int], seed: int) -> dict[str, Any]:
         "steps_per_sphere": run.info["steps"] / run.packing.n,
     }
     print(
-        f"  overall {out['overall_rate']:.1f}/s; last/first block {rate[-1] / rate[0]:.2f}; "
+        f"  overall {out['overall_rate']:.1f}/s wall clock, {out['cpu_rate']:.1f}/s of CPU "
+        f"time; last/first block {rate[-1] / rate[0]:.2f}; "
         f"unsettled {out['unsettled']} ({100 * out['unsettled_fraction']:.2f}%); worst "
         f"overlap {out['overlap_max']:.2e} r; at most {out['max_bodies']} bodies; "
         f"{out['steps_per_sphere']:.0f} Bullet steps a sphere"
