@@ -29,8 +29,8 @@ the result), so the number of bodies, and the cost of a step, stay flat as the p
 Collective settling (``settle="collective"``): settled spheres stay dynamic, so each new
 sphere lands on a pack that can respond; a dynamic sphere whose top lies more than
 ``freeze_depth`` largest diameters below the lowest column top is frozen. A new sphere is
-at rest when it has kept still for ``rest_time`` and every dynamic sphere has stayed within
-``pack_rest_move`` radii of one point meanwhile. Ghosts of
+at rest when it and every dynamic sphere have stayed within ``pack_rest_move`` radii of one
+point for ``rest_time``. Ghosts of
 dynamic spheres are static copies moved to follow their sphere every ``dt``: across a seam
 each of two dynamic spheres meets the other's ghost, held still for one ``dt``.
 `EngineRun.rest_centres` holds each sphere's centre when it first came to rest.
@@ -372,7 +372,8 @@ class _Scene:
         dyn = list(self.dynamic)
         step = pb.stepSimulation
         get_pos = pb.getBasePositionAndOrientation
-        limit = cfg.rest_move * r
+        # on a pack that can respond the sphere rides on its creep: the pack's criterion
+        limit = (cfg.rest_move if cfg.settle == "frozen" else cfg.pack_rest_move) * r
         anchor = (x, y, z)
         anchors = {i: tuple(self.pos[i]) for i in dyn}
         quiet = 0.0

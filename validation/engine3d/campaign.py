@@ -20,7 +20,8 @@ packs, 1.5 to 2 hours on two free cores)::
 
     python validation/engine3d/campaign.py --jobs 2
 
-``--seeds N``, ``--sensitivity-seeds N`` and ``--test-seeds N`` run fewer seeds;
+``--seeds N``, ``--sensitivity-seeds N`` and ``--test-seeds N`` run fewer seeds, and
+``--first-seed K`` appends seeds from K on to an earlier run;
 ``--summary-only`` rebuilds summary.json and the figures from results.csv (rows are
 appended as packs finish, so an interrupted run keeps what it did).
 """
@@ -103,6 +104,10 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=HERE)
     ap.add_argument("--no-sensitivity", action="store_true")
     ap.add_argument("--summary-only", action="store_true", help="rebuild from results.csv")
+    ap.add_argument(
+        "--first-seed", type=int, default=0, help="start every block at this seed and "
+        "append to results.csv (to add seeds to an earlier run)",
+    )  # fmt: skip
     args = ap.parse_args()
     plan = blocks(args.seeds, args.sensitivity_seeds, args.test_seeds)
     if args.no_sensitivity:
@@ -117,17 +122,19 @@ def main() -> None:
             (name, s, seed, over, width(s) if w is None else w, h)
             for name, ss, n, over, w, h in plan
             for s in ss
-            for seed in range(n)
+            for seed in range(args.first_seed, args.first_seed + n)
         ]
         # small packs first, so a partial run covers every block
         jobs.sort(key=lambda j: (j[2], j[0] != "default", j[1]))
-        with open(path, "w", newline="") as fh:
+        append = args.first_seed > 0 and path.exists()
+        with open(path, "a" if append else "w", newline="") as fh:
             writer: csv.DictWriter[str] | None = None
             done = LocalExecutor(args.jobs).map_unordered(run_job, jobs)
             for row in tqdm(done, total=len(jobs), desc="campaign", unit="pack"):
                 if writer is None:
                     writer = csv.DictWriter(fh, fieldnames=list(row))
-                    writer.writeheader()
+                    if not append:
+                        writer.writeheader()
                 writer.writerow(row)
                 fh.flush()
     rows = read_rows(path)
