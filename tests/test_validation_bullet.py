@@ -1,9 +1,12 @@
 """Regression tests of the Bullet engine against the sphere rule, and ``validate --dim 3``.
 
-The tolerance comes from the block "test" of ``python validation/engine3d/campaign.py``:
-the same geometry as below (mu = 1, s = 0.1, box 10, height 14, default BulletConfig),
-SEEDS_MEASURED seeds, which gave a porosity difference Bullet - native of mean DIFF_MEAN
-and standard deviation DIFF_SD over seeds (validation/engine3d/summary.json).
+The tolerance comes from the block "test" of ``python validation/engine3d/campaign.py
+--jobs 2 --seeds 6 --sensitivity-seeds 4 --test-seeds 8``: the same geometry as below (mu =
+1, s = 0.1, box 10, height 14, default BulletConfig), 8 seeds, which gave a porosity
+difference Bullet - native of mean -0.0093 and standard deviation 0.0132 over seeds
+(validation/engine3d/summary.json; seeds 0 and 1 gave +0.0020 each). Packs this small
+have a thin bulk window, hence the spread; the test guards against a change of the
+engine that moves the porosity by more than three standard errors of two seeds.
 """
 
 from __future__ import annotations
@@ -27,9 +30,8 @@ PSD = WeightedNormalPSD(1.0, 0.1, weight_exponent=3)
 WIDTH, HEIGHT = 10.0, 14.0
 SEEDS = (0, 1)
 #: measured by the campaign's block "test" (see the module docstring)
-SEEDS_MEASURED = 0
-DIFF_MEAN = 0.0
-DIFF_SD = 0.0
+DIFF_MEAN = -0.0093
+DIFF_SD = 0.0132
 #: the mean of two seeds lies within 3 standard errors of the measured mean
 POROSITY_TOL = 3.0 * DIFF_SD / math.sqrt(len(SEEDS))
 
