@@ -1,7 +1,7 @@
 """The Bullet engine: the same sphere stream settled by rigid-body mechanics (pybullet).
 
 Only the sphere in motion is dynamic (with ``settle="frozen"``, the default). Every settled
-sphere is a static body, and a settled sphere within ``r + 2 r_max`` of a seam also gets
+sphere is static, and a settled sphere within ``r + 1.25 r_max`` of a seam also gets
 static ghost copies shifted by ``+-L`` in x, in y and at the corners, so the moving sphere
 meets the far side across every seam; the moving sphere is wrapped back into ``[0, L)^2``
 whenever its centre leaves it (checked every ``dt``). The floor is a static box whose top
@@ -15,25 +15,27 @@ computed exactly from the settled spheres near the drop point, and the sphere is
 friction and moderate damping, and it is at rest once its centre has stayed within
 ``rest_move`` radii of one point for ``rest_time`` (a displacement criterion: Bullet's
 stiff contacts leave a resting sphere jittering at speeds of ``1e-3``, so a speed
-threshold alone never fires). It is then frozen where it stopped: the dynamic body is
-removed and static bodies added. A sphere not at rest after ``max_time`` is frozen where
-it is and counted as unsettled (`UnsettledSphereWarning`); the replay never hangs.
+threshold never fires). It is then frozen where it stopped: its body is made static in
+place (mass 0) and its ghosts are added. A sphere not at rest after ``max_time`` is frozen
+where it is and counted as unsettled (`UnsettledSphereWarning`); the replay never hangs.
+
+Static spheres and their ghosts are merged into compound bodies of at most 16 shapes
+(pybullet's step costs about 0.2 us per body in the world, static or not). The band: a
+compound whose highest top lies more than ``band_depth`` largest diameters below the
+lowest column top of the surface is removed from the scene (the positions are kept in the
+result), so the number of bodies, and the cost of a step, stay flat as the pack grows.
 
 Units: the scene works in units of the mean radius ``rbar`` with ``g = 1``; every
 parameter of `BulletConfig` is dimensionless (``docs/engine3d-design.md``).
-
-The band: a static sphere whose top lies more than ``band_depth`` largest diameters below
-the lowest column top of the surface is removed from the scene (its position is kept in
-the result), so the number of bodies, and the cost of a step, stay flat as the pack grows.
 
 Collective settling (``settle="collective"``): settled spheres stay dynamic, so each new
 sphere lands on a pack that can respond; a dynamic sphere whose top lies more than
 ``freeze_depth`` largest diameters below the lowest column top is frozen. A new sphere is
 at rest when it and every dynamic sphere have stayed within ``pack_rest_move`` radii of one
-point for ``rest_time``. Ghosts of
-dynamic spheres are static copies moved to follow their sphere every ``dt``: across a seam
-each of two dynamic spheres meets the other's ghost, held still for one ``dt``.
-`EngineRun.rest_centres` holds each sphere's centre when it first came to rest.
+point for ``rest_time``. Ghosts of dynamic spheres are static copies moved to follow their
+sphere every ``dt``: across a seam each of two dynamic spheres meets the other's ghost,
+held still for one ``dt``. `EngineRun.rest_centres` holds each sphere's centre when it
+first came to rest.
 """
 
 from __future__ import annotations
