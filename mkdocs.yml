@@ -32,6 +32,7 @@ nav:
       - Architecture: architecture.md
       - "Spheres: the 3D rule (design)": spheres-design.md
       - "Collective settling (design)": collective-design.md
+      - "Spheres through Bullet (design)": engine3d-design.md
   - Reference:
       - Command line: reference/cli.md
       - Python API: reference/api.md
