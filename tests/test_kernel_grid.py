@@ -22,11 +22,13 @@ def test_a_disk_above_the_grid_is_handed_back_then_deposited_after_growth(compil
     ties = np.ones(3, dtype=np.int8)
 
     def call(start: int, n: int) -> tuple[int, int, int, int]:
-        return deposit(
+        *out, nrec = deposit(
             xs[start:], rs[start:], ties[start:], state.X, state.Y, state.R, state.support,
             state.events, state.link, state.head, state.coltop, n, 20.0, True, 2.0, 1.0,
-            1e9, 99,
+            1e9, 99, kernel.no_record(), 0,
         )  # fmt: skip
+        assert nrec == 0
+        return tuple(out)
 
     n, status, consumed, rows = call(0, 0)
     # the third disk ends at y = 1 + sqrt(3), in row 1: handed back, nothing written

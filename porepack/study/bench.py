@@ -131,10 +131,10 @@ def kernel_seconds(
     start = time.perf_counter()
     count = taken = 0
     while taken < n:  # the grid grows (rarely) between calls
-        count, status, consumed, rows = kernel.deposit_chunk(
+        count, status, consumed, rows, _ = kernel.deposit_chunk(
             x[taken:], r[taken:], t[taken:], state.X, state.Y, state.R, state.support,
             state.events, state.link, state.head, state.coltop, count, width, True,
-            width / ncols, rmax, np.inf, n + 1,
+            width / ncols, rmax, np.inf, n + 1, state.rec, 0,
         )  # fmt: skip
         taken += consumed
         if status == kernel.STATUS_GRID:

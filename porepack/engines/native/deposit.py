@@ -9,14 +9,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from porepack.checks import check_max_disks, check_positive, check_seed, check_sequence
 from porepack.domain import Box, Strip
 from porepack.engines.native import kernel as kernel
-from porepack.engines.native.spheres import deposit_sphere_sequence, deposit_sphere_stream
+from porepack.engines.native.paths import Paths, disk_paths
+from porepack.engines.native.spheres import (
+    deposit_sphere_sequence,
+    deposit_sphere_stream,
+    record_sphere_sequence,
+    record_sphere_stream,
+)
 from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD, make_psd
@@ -26,6 +32,10 @@ __all__ = [
     "deposit_sequence",
     "deposit_sphere_sequence",
     "deposit_stream",
+    "record_sequence",
+    "record_sphere_sequence",
+    "record_sphere_stream",
+    "record_stream",
     "simulate",
     "simulate_psd",
 ]
@@ -50,6 +60,8 @@ class _State:
     link: np.ndarray
     head: np.ndarray
     coltop: np.ndarray
+    rec: np.ndarray = field(default_factory=kernel.no_record)
+    nrec: int = 0
 
     @classmethod
     def empty(cls, capacity: int, ncols: int, nrows: int) -> _State:
@@ -71,6 +83,12 @@ class _State:
         grown[:old] = self.head
         self.head = grown
 
+    def grow_record(self, rows: int) -> None:
+        """Give the path record at least ``rows`` rows (twice as many as now, or more)."""
+        grown = np.empty((max(2 * self.rec.shape[0], rows), kernel.REC_COLUMNS))
+        grown[: self.nrec] = self.rec[: self.nrec]
+        self.rec = grown
+
     def reserve(self, n: int, capacity: int) -> None:
         """Grow the disk arrays to ``capacity`` keeping the first ``n`` entries."""
         if capacity <= self.X.shape[0]:
@@ -80,6 +98,11 @@ class _State:
             new = np.empty((capacity, *old.shape[1:]), dtype=old.dtype)
             new[:n] = old[:n]
             setattr(self, name, new)
+
+
+#: First size of the path record, in rows per grain of the first allocation (it grows
+#: when full).
+RECORD_ROWS_PER_GRAIN = 8
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -99,6 +122,7 @@ def _run(
     max_disks: int,
     cell_width: float | None,
     progress: Progress | None = None,
+    record: bool = False,
 ) -> tuple[int, StopReason, _State]:
     width = strip.width
     periodic = strip.periodic
@@ -115,6 +139,8 @@ def _run(
     rows = (height + 2.0 * rmax) / cw + 1.0
     nrows = max(1, int(min(rows, float(capacity // ncols + 2))))
     state = _State.empty(capacity, ncols, nrows)
+    if record:
+        state.grow_record(max(1, RECORD_ROWS_PER_GRAIN * capacity))
     n = 0
     taken = 0
     while True:
@@ -125,14 +151,17 @@ def _run(
         xs, rs, ties = source(taken, count)
         if n + count > state.X.shape[0]:
             state.reserve(n, min(limit, max(2 * state.X.shape[0], n + count)))
-        n, status, consumed, rows = kernel.deposit_chunk(
+        n, status, consumed, rows, state.nrec = kernel.deposit_chunk(
             xs, rs, ties, state.X, state.Y, state.R, state.support, state.events,
             state.link, state.head, state.coltop, n, width, periodic, cw, rmax, height,
-            max_disks,
+            max_disks, state.rec, state.nrec,
         )  # fmt: skip
         taken += consumed
         if status == kernel.STATUS_GRID:  # rare: a disk above the grid; it goes again
             state.grow_rows(rows)
+            continue
+        if status == kernel.STATUS_PATHS:  # the path record is full; the disk goes again
+            state.grow_record(2 * state.rec.shape[0])
             continue
         if progress is not None:
             progress(n)
@@ -208,6 +237,60 @@ def deposit_stream(
         return deposit_sphere_stream(
             stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
         )
+    return _disk_stream(
+        stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
+    )[0]
+
+
+def record_stream(
+    stream: ParticleStream,
+    *,
+    height: float,
+    max_disks: int | None = None,
+    progress: Progress | None = None,
+) -> tuple[Packing, Paths]:
+    """Deposit a stream as `deposit_stream` does and record the path of every grain.
+
+    The pack is the one `deposit_stream` builds, bit for bit; the paths are the exact
+    falls and arcs of each grain (`porepack.engines.native.paths`, docs/films.md).
+
+    Examples
+    --------
+    >>> import porepack
+    >>> from porepack.domain import Strip
+    >>> psd = porepack.psd.make_psd("weighted-normal", 1.0, 0.2)
+    >>> stream = porepack.ParticleStream(seed=1, psd=psd, domain=Strip(12.0))
+    >>> pack, paths = record_stream(stream, height=3.0)
+    >>> paths.n == pack.n, bool((paths.last(4) == [pack.x[4], pack.y[4]]).all())
+    (True, True)
+    """
+    if not isinstance(stream.domain, Strip):
+        return record_sphere_stream(stream, height=height, max_disks=max_disks, progress=progress)
+    packing, state = _disk_stream(
+        stream, height=height, max_disks=max_disks, cell_width=None, progress=progress,
+        record=True,
+    )  # fmt: skip
+    return packing, _disk_paths(packing, state)
+
+
+def _disk_paths(packing: Packing, state: _State) -> Paths:
+    return disk_paths(
+        state.rec[: state.nrec], packing.y, packing.r, width=packing.width,
+        periodic=packing.boundary == "periodic", d_max=packing.d_max,
+    )  # fmt: skip
+
+
+def _disk_stream(
+    stream: ParticleStream,
+    *,
+    height: float,
+    max_disks: int | None,
+    cell_width: float | None,
+    progress: Progress | None,
+    record: bool = False,
+) -> tuple[Packing, _State]:
+    strip = stream.domain
+    assert isinstance(strip, Strip)
     height = check_positive("height", height)
     limit = check_max_disks(max_disks)
     psd = stream.psd
@@ -224,8 +307,9 @@ def deposit_stream(
         max_disks=limit,
         cell_width=cell_width,
         progress=progress,
+        record=record,
     )
-    return _packing(n, stop, state, strip, height, psd, stream.seed)
+    return _packing(n, stop, state, strip, height, psd, stream.seed), state
 
 
 def simulate(
@@ -338,6 +422,51 @@ def deposit_sequence(
     >>> p.stop, p.y.tolist()
     ('stream_end', [1.0, 1.0])
     """
+    return _disk_sequence(
+        x, r, tie, width=width, height=height, boundary=boundary, max_disks=max_disks,
+        cell_width=cell_width, progress=progress,
+    )[0]  # fmt: skip
+
+
+def record_sequence(
+    x: np.ndarray,
+    r: np.ndarray,
+    tie: np.ndarray | None = None,
+    *,
+    width: float,
+    height: float,
+    boundary: str = "periodic",
+    max_disks: int | None = None,
+) -> tuple[Packing, Paths]:
+    """Deposit a given sequence as `deposit_sequence` does and record every grain's path.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p, paths = record_sequence(np.array([10.0, 11.0]), np.ones(2), width=40, height=9)
+    >>> paths.kind.tolist(), paths.last(1).tolist() == [p.x[1], p.y[1]]
+    ([0, 0, 1], True)
+    """
+    packing, state = _disk_sequence(
+        x, r, tie, width=width, height=height, boundary=boundary, max_disks=max_disks,
+        cell_width=None, progress=None, record=True,
+    )  # fmt: skip
+    return packing, _disk_paths(packing, state)
+
+
+def _disk_sequence(
+    x: np.ndarray,
+    r: np.ndarray,
+    tie: np.ndarray | None,
+    *,
+    width: float,
+    height: float,
+    boundary: str,
+    max_disks: int | None,
+    cell_width: float | None,
+    progress: Progress | None,
+    record: bool = False,
+) -> tuple[Packing, _State]:
     strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
     height = check_positive("height", height)
     limit = check_max_disks(max_disks)
@@ -358,5 +487,6 @@ def deposit_sequence(
         max_disks=limit,
         cell_width=cell_width,
         progress=progress,
+        record=record,
     )
-    return _packing(n, stop, state, strip, height, None, None)
+    return _packing(n, stop, state, strip, height, None, None), state

@@ -28,14 +28,17 @@ __all__ = [
     "EV_FLOOR",
     "EV_WALL",
     "MAX_EVENTS",
+    "REC_COLUMNS",
     "STATUS_CONTINUE",
     "STATUS_EVENTS",
     "STATUS_GRID",
     "STATUS_HEIGHT",
     "STATUS_MAX_DISKS",
     "STATUS_NAN",
+    "STATUS_PATHS",
     "deposit_chunk",
     "fall",
+    "no_record",
     "roll",
 ]
 
@@ -65,6 +68,7 @@ STATUS_CONTINUE = 0
 STATUS_HEIGHT = 1
 STATUS_MAX_DISKS = 2
 STATUS_GRID = 3
+STATUS_PATHS = 4
 STATUS_EVENTS = -1
 STATUS_NAN = -2
 
@@ -72,6 +76,17 @@ _FLOOR = -1
 _WALL = -2
 _NONE = -3
 _SQRT2 = math.sqrt(2.0)
+
+#: Columns of a path record row: grain, kind, start (x, y), end (x, y), pivot centre (x,
+#: y), roll side (see docs/films.md); kinds as in `porepack.engines.native.paths`.
+REC_COLUMNS = 9
+_REC_LINE = 0.0
+_REC_ARC = 1.0
+
+
+def no_record() -> np.ndarray:
+    """The record buffer of a deposition that records no paths: zero rows."""
+    return np.empty((0, REC_COLUMNS))
 
 
 @njit(cache=True, error_model="numpy")
@@ -304,6 +319,32 @@ def roll(
 
 
 @njit(cache=True, error_model="numpy")
+def _write(
+    rec: np.ndarray,
+    row: int,
+    grain: int,
+    kind: float,
+    x0: float,
+    y0: float,
+    x1: float,
+    y1: float,
+    cx: float,
+    cy: float,
+    side: float,
+) -> None:
+    """Write one path segment into row ``row`` of the record buffer."""
+    rec[row, 0] = grain
+    rec[row, 1] = kind
+    rec[row, 2] = x0
+    rec[row, 3] = y0
+    rec[row, 4] = x1
+    rec[row, 5] = y1
+    rec[row, 6] = cx
+    rec[row, 7] = cy
+    rec[row, 8] = side
+
+
+@njit(cache=True, error_model="numpy")
 def deposit_chunk(
     xs: np.ndarray,
     rs: np.ndarray,
@@ -323,21 +364,30 @@ def deposit_chunk(
     rmax: float,
     height: float,
     max_disks: int,
-) -> tuple[int, int, int, int]:
+    rec: np.ndarray,
+    nrec: int,
+) -> tuple[int, int, int, int, int]:
     """Deposit stream particles ``(xs, rs, ties)`` one by one onto a pack of ``n`` disks.
 
     The state arrays ``X, Y, R, support, events, link`` must have room for
-    ``n + len(xs)`` disks. Returns ``(n, status, consumed, rows)``: the new disk count,
-    why it returned (`STATUS_CONTINUE` when the chunk is used up, `STATUS_HEIGHT`,
+    ``n + len(xs)`` disks. Returns ``(n, status, consumed, rows, nrec)``: the new disk
+    count, why it returned (`STATUS_CONTINUE` when the chunk is used up, `STATUS_HEIGHT`,
     `STATUS_MAX_DISKS`, `STATUS_GRID` when particle ``consumed`` comes to rest above the
     grid, which must then grow to at least ``rows`` rows before the call is repeated from
-    that particle, or an error `STATUS_EVENTS` / `STATUS_NAN` for particle
-    ``consumed - 1``) and how many particles it took.
+    that particle, `STATUS_PATHS` when the record buffer is full at particle ``consumed``,
+    which must then grow before the call is repeated from it, or an error
+    `STATUS_EVENTS` / `STATUS_NAN` for particle ``consumed - 1``), how many particles it
+    took and the number of rows of ``rec`` written so far.
+
+    ``rec`` records the path of every disk, one row of `REC_COLUMNS` per fall and roll,
+    from row ``nrec`` on; a buffer of zero rows (`no_record`) records nothing. Recording
+    changes no result.
     """
     # int(np.int64(-1)), not -1: a literal would type the first calls of `fall` and `roll`
     # with Literal[int] arguments and compile each of them twice
     toprow = int(np.int64(-1))
     ncols = coltop.shape[0]
+    recording = rec.shape[0] > 0
     for c in range(ncols):
         if coltop[c] > toprow:
             toprow = coltop[c]
@@ -349,16 +399,22 @@ def deposit_chunk(
         py = np.inf
         exclude = int(np.int64(-1))
         nev = 0
+        rec_start = nrec
         s1 = _NONE
         s2 = _NONE
         settled = False
         while not settled:
             nev += 1
             if nev > MAX_EVENTS:
-                return n, STATUS_EVENTS, p + 1, 0
+                return n, STATUS_EVENTS, p + 1, 0, nrec
             a, yc = fall(
                 px, py, r, exclude, X, Y, R, link, head, coltop, width, periodic, cw, rmax
             )
+            if recording:
+                if nrec >= rec.shape[0]:
+                    return n, STATUS_PATHS, p, 0, rec_start
+                _write(rec, nrec, n, _REC_LINE, px, py, px, yc, 0.0, 0.0, 0.0)
+                nrec += 1
             py = yc
             if a < 0:
                 s1 = _FLOOR
@@ -368,10 +424,17 @@ def deposit_chunk(
             while True:
                 nev += 1
                 if nev > MAX_EVENTS:
-                    return n, STATUS_EVENTS, p + 1, 0
+                    return n, STATUS_EVENTS, p + 1, 0, nrec
+                qx0 = px
+                qy0 = py
                 kind, b, px, py = roll(
                     a, side, px, py, r, X, Y, R, link, head, toprow, width, periodic, cw, rmax
                 )
+                if recording:
+                    if nrec >= rec.shape[0]:
+                        return n, STATUS_PATHS, p, 0, rec_start
+                    _write(rec, nrec, n, _REC_ARC, qx0, qy0, px, py, X[a], Y[a], float(side))
+                    nrec += 1
                 if kind == EV_DISK:
                     vx = minimum_image(X[b] - X[a], width, periodic)
                     qx = minimum_image(px - X[a], width, periodic)
@@ -407,12 +470,12 @@ def deposit_chunk(
                     exclude = a
                     break
         if not (math.isfinite(px) and math.isfinite(py)):
-            return n, STATUS_NAN, p + 1, 0
+            return n, STATUS_NAN, p + 1, 0, nrec
         row = int(py // cw)
         if row >= head.shape[0]:
             # the grid is too low: the caller grows it and calls again from this particle
             # (settling it once more costs nothing next to compiling a grid copy here)
-            return n, STATUS_GRID, p, row + 1
+            return n, STATUS_GRID, p, row + 1, rec_start
         X[n] = px
         Y[n] = py
         R[n] = r
@@ -428,7 +491,7 @@ def deposit_chunk(
             toprow = row
         n += 1
         if py > height:
-            return n, STATUS_HEIGHT, p + 1, 0
+            return n, STATUS_HEIGHT, p + 1, 0, nrec
         if n >= max_disks:
-            return n, STATUS_MAX_DISKS, p + 1, 0
-    return n, STATUS_CONTINUE, xs.shape[0], 0
+            return n, STATUS_MAX_DISKS, p + 1, 0, nrec
+    return n, STATUS_CONTINUE, xs.shape[0], 0, nrec

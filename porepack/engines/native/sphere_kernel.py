@@ -33,13 +33,16 @@ __all__ = [
     "D_TOL",
     "MAX_EVENTS",
     "MU_TOL",
+    "REC_COLUMNS",
     "STATUS_CONTINUE",
     "STATUS_EVENTS",
     "STATUS_GRID",
     "STATUS_HEIGHT",
     "STATUS_MAX_DISKS",
     "STATUS_NAN",
+    "STATUS_PATHS",
     "deposit_spheres_chunk",
+    "no_record",
     "project",
 ]
 
@@ -88,6 +91,7 @@ STATUS_CONTINUE = 0
 STATUS_HEIGHT = 1
 STATUS_MAX_DISKS = 2
 STATUS_GRID = 3
+STATUS_PATHS = 4
 STATUS_EVENTS = -1
 STATUS_NAN = -2
 
@@ -98,6 +102,76 @@ _EV_CONTACT = 0
 _EV_FLOOR = 1
 _EV_RELEASE = 2
 _EV_BOTTOM = 3
+
+#: Columns of a path record row: grain, kind, start (x, y, z), end (x, y, z), arc centre
+#: (x, y, z), arc radius, e1 (3), e2 (3), cos and sin of the start and end angles (see
+#: docs/films.md); kinds as in `porepack.engines.native.paths`.
+REC_COLUMNS = 22
+_REC_LINE = 0.0
+_REC_ARC = 1.0
+
+
+def no_record() -> np.ndarray:
+    """The record buffer of a deposition that records no paths: zero rows."""
+    return np.empty((0, REC_COLUMNS))
+
+
+@njit(cache=True, error_model="numpy")
+def _write_line(
+    rec: np.ndarray,
+    row: int,
+    grain: int,
+    x0: float,
+    y0: float,
+    z0: float,
+    x1: float,
+    y1: float,
+    z1: float,
+) -> None:
+    """Write a straight segment into row ``row`` of the record buffer."""
+    rec[row, :] = 0.0
+    rec[row, 0] = grain
+    rec[row, 1] = _REC_LINE
+    rec[row, 2] = x0
+    rec[row, 3] = y0
+    rec[row, 4] = z0
+    rec[row, 5] = x1
+    rec[row, 6] = y1
+    rec[row, 7] = z1
+
+
+@njit(cache=True, error_model="numpy")
+def _write_arc(
+    rec: np.ndarray,
+    row: int,
+    grain: int,
+    x0: float,
+    y0: float,
+    z0: float,
+    x1: float,
+    y1: float,
+    z1: float,
+    o: np.ndarray,
+    Q: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
+) -> None:
+    """Write an arc ``o + Q (cos t e1 + sin t e2)`` into row ``row`` of the record buffer."""
+    _write_line(rec, row, grain, x0, y0, z0, x1, y1, z1)
+    rec[row, 1] = _REC_ARC
+    for k in range(3):
+        rec[row, 8 + k] = o[k]
+        rec[row, 12 + k] = e1[k]
+        rec[row, 15 + k] = e2[k]
+    rec[row, 11] = Q
+    rec[row, 18] = c0
+    rec[row, 19] = s0
+    rec[row, 20] = c1
+    rec[row, 21] = s1
 
 
 @njit(cache=True, error_model="numpy")
@@ -1032,7 +1106,9 @@ def deposit_spheres_chunk(
     rmax1: float,
     height: float,
     max_spheres: int,
-) -> tuple[int, int, int, int]:
+    rec: np.ndarray,
+    nrec: int,
+) -> tuple[int, int, int, int, int]:
     """Deposit stream particles ``(xs, ys, rs, thetas)`` one by one onto ``n`` spheres.
 
     The state arrays ``pos`` (rows ``x, y, z, r``: one cache line holds what a
@@ -1042,11 +1118,17 @@ def deposit_spheres_chunk(
     (cells ``cw1``), so that a search reaches only as far as the largest sphere of each
     class requires; with one size class the second grid stays empty.
 
-    Returns ``(n, status, consumed, layers)`` as the disk kernel does: the new count, why it
-    returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_DISKS`, `STATUS_GRID` when
-    particle ``consumed`` rests above the grid of its class, which must grow to ``layers``
-    layers before the call is repeated from that particle, or an error `STATUS_EVENTS` /
-    `STATUS_NAN` for particle ``consumed - 1``) and how many particles it took.
+    Returns ``(n, status, consumed, layers, nrec)`` as the disk kernel does: the new count,
+    why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_DISKS`, `STATUS_GRID`
+    when particle ``consumed`` rests above the grid of its class, which must grow to
+    ``layers`` layers before the call is repeated from that particle, `STATUS_PATHS` when
+    the record buffer is full at particle ``consumed``, or an error `STATUS_EVENTS` /
+    `STATUS_NAN` for particle ``consumed - 1``), how many particles it took and the rows of
+    ``rec`` written so far.
+
+    ``rec`` records the path of every sphere, one row of `REC_COLUMNS` per fall, arc and
+    final settle, from row ``nrec`` on; a buffer of zero rows (`no_record`) records
+    nothing. Recording changes no result.
     """
     top0 = int(np.int64(-1))
     top1 = int(np.int64(-1))
@@ -1066,6 +1148,8 @@ def deposit_spheres_chunk(
     P = np.empty(3)
     e1 = np.empty(3)
     e2 = np.empty(3)
+    o = np.empty(3)
+    recording = rec.shape[0] > 0
     for p in range(xs.shape[0]):
         r = rs[p]
         px = xs[p]
@@ -1082,10 +1166,11 @@ def deposit_spheres_chunk(
         s0 = int(np.int64(_NONE))
         s1 = s0
         s2 = s0
+        rec_start = nrec
         while True:
             nev += 1
             if nev > MAX_EVENTS:
-                return n, STATUS_EVENTS, p + 1, 0
+                return n, STATUS_EVENTS, p + 1, 0, nrec
             if nt == 0:
                 for s in range(nleft):
                     skip[s] = left[s]
@@ -1100,6 +1185,11 @@ def deposit_spheres_chunk(
                 if j < 0 or zc <= r:
                     j = int(np.int64(-1))
                     zc = r
+                if recording:
+                    if nrec >= rec.shape[0]:
+                        return n, STATUS_PATHS, p, 0, rec_start
+                    _write_line(rec, nrec, n, px, py, pz, px, py, zc)
+                    nrec += 1
                 pz = zc
                 nleft = zero
                 if j < 0:
@@ -1157,9 +1247,15 @@ def deposit_spheres_chunk(
                         else:
                             s2 = touch[i]
                         c += 1
+                qx, qy, qz = px, py, pz
                 px, py, pz, s0, s1, s2 = _rest(
                     touch, nrm, m, px, py, pz, r, s0, s1, s2, pos, width
                 )
+                if recording:
+                    if nrec >= rec.shape[0]:
+                        return n, STATUS_PATHS, p, 0, rec_start
+                    _write_line(rec, nrec, n, qx, qy, qz, px, py, pz)
+                    nrec += 1
                 break
             if not balance and na <= 2 and m > na:
                 a, b = _second_order(
@@ -1180,7 +1276,7 @@ def deposit_spheres_chunk(
                 s1 = max(a, b)
                 break
             if code == _DEGENERATE:
-                return n, STATUS_NAN, p + 1, 0
+                return n, STATUS_NAN, p + 1, 0, nrec
             if forced != 0.0 and _held(nrm, m, mask, e2):
                 # held from both sides: at rest on its supports and a blocker
                 s0 = a
@@ -1193,7 +1289,13 @@ def deposit_spheres_chunk(
                         elif s2 == _NONE:
                             s2 = k
                 if s2 != _NONE:
+                    qx, qy, qz = px, py, pz
                     px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
+                    if recording:
+                        if nrec >= rec.shape[0]:
+                            return n, STATUS_PATHS, p, 0, rec_start
+                        _write_line(rec, nrec, n, qx, qy, qz, px, py, pz)
+                        nrec += 1
                 break
             cs0, sn0, cs1, sn1, ev, which = _arc_ends(
                 vx, vy, vz, r, az, P, Q, e1, e2, rel_a, rel_b
@@ -1225,11 +1327,23 @@ def deposit_spheres_chunk(
             if hit >= 0:
                 ev = _EV_CONTACT
                 released = int(np.int64(-1))
+            qx, qy, qz = px, py, pz
             px = _wrap(ax + P[0] + Q * (ct * e1[0] + st * e2[0]), width)
             py = _wrap(ay + P[1] + Q * (ct * e1[1] + st * e2[1]), width)
             pz = az + P[2] + Q * (ct * e1[2] + st * e2[2])
             if ev == _EV_FLOOR:
                 pz = r
+            if recording:
+                if nrec >= rec.shape[0]:
+                    return n, STATUS_PATHS, p, 0, rec_start
+                o[0] = ax + P[0]
+                o[1] = ay + P[1]
+                o[2] = az + P[2]
+                _write_arc(
+                    rec, nrec, n, qx, qy, qz, px, py, pz, o, Q, e1, e2, cs0, sn0, ct, st
+                )
+                nrec += 1
+            if ev == _EV_FLOOR:
                 s0 = _FLOOR
                 break
             if ev == _EV_BOTTOM:
@@ -1251,7 +1365,7 @@ def deposit_spheres_chunk(
                             touch[nt] = k
                             nt += 1
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
-            return n, STATUS_NAN, p + 1, 0
+            return n, STATUS_NAN, p + 1, 0, nrec
         big = r > rmax0
         lay = _store(
             n, px, py, pz, r, s0, s1, s2, nev, pos, support, events, link,
@@ -1259,14 +1373,14 @@ def deposit_spheres_chunk(
         )  # fmt: skip
         if lay < 0:
             # the grid is too low: the caller grows it and calls again from this particle
-            return n, STATUS_GRID, p, -lay
+            return n, STATUS_GRID, p, -lay, rec_start
         if big:
             top1 = max(top1, lay)
         else:
             top0 = max(top0, lay)
         n += 1
         if pz > height:
-            return n, STATUS_HEIGHT, p + 1, 0
+            return n, STATUS_HEIGHT, p + 1, 0, nrec
         if n >= max_spheres:
-            return n, STATUS_MAX_DISKS, p + 1, 0
-    return n, STATUS_CONTINUE, xs.shape[0], 0
+            return n, STATUS_MAX_DISKS, p + 1, 0, nrec
+    return n, STATUS_CONTINUE, xs.shape[0], 0, nrec

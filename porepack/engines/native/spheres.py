@@ -4,19 +4,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from porepack.checks import check_max_disks, check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.native import sphere_kernel as kernel
+from porepack.engines.native.paths import Paths, sphere_paths
 from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD
 from porepack.stream import BLOCK_SIZE, ParticleStream
 
-__all__ = ["deposit_sphere_sequence", "deposit_sphere_stream"]
+__all__ = [
+    "deposit_sphere_sequence",
+    "deposit_sphere_stream",
+    "record_sphere_sequence",
+    "record_sphere_stream",
+]
 
 #: Particles handed to the kernel per call: one stream block.
 CHUNK = BLOCK_SIZE
@@ -64,6 +70,14 @@ class _State:
     link: np.ndarray
     small: _Grid
     large: _Grid
+    rec: np.ndarray = field(default_factory=kernel.no_record)
+    nrec: int = 0
+
+    def grow_record(self, rows: int) -> None:
+        """Give the path record at least ``rows`` rows (twice as many as now, or more)."""
+        grown = np.empty((max(2 * self.rec.shape[0], rows), kernel.REC_COLUMNS))
+        grown[: self.nrec] = self.rec[: self.nrec]
+        self.rec = grown
 
     @classmethod
     def empty(cls, capacity: int, small: _Grid, large: _Grid) -> _State:
@@ -93,6 +107,11 @@ class _State:
 SPLIT = 0.5
 
 
+#: First size of the path record, in rows per grain of the first allocation (it grows
+#: when full).
+RECORD_ROWS_PER_GRAIN = 8
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     out = np.array(a, copy=True)
     out.setflags(write=False)
@@ -111,6 +130,7 @@ def _run(
     max_spheres: int,
     cell_width: float | None,
     progress: Progress | None = None,
+    record: bool = False,
 ) -> tuple[int, StopReason, _State]:
     width = box.width
     if cell_width is not None:
@@ -132,6 +152,8 @@ def _run(
     else:
         small, large = grid(rmax, capacity), _Grid.empty(width, width, rmax, 1)
     state = _State.empty(capacity, small, large)
+    if record:
+        state.grow_record(max(1, RECORD_ROWS_PER_GRAIN * capacity))
     n = 0
     taken = 0
     while True:
@@ -143,14 +165,17 @@ def _run(
         if n + count > state.pos.shape[0]:
             state.reserve(n, min(limit, max(2 * state.pos.shape[0], n + count)))
         g0, g1 = state.small, state.large
-        n, status, consumed, need = kernel.deposit_spheres_chunk(
+        n, status, consumed, need, state.nrec = kernel.deposit_spheres_chunk(
             xs, ys, rs, thetas, state.pos, state.support,
             state.events, state.link, g0.head, g0.coltop, g1.head, g1.coltop, n, width,
-            g0.cw, g0.rmax, g1.cw, g1.rmax, height, max_spheres,
+            g0.cw, g0.rmax, g1.cw, g1.rmax, height, max_spheres, state.rec, state.nrec,
         )  # fmt: skip
         taken += consumed
         if status == kernel.STATUS_GRID:  # rare: a sphere above its grid; it goes again
             (g1 if rs[consumed] > g0.rmax else g0).grow(need)
+            continue
+        if status == kernel.STATUS_PATHS:  # the path record is full; the sphere goes again
+            state.grow_record(2 * state.rec.shape[0])
             continue
         if progress is not None:
             progress(n)
@@ -220,6 +245,46 @@ def deposit_sphere_stream(
     progress : callable, optional
         Called with the number of spheres deposited so far after every block of 4096.
     """
+    return _sphere_stream(
+        stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
+    )[0]
+
+
+def record_sphere_stream(
+    stream: ParticleStream,
+    *,
+    height: float,
+    max_disks: int | None = None,
+    progress: Progress | None = None,
+) -> tuple[Packing, Paths]:
+    """Deposit a stream of spheres as `deposit_sphere_stream` does and record every path.
+
+    The pack is the same bit for bit; the paths are the exact falls, arcs and settles of
+    each sphere (`porepack.engines.native.paths`).
+    """
+    packing, state = _sphere_stream(
+        stream, height=height, max_disks=max_disks, cell_width=None, progress=progress,
+        record=True,
+    )  # fmt: skip
+    return packing, _sphere_paths(packing, state)
+
+
+def _sphere_paths(packing: Packing, state: _State) -> Paths:
+    assert packing.z is not None
+    return sphere_paths(
+        state.rec[: state.nrec], packing.z, packing.r, width=packing.width, d_max=packing.d_max
+    )
+
+
+def _sphere_stream(
+    stream: ParticleStream,
+    *,
+    height: float,
+    max_disks: int | None,
+    cell_width: float | None,
+    progress: Progress | None,
+    record: bool = False,
+) -> tuple[Packing, _State]:
     box = stream.domain
     if not isinstance(box, Box):
         raise InputError(f"the sphere rule deposits in a box, not on a {box.kind}")
@@ -240,8 +305,9 @@ def deposit_sphere_stream(
         max_spheres=limit,
         cell_width=cell_width,
         progress=progress,
+        record=record,
     )
-    return _packing(n, stop, state, box, height, psd, stream.seed)
+    return _packing(n, stop, state, box, height, psd, stream.seed), state
 
 
 def deposit_sphere_sequence(
@@ -271,6 +337,43 @@ def deposit_sphere_sequence(
     >>> p.stop, p.z.tolist(), p.support.tolist()
     ('stream_end', [1.0], [[-1, -3, -3]])
     """
+    return _sphere_sequence(
+        x, y, r, theta, width=width, height=height, max_disks=max_disks,
+        cell_width=cell_width, progress=progress,
+    )[0]  # fmt: skip
+
+
+def record_sphere_sequence(
+    x: np.ndarray,
+    y: np.ndarray,
+    r: np.ndarray,
+    theta: np.ndarray | None = None,
+    *,
+    width: float,
+    height: float,
+    max_disks: int | None = None,
+) -> tuple[Packing, Paths]:
+    """Deposit a given sequence as `deposit_sphere_sequence` does and record every path."""
+    packing, state = _sphere_sequence(
+        x, y, r, theta, width=width, height=height, max_disks=max_disks, cell_width=None,
+        progress=None, record=True,
+    )  # fmt: skip
+    return packing, _sphere_paths(packing, state)
+
+
+def _sphere_sequence(
+    x: np.ndarray,
+    y: np.ndarray,
+    r: np.ndarray,
+    theta: np.ndarray | None,
+    *,
+    width: float,
+    height: float,
+    max_disks: int | None,
+    cell_width: float | None,
+    progress: Progress | None,
+    record: bool = False,
+) -> tuple[Packing, _State]:
     box = Box(check_positive("width", width))
     height = check_positive("height", height)
     limit = check_max_disks(max_disks)
@@ -293,5 +396,6 @@ def deposit_sphere_sequence(
         max_spheres=limit,
         cell_width=cell_width,
         progress=progress,
+        record=record,
     )
-    return _packing(n, stop, state, box, height, None, None)
+    return _packing(n, stop, state, box, height, None, None), state
