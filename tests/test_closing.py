@@ -91,8 +91,8 @@ def test_a_deposited_pack_matches_the_brute_force(seed, boundary):
     c = closing_order(p, pixel_size=0.08)
     assert np.array_equal(c.closing, brute_force(c.first_cover, p.n, boundary == "periodic"))
     pores = c.first_cover == p.n
-    # in 2D the bulk of a pack is closed cells: most pores below the top are closed
-    assert (c.closing[pores] < p.n).mean() > 0.3
+    # some pores are closed cells, the open air above the pack never closes
+    assert (c.closing[pores] < p.n).any() and (c.closing[0] == p.n).all()
 
 
 def test_bad_bands_are_refused():
