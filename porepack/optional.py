@@ -35,12 +35,13 @@ def install_hint(name: str) -> str:
     >>> install_hint("pyvista")
     "install the viz3d extra: pip install -e '.[viz3d]'"
     """
-    extra = EXTRAS.get(name, "validation")
+    extra = EXTRAS.get(name.split(".")[0], "validation")
     return f"install the {extra} extra: pip install -e '.[{extra}]'"
 
 
 def require(name: str) -> ModuleType:
-    """Import and return the module ``name`` (``"pymunk"``, ``"shapely"``, ``"pyvista"``).
+    """Import and return the module ``name`` (``"pymunk"``, ``"shapely"``, ``"pyvista"``,
+    ``"PIL.Image"``: a submodule's extra is its package's).
 
     Raises
     ------

@@ -29,6 +29,7 @@ from porepack.errors import InputError
 if TYPE_CHECKING:
     import numpy as np
 
+    from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
     from porepack.psd import PSD
 
@@ -42,6 +43,7 @@ _MANAGED = (
     "packing-section.png",
     "packing-top.png",
     "packing-profile.png",
+    "paths.npz",
 )
 
 
@@ -127,6 +129,12 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
     out.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
     out.add_argument(
         "--no-plot", action="store_true", help="do not write packing.png (no pictures in 3D)"
+    )
+    out.add_argument(
+        "--record-paths",
+        action="store_true",
+        help="also write paths.npz, the exact path of every grain (for porepack animate; "
+        "the pack is the same)",
     )
     add_common_options(p)
     p.set_defaults(func=cmd_simulate)
@@ -249,13 +257,19 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
     return _Inputs(psd=make_psd(law, args.mu, args.sigma))
 
 
-def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]:
-    """Deposit the pack (a progress bar on a terminal); returns it and the run time."""
+def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float, Paths | None]:
+    """Deposit the pack (a progress bar on a terminal); returns it, the run time and, with
+    --record-paths, the paths."""
     from porepack.engines.native.deposit import (
         deposit_sequence,
         deposit_sphere_sequence,
         simulate_psd,
     )
+
+    if getattr(args, "record_paths", False):
+        start = time.perf_counter()
+        packing, paths = _record(args, inputs)
+        return packing, time.perf_counter() - start, paths
 
     if inputs.psd is not None:
         inputs.psd.ppf(0.5)  # set the sampler up (PINV imports scipy.stats) before the clock
@@ -283,7 +297,40 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float]
                 seed=0 if args.seed is None else args.seed, boundary=args.boundary,
                 max_disks=args.max_disks, progress=progress, dim=args.dim,
             )  # fmt: skip
-    return packing, time.perf_counter() - start
+    return packing, time.perf_counter() - start, None
+
+
+def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
+    """Deposit the pack with every grain's path recorded."""
+    from porepack.domain import Box, Strip
+    from porepack.engines.native.deposit import (
+        record_sequence,
+        record_sphere_sequence,
+        record_stream,
+    )
+    from porepack.stream import ParticleStream
+
+    if inputs.sequence is not None and args.dim == 3:
+        return record_sphere_sequence(
+            *inputs.sequence, width=args.width, height=args.height, max_disks=args.max_disks
+        )
+    if inputs.sequence is not None:
+        return record_sequence(
+            *inputs.sequence, width=args.width, height=args.height, boundary=args.boundary,
+            max_disks=args.max_disks,
+        )  # fmt: skip
+    assert inputs.psd is not None
+    domain = Box(args.width) if args.dim == 3 else Strip(args.width, args.boundary)
+    seed = 0 if args.seed is None else args.seed
+    stream = ParticleStream(seed=seed, psd=inputs.psd, domain=domain)
+    with progress_bar(args, desc="deposit", unit=" grains", unit_scale=True) as bar:
+
+        def progress(n: int) -> None:
+            bar.update(n - bar.n)
+
+        return record_stream(
+            stream, height=args.height, max_disks=args.max_disks, progress=progress
+        )
 
 
 def _write_folder(
@@ -295,12 +342,19 @@ def _write_folder(
     window: tuple[float, float],
     porosity: float,
     seconds: float,
+    paths: Paths | None = None,
 ) -> dict[str, Any]:
-    """Write packing.csv, packing.png (unless --no-plot) and packing.json; return the JSON."""
+    """Write packing.csv, packing.png (unless --no-plot), paths.npz (with --record-paths)
+    and packing.json; return the JSON."""
     from porepack.io import packfiles as pio
 
     files = [pio.CSV_NAME, pio.JSON_NAME]
     csv_sha256 = pio.write_packing_csv(stage / pio.CSV_NAME, packing)
+    if paths is not None:
+        from porepack.io.pathfiles import PATHS_NAME, write_paths
+
+        write_paths(stage / PATHS_NAME, paths)
+        files.append(PATHS_NAME)
     if not args.no_plot and packing.dim == 3:
         from porepack.viz.spheres import plot_sphere_pictures
 
@@ -359,12 +413,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         _require_renderer()
     inputs = _read_inputs(args)
     with OutputFolder(args.out, force=args.force, managed=_MANAGED) as stage:
-        packing, seconds = _deposit(args, inputs)
+        packing, seconds, paths = _deposit(args, inputs)
         window = args.window if args.window is not None else _default_window(packing)
         porosity = measure.porosity(packing, window)
         meta = _write_folder(
-            stage, args, inputs, packing, window=window, porosity=porosity, seconds=seconds
-        )
+            stage, args, inputs, packing, window=window, porosity=porosity, seconds=seconds,
+            paths=paths,
+        )  # fmt: skip
     text = _summary(args, inputs, packing, window=window, porosity=porosity, seconds=seconds)
     emit(args, text, {**meta, "out": str(args.out)})
     return EXIT_OK

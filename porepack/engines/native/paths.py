@@ -154,10 +154,8 @@ class Paths:
         arc = self.kind[k] == ARC
         if arc.any():
             t = self.t0[k] + f * (self.t1[k] - self.t0[k])
-            on = (
-                self.centre[k]
-                + self.radius[k, None]
-                * (np.cos(t)[:, None] * self.e1[k] + np.sin(t)[:, None] * self.e2[k])
+            on = self.centre[k] + self.radius[k, None] * (
+                np.cos(t)[:, None] * self.e1[k] + np.sin(t)[:, None] * self.e2[k]
             )
             out[arc] = on[arc]
         at_start = f == 0.0

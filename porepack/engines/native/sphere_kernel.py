@@ -1339,9 +1339,7 @@ def deposit_spheres_chunk(
                 o[0] = ax + P[0]
                 o[1] = ay + P[1]
                 o[2] = az + P[2]
-                _write_arc(
-                    rec, nrec, n, qx, qy, qz, px, py, pz, o, Q, e1, e2, cs0, sn0, ct, st
-                )
+                _write_arc(rec, nrec, n, qx, qy, qz, px, py, pz, o, Q, e1, e2, cs0, sn0, ct, st)
                 nrec += 1
             if ev == _EV_FLOOR:
                 s0 = _FLOOR
