@@ -119,6 +119,35 @@ VALIDATE = [
 
 STRESS = ["stress", "--streams", "2", "--disks", "50"]
 
+
+def small_folder(tmp: Path) -> Path:
+    """A small simulate output folder ``tmp/pack`` (written quietly)."""
+    folder = tmp / "pack"
+    args = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "14", "--height", "12"]
+    args += ["--seed", "1", "--no-plot", "-q", "--out", str(folder)]
+    assert cli.main(args) == 0
+    return folder
+
+
+def animate(*extra: str, film: str = "f.gif", edit: Callable[[Path], None] | None = None):
+    """``animate DIR/pack --out DIR/../FILM extra...`` on a small simulate folder."""
+
+    def make(tmp: Path) -> list[str]:
+        folder = small_folder(tmp)
+        if edit is not None:
+            edit(folder)
+        return ["animate", str(folder), "--out", str(tmp.parent / film), *extra]
+
+    return make
+
+
+def other_seed(folder: Path) -> None:
+    """Change the seed in packing.json: the replay then gives another pack."""
+    meta = json.loads((folder / "packing.json").read_text())
+    meta["seed"] = 2
+    (folder / "packing.json").write_text(json.dumps(meta))
+
+
 #: (id, arguments given the scratch folder, fragment of the one-line message)
 CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
     ("simulate-mu-nan", fixed(replace(SIM, "--mu", "nan")), "--mu: must be a finite number"),
@@ -486,6 +515,36 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "export-extension-mismatch",
         lambda tmp: ["export", str(tmp), "--to", "vtk", "--out", str(tmp.parent / "p.png")],
         ".png",
+    ),
+    # animate
+    ("animate-speed-negative", animate("--speed", "-5"), "argument --speed: must be > 0"),
+    ("animate-speed-zero", animate("--speed", "0"), "argument --speed: must be > 0"),
+    ("animate-fps-nan", animate("--fps", "nan"), "argument --fps: must be a finite number"),
+    ("animate-unknown-extension", animate(film="f.avi"), "unknown film format '.avi'"),
+    (
+        "animate-missing-folder",
+        lambda tmp: ["animate", str(tmp / "none"), "--out", str(tmp.parent / "f.gif")],
+        "none does not exist",
+    ),
+    (
+        "animate-not-an-output-folder",
+        lambda tmp: ["animate", str(tmp), "--out", str(tmp.parent / "f.gif")],
+        "holds neither packing.json (simulate) nor comparison.json (validate)",
+    ),
+    (
+        "animate-turntable-on-disks",
+        animate("--turntable"),
+        "--turntable applies to packs of spheres",
+    ),
+    ("animate-seed-on-simulate", animate("--seed", "3"), "--seed applies to validate folders"),
+    ("animate-size-tiny", animate("--size", "8"), "--size 8 is too small"),
+    ("animate-replay-differs", animate(edit=other_seed), "does not give its pack"),
+    (
+        "animate-out-exists",
+        with_file(
+            "old.gif", "GIF89a", lambda tmp: ["animate", str(tmp), "--out", str(tmp / "old.gif")]
+        ),
+        "old.gif exists; pass --force to replace it",
     ),
 ]
 

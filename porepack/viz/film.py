@@ -139,7 +139,7 @@ class DiskCanvas:
         rp = r / self.h
         cx = x / self.h - 0.5
         cy = (self.top - y) / self.h - 0.5
-        shifts = (0.0,)
+        shifts: tuple[float, ...] = (0.0,)
         if self.periodic:
             shifts = (0.0, -float(self.nx), float(self.nx))
         for shift in shifts:
