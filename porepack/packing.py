@@ -191,7 +191,7 @@ def _svg(p: Packing) -> str:
     """The pack as a small SVG: disks, or spheres seen from the side (``x`` across,
     height up, the nearest in front), coloured by radius from blue to green."""
     width = float(p.width)
-    top = max(p.top, float(p.height), 1e-12)
+    top = max(p.top, 1e-12)
     k = min(p.n, HTML_GRAINS)
     order = np.arange(k)
     if p.z is not None:

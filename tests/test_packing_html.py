@@ -24,7 +24,7 @@ def test_a_pack_of_disks_shows_its_picture_and_summary():
     cx, cy, r = (
         float(v) for v in re.search(r'cx="([^"]+)" cy="([^"]+)" r="([^"]+)"', text).groups()
     )
-    top = max(p.top, p.height)
+    top = p.top
     assert (cx, cy, r) == (
         float(f"{p.x[0]:.6g}"),
         float(f"{top - p.y[0]:.6g}"),

@@ -175,12 +175,17 @@ def canvas_for(packing: Packing, settings: FilmSettings, top: float) -> DiskCanv
     nx = settings.width_px - settings.width_px % 2
     if top / width * nx > settings.max_height_px:  # a tall pack: a narrower frame
         nx = max(16, int(settings.max_height_px * width / top) // 2 * 2)
+        if top / width * nx > 2 * settings.max_height_px:
+            raise InputError(
+                f"the pack is {top / width:.0f} times as tall as wide, too tall for a film "
+                "frame; film a wider strip"
+            )
     return DiskCanvas(width, top, nx, periodic=packing.boundary == "periodic")
 
 
 def film_top(packing: Packing) -> float:
     """The height a film shows: the pack's top plus the drop height above it."""
-    return max(packing.top, float(packing.height)) + packing.d_max + 0.5 * packing.d_max
+    return packing.top + 1.5 * packing.d_max
 
 
 class _Pores:

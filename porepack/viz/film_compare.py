@@ -58,7 +58,7 @@ def side_by_side_film(
         raise InputError("the side-by-side film compares two packs of disks")
     if left.width != right.width or left.boundary != right.boundary:
         raise InputError("the two packs of a side-by-side film must share their strip")
-    top = max(left.top, right.top, left.height) + 0.5 * left.d_max
+    top = max(left.top, right.top) + 0.5 * left.d_max
     half = FilmSettings(
         speed=settings.speed, fps=settings.fps, hold=settings.hold,
         width_px=max(16, (settings.width_px - _GAP) // 2), max_height_px=settings.max_height_px,
