@@ -184,14 +184,14 @@ def main() -> None:
         )  # fmt: skip
 
     stream = ParticleStream(seed=1, psd=psd, domain=Strip(4000.0))
-    deposit_stream(stream, height=3000.0)
-    record_stream(stream, height=3000.0)
+    deposit_stream(stream, height=20000.0)
+    record_stream(stream, height=20000.0)
     whole = best_of(
         max(1, args.repeat // 2),
-        {"deposit_stream": lambda: _timed(lambda: deposit_stream(stream, height=3000.0)),
-         "record_stream": lambda: _timed(lambda: record_stream(stream, height=3000.0))},
+        {"deposit_stream": lambda: _timed(lambda: deposit_stream(stream, height=20000.0)),
+         "record_stream": lambda: _timed(lambda: record_stream(stream, height=20000.0))},
     )  # fmt: skip
-    pack, paths = record_stream(stream, height=3000.0)
+    pack, paths = record_stream(stream, height=20000.0)
     film = film_seconds(args.film_disks)
 
     results.update(disks=disks, spheres=sph, whole=whole, whole_grains=pack.n, film=film)
@@ -210,7 +210,7 @@ def main() -> None:
         )
     print()
     print(
-        f"whole deposition, {pack.n:,} disks (mu 30, sigma 6, 4000 x 3000): deposit_stream "
+        f"whole deposition, {pack.n:,} disks (mu 30, sigma 6, 4000 x 20000): deposit_stream "
         f"{whole['deposit_stream']:.3f} s, record_stream {whole['record_stream']:.3f} s "
         f"({100 * (whole['record_stream'] / whole['deposit_stream'] - 1):+.0f}%), "
         f"{paths.kind.size:,} segments"
@@ -237,7 +237,7 @@ def film_seconds(n: int) -> dict[str, object]:
     from porepack.viz.film import FilmSettings, disk_film
 
     psd = make_psd("weighted-normal", 30.0, 6.0)
-    width = 3000.0
+    width = 6000.0  # a pack about as tall as wide
     stream = ParticleStream(seed=1, psd=psd, domain=Strip(width))
     pack, paths = record_stream(stream, height=1e9, max_disks=n)
     window = default_window(pack)

@@ -26,8 +26,10 @@ __all__ = [
     "DEFAULT_SPEED",
     "DiskCanvas",
     "FilmSettings",
+    "canvas_for",
     "disk_film",
     "film_frame_count",
+    "film_top",
     "grain_colours",
 ]
 
@@ -171,6 +173,8 @@ class DiskCanvas:
 
 
 def canvas_for(packing: Packing, settings: FilmSettings, top: float) -> DiskCanvas:
+    """The canvas of a film of ``packing`` up to the height ``top``: ``settings.width_px``
+    wide (even), narrower for a pack taller than ``settings.max_height_px`` allows."""
     width = float(packing.width)
     nx = settings.width_px - settings.width_px % 2
     if top / width * nx > settings.max_height_px:  # a tall pack: a narrower frame
@@ -269,6 +273,9 @@ def _frames(
     pores = _Pores(packing, canvas, window) if (settings.pores and window is not None) else None
     base = canvas.pixels
     canvas.hline(base, 0.0, _FLOOR, dashed=False)
+    if not canvas.periodic:  # the side walls
+        base[:, :2] = _FLOOR
+        base[:, -2:] = _FLOOR
     placed = 0
     n = packing.n
     for k in range(count):

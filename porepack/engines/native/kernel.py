@@ -318,7 +318,7 @@ def roll(
     return EV_EQUATOR, -1, wrap(ax + side * R1, width, periodic), ay
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _write(
     rec: np.ndarray,
     row: int,
