@@ -55,6 +55,21 @@ COMMANDS: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         "disks",
     ),
     "bench": (lambda t: ["bench", "polygon", "--out", str(t / "b")], "polygon"),
+    "animate": (
+        lambda t: [
+            "animate",
+            str(pack(t)),
+            "--out",
+            str(t / "f.gif"),
+            "--speed",
+            "4000",
+            "--hold",
+            "0",
+            "--size",
+            "64",
+        ],
+        "frames",
+    ),
     "validate": (
         lambda t: [
             "validate",
@@ -97,7 +112,7 @@ def test_json_prints_one_json_document(name, tmp_path, capsys):
     assert key in data
 
 
-@pytest.mark.parametrize("name", ["simulate", "sweep", "fit", "stress", "export"])
+@pytest.mark.parametrize("name", ["simulate", "sweep", "fit", "stress", "export", "animate"])
 def test_quiet_prints_nothing(name, tmp_path, capsys):
     make, _ = COMMANDS[name]
     args = make(tmp_path)

@@ -2,11 +2,14 @@
 
 Frames are ``(height, width, 3)`` uint8 RGB arrays (`porepack.viz.film` draws them). The
 file is written beside its target and moved into place when the last frame is in, so a
-failed or interrupted rendering leaves no partial film (`porepack.io.atomic`).
+failed or interrupted rendering leaves no partial film (`porepack.io.atomic`). An MP4 is
+encoded as the frames come; Pillow holds every GIF frame (one byte a pixel) until the
+file is written, so long films are better made as MP4.
 """
 
 from __future__ import annotations
 
+import io
 import os
 from collections.abc import Iterable
 from pathlib import Path
@@ -14,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from porepack.errors import InputError
-from porepack.io.atomic import atomic_write_via
+from porepack.io.atomic import atomic_write_bytes, atomic_write_via
 from porepack.optional import require
 
 __all__ = ["FILM_FORMATS", "check_film_path", "write_film"]
@@ -47,18 +50,20 @@ def _write_mp4(tmp: Path, frames: Iterable[np.ndarray], fps: float, size: tuple[
         writer.close()
 
 
-def _write_gif(tmp: Path, frames: Iterable[np.ndarray], fps: float) -> None:
+def _gif_bytes(frames: Iterable[np.ndarray], fps: float) -> bytes:
     image = require("PIL.Image")
     it = iter(frames)
     try:
         first = image.fromarray(next(it))
     except StopIteration:
         raise InputError("a film needs at least one frame") from None
-    rest = [image.fromarray(frame) for frame in it]
+    rest = (image.fromarray(frame) for frame in it)  # Pillow keeps each as 8-bit palette
+    buffer = io.BytesIO()
     first.save(
-        tmp, format="GIF", save_all=True, append_images=rest, duration=1000.0 / fps, loop=0,
-        optimize=False,
+        buffer, format="GIF", save_all=True, append_images=rest, duration=1000.0 / fps,
+        loop=0, optimize=False,
     )  # fmt: skip
+    return buffer.getvalue()
 
 
 def write_film(
@@ -82,5 +87,5 @@ def write_film(
         atomic_write_via(target, lambda tmp: _write_mp4(tmp, frames, fps, size))
     else:
         require("PIL.Image")
-        atomic_write_via(target, lambda tmp: _write_gif(tmp, frames, fps))
+        atomic_write_bytes(target, _gif_bytes(frames, fps))
     return target

@@ -11,6 +11,7 @@ equals the stored one bit for bit (docs/films.md, section 3).
 from __future__ import annotations
 
 import hashlib
+import io
 import os
 import zipfile
 from collections.abc import Callable
@@ -21,7 +22,7 @@ import numpy as np
 from porepack.domain import Box
 from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
-from porepack.io.atomic import atomic_write_via
+from porepack.io.atomic import atomic_write_bytes
 from porepack.io.jsonfiles import read_json
 from porepack.packing import Packing
 
@@ -35,8 +36,9 @@ PathLike = str | os.PathLike[str]
 
 def write_paths(path: PathLike, paths: Paths) -> None:
     """Write ``paths`` as a compressed ``.npz`` file, atomically."""
-    arrays = paths.to_arrays()
-    atomic_write_via(path, lambda tmp: np.savez_compressed(tmp, **arrays))  # type: ignore[arg-type]
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **paths.to_arrays())  # type: ignore[arg-type]
+    atomic_write_bytes(path, buffer.getvalue())
 
 
 def read_paths(path: PathLike) -> Paths:
