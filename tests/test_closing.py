@@ -65,14 +65,17 @@ def test_the_hand_built_scene_closes_its_pores_at_the_lids():
     assert c.closing[pixel(c, 3.05, 4.05)] == 5  # open air between the lids: never
     assert c.first_cover[pixel(c, 3.05, 1.05)] == 0 and c.closing[pixel(c, 3.05, 1.05)] == 0
     covered = c.first_cover < 5
+    sealed = c.sealed_cover < 5
     # every covered pixel was open until its grain came; the final pores close at 2 or 4
-    assert np.array_equal(c.closing[covered], c.first_cover[covered])
-    assert set(np.unique(c.closing[~covered]).tolist()) == {2, 4, 5}
+    assert np.array_equal(c.closing[sealed], c.sealed_cover[sealed])
+    assert np.all(c.sealed_cover <= c.first_cover)
+    assert set(np.unique(c.closing[~sealed]).tolist()) == {2, 4, 5}
     # grain 3 closes nothing but itself
-    assert np.array_equal(c.closing == 3, c.first_cover == 3)
-    assert np.array_equal(c.closing, brute_force(c.first_cover, 5, True))
-    assert np.array_equal(c.closed_pores(3), ~covered & (c.closing == 2))
-    assert np.array_equal(c.closed_pores(5), ~covered & (c.closing < 5))
+    assert np.array_equal(c.closing == 3, c.sealed_cover == 3)
+    assert np.array_equal(c.closing, brute_force(c.sealed_cover, 5, True))
+    assert np.array_equal(c.closed_pores(3), ~sealed & (c.closing == 2))
+    assert np.array_equal(c.closed_pores(5), ~sealed & (c.closing < 5))
+    assert not (c.closed_pores(5) & covered).any()
 
 
 def test_with_walls_the_seam_pore_is_two_halves():
@@ -82,21 +85,36 @@ def test_with_walls_the_seam_pore_is_two_halves():
     c = closing_order(walls, pixel_size=0.1, top=8.0)
     assert c.closing[pixel(c, 0.05, 1.55)] == 4 and c.closing[pixel(c, 11.95, 1.55)] == 5
     assert c.closing[pixel(c, 6.05, 1.55)] == 2
-    assert np.array_equal(c.closing, brute_force(c.first_cover, 5, False))
+    assert np.array_equal(c.closing, brute_force(c.sealed_cover, 5, False))
 
 
 @pytest.mark.parametrize(("seed", "boundary"), [(1, "periodic"), (2, "walls")])
 def test_a_deposited_pack_matches_the_brute_force(seed, boundary):
     p = simulate(mu=1.0, sigma=0.2, width=14.0, height=6.0, seed=seed, boundary=boundary)
     c = closing_order(p, pixel_size=0.08)
-    assert np.array_equal(c.closing, brute_force(c.first_cover, p.n, boundary == "periodic"))
+    assert np.array_equal(c.closing, brute_force(c.sealed_cover, p.n, boundary == "periodic"))
     pores = c.first_cover == p.n
     # some pores are closed cells, the open air above the pack never closes
     assert (c.closing[pores] < p.n).any() and (c.closing[0] == p.n).all()
 
 
+@pytest.mark.parametrize("h", [0.03, 0.05, 0.07])
+def test_touching_disks_seal_their_pores_at_every_resolution(h):
+    """Disks 0 and 1 on the floor touch at (2, 1): the cusp below the contact closes with
+    disk 1. Disk 2 rests on both, touching each at one point: the pocket between the three
+    closes with disk 2. Only tangent contacts enclose them, which a pixel centre on a
+    tangent line would leak through without the sealing."""
+    s3 = 3.0**0.5
+    p = hand_pack(x=[1.0, 3.0, 2.0], y=[1.0, 1.0, 1.0 + s3], r=[1.0, 1.0, 1.0])
+    c = closing_order(p, pixel_size=h, top=5.0)
+    cusp, pocket = pixel(c, 2.0, 0.2), pixel(c, 2.0, 1.0 + s3 / 3.0)
+    assert c.first_cover[cusp] == c.first_cover[pocket] == 3  # void in the final pack
+    assert c.closing[cusp] == 1 and c.closing[pocket] == 2
+    assert c.closing[pixel(c, 0.2, 3.5)] == 3  # open air
+
+
 def test_bad_bands_are_refused():
-    with pytest.raises(InputError, match="not above the pack"):
+    with pytest.raises(InputError, match="not two pixels above the pack"):
         closing_order(SCENE, pixel_size=0.1, top=4.0)
     with pytest.raises(InputError, match="0 <= y0 < top"):
         closing_order(SCENE, pixel_size=0.1, y0=-1.0)

@@ -7,7 +7,10 @@ above the pack (docs/films.md, section 4). The image is a band of square pixels 
 - (i + 1/2) h``; a pixel is covered by a disk when its centre lies strictly inside it.
 
 After grains ``0..k`` the void is the set of pixels whose first covering grain is above
-``k``. Backwards in ``k`` the void only grows, so connection to the top only grows: one
+``k``. For the connectivity every disk is grown by `SEAL` pixels: two touching disks then
+cover their contact, which a void pixel centre on the tangent line would otherwise leak
+through (a gap narrower than that counts as closed, as a picture at this resolution shows
+it). Backwards in ``k`` the void only grows, so connection to the top only grows: one
 pass of a union-find over the pixels (4-neighbours, across the seam when periodic, a
 virtual node above the top row) adds the pixels of grain ``k`` and merges their void
 neighbours; when a component joins the top component, each of its pixels (kept as a
@@ -26,7 +29,11 @@ from porepack.checks import check_positive
 from porepack.errors import InputError
 from porepack.packing import Packing
 
-__all__ = ["ClosingMap", "closing_order"]
+__all__ = ["SEAL", "ClosingMap", "closing_order"]
+
+#: Disks are grown by this many pixels for the connectivity of the void (half a pixel
+#: diagonal: a contact between touching disks is always sealed).
+SEAL = 0.75
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,12 +43,15 @@ class ClosingMap:
     Attributes
     ----------
     first_cover : numpy.ndarray
-        ``(ny, nx)`` int64: the lowest index of a disk covering the pixel, ``n`` if none
-        (the pixel is void in the final pack).
+        ``(ny, nx)`` int64: the lowest index of a disk covering the pixel's centre, ``n``
+        if none (the pixel is void in the final pack).
+    sealed_cover : numpy.ndarray
+        The same for the disks grown by `SEAL` pixels: the raster the connectivity uses.
     closing : numpy.ndarray
         ``(ny, nx)`` int64: the grain whose placement disconnects the pixel from the open
-        top (the smallest ``c`` with the pixel cut off after grains ``0..c``; for a covered
-        pixel at most its covering grain), ``n`` if it is still open after the last grain.
+        top (the smallest ``c`` with the pixel cut off after grains ``0..c``, in the sealed
+        raster; for a covered pixel at most its covering grain), ``n`` if it is still open
+        after the last grain.
     n : int
         The number of grains.
     pixel_size, y0, top : float
@@ -51,6 +61,7 @@ class ClosingMap:
     """
 
     first_cover: np.ndarray
+    sealed_cover: np.ndarray
     closing: np.ndarray
     n: int
     pixel_size: float
@@ -59,8 +70,10 @@ class ClosingMap:
     periodic: bool
 
     def closed_pores(self, grains: int) -> np.ndarray:
-        """Bool ``(ny, nx)``: the final pore pixels cut off once ``grains`` grains rest."""
-        return (self.first_cover == self.n) & (self.closing < grains)
+        """Bool ``(ny, nx)``: the final pore pixels cut off once ``grains`` grains rest
+        (pore pixels of the sealed raster: a rim of `SEAL` pixels around each disk is
+        left out)."""
+        return (self.sealed_cover == self.n) & (self.closing < grains)
 
 
 @njit(cache=True)
@@ -73,10 +86,13 @@ def _first_cover(
     ny: int,
     top: float,
     periodic: bool,
+    grow: float,
 ) -> np.ndarray:
-    """The lowest index of a disk covering each pixel centre (``n`` where none)."""
+    """The lowest index of a disk (grown by ``grow``) covering each pixel centre (``n``
+    where none)."""
     n = x.shape[0]
     out = np.full((ny, nx), n, dtype=np.int64)
+    r = r + grow
     for k in range(n - 1, -1, -1):
         i_lo = max(0, math.floor((top - y[k] - r[k]) / h - 0.5))
         i_hi = min(ny - 1, math.ceil((top - y[k] + r[k]) / h - 0.5))
@@ -196,7 +212,8 @@ def closing_order(
     y0 : float, optional
         Bottom of the band (default: the floor).
     top : float, optional
-        Top of the band, above the highest disk top (default: one pixel above it).
+        Top of the band, at least two pixels above the highest disk top (the default),
+        so that its top row is open air.
 
     Examples
     --------
@@ -204,9 +221,11 @@ def closing_order(
     >>> from porepack.packing import Packing
     >>> one = np.ones(1)
     >>> p = Packing(x=4 * one, y=one, r=one, support=[[-1, -3]], width=8.0, height=2.0)
-    >>> c = closing_order(p, pixel_size=1.0, top=3.0)
-    >>> c.first_cover.tolist()
-    [[1, 1, 1, 1, 1, 1, 1, 1], [1, 1, 1, 0, 0, 1, 1, 1], [1, 1, 1, 0, 0, 1, 1, 1]]
+    >>> c = closing_order(p, pixel_size=1.0, top=4.0)
+    >>> c.first_cover[2:].tolist()
+    [[1, 1, 1, 0, 0, 1, 1, 1], [1, 1, 1, 0, 0, 1, 1, 1]]
+    >>> bool((c.first_cover[:2] == 1).all() and (c.closing[0] == 1).all())
+    True
     """
     if packing.dim != 2:
         raise InputError("closing_order takes a pack of disks (the pores of spheres connect)")
@@ -214,21 +233,22 @@ def closing_order(
     width = float(packing.width)
     nx = max(1, round(width / pixel_size))
     h = width / nx
-    band_top = packing.top + h if top is None else float(top)
-    if not band_top > packing.top:
+    band_top = packing.top + 2.0 * h if top is None else float(top)
+    if not band_top >= packing.top + 2.0 * h:
         raise InputError(
-            f"the band top {band_top:g} is not above the pack (top {packing.top:g}); "
-            "raise it so its top row is open air"
+            f"the band top {band_top:g} is not two pixels above the pack (top "
+            f"{packing.top:g}); raise it so its top row is open air"
         )
     if not 0.0 <= y0 < band_top:
         raise InputError(f"the band bottom must satisfy 0 <= y0 < top (got y0 = {y0!r})")
     ny = max(1, math.ceil((band_top - y0) / h - 1e-9))
     periodic = packing.boundary == "periodic"
-    first = _first_cover(packing.x, packing.y, packing.r, h, nx, ny, band_top, periodic)
-    closing = _closing(first, packing.n, periodic)
-    first.setflags(write=False)
-    closing.setflags(write=False)
+    first = _first_cover(packing.x, packing.y, packing.r, h, nx, ny, band_top, periodic, 0.0)
+    sealed = _first_cover(packing.x, packing.y, packing.r, h, nx, ny, band_top, periodic, SEAL * h)
+    closing = _closing(sealed, packing.n, periodic)
+    for a in (first, sealed, closing):
+        a.setflags(write=False)
     return ClosingMap(
-        first_cover=first, closing=closing, n=packing.n, pixel_size=h, y0=band_top - ny * h,
-        top=band_top, periodic=periodic,
+        first_cover=first, sealed_cover=sealed, closing=closing, n=packing.n, pixel_size=h,
+        y0=band_top - ny * h, top=band_top, periodic=periodic,
     )  # fmt: skip

@@ -201,8 +201,7 @@ class _Pores:
         rows = np.arange(canvas.ny)
         centre = canvas.top - (rows + 0.5) * canvas.h
         in_window = (centre >= window[0]) & (centre <= window[1])
-        pore = (closing.first_cover == packing.n) & in_window[:, None]
-        pore &= closing.closing < packing.n
+        pore = closing.closed_pores(packing.n) & in_window[:, None]
         flat = np.flatnonzero(pore)
         when = closing.closing.ravel()[flat]
         order = np.argsort(when, kind="stable")
