@@ -9,7 +9,9 @@ timed three ways on the same particles, interleaved, best of ``--repeat``:
 - ``off``: today's kernel with recording off (a record buffer of zero rows);
 - ``on``: today's kernel recording every segment (into a buffer large enough).
 
-Compilation is excluded (a warm-up call compiles each kernel first). Then the whole
+Kernel times are CPU times of this process (``time.process_time``; the kernels run on
+one thread), which other jobs on the machine disturb far less than wall-clock times;
+compilation is excluded (a warm-up call compiles each kernel first). Then the whole
 deposition with and without recording (`deposit_stream` against `record_stream`, which
 also builds the `Paths`), and the rendering: the frames of the default film of a
 10^4-disk pack (200 grains/s, 25 fps, 640 px wide) without and with MP4 encoding.
@@ -74,7 +76,7 @@ def disk_seconds(
     ncols = int(width // (2.0 * rmax))
     state = _State.empty(n, ncols, 64)
     rec = kernel.no_record() if mode != "on" else np.empty((8 * n, kernel.REC_COLUMNS))
-    start = time.perf_counter()
+    start = time.process_time()
     count = taken = 0
     while taken < n:
         common = (
@@ -89,7 +91,7 @@ def disk_seconds(
         taken += consumed
         if status == kernel.STATUS_GRID:
             state.grow_rows(rows)
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start
     assert count == n
     return seconds
 
@@ -105,7 +107,7 @@ def sphere_seconds(
     large = spheres._Grid.empty(width, 2.0 * rmax, rmax, 64)
     state = spheres._State.empty(n, small, large)
     rec = sphere_kernel.no_record() if mode != "on" else np.empty((12 * n, 22))
-    start = time.perf_counter()
+    start = time.process_time()
     count = taken = 0
     while taken < n:
         g0, g1 = state.small, state.large
@@ -121,7 +123,7 @@ def sphere_seconds(
         taken += consumed
         if status == sphere_kernel.STATUS_GRID:
             (g1 if rs[taken] > g0.rmax else g0).grow(need)
-    seconds = time.perf_counter() - start
+    seconds = time.process_time() - start
     assert count == n
     return seconds
 
@@ -199,7 +201,10 @@ def main() -> None:
         f"machine: {os.cpu_count()} cores, {machine()['cpu']}; python "
         f"{platform.python_version()}, numpy {np.__version__}, porepack {porepack.__version__}"
     )
-    print(f"best of {args.repeat}, interleaved; baseline = the kernels of {args.baseline}\n")
+    print(
+        f"kernels: CPU seconds, best of {args.repeat}, interleaved; baseline = the kernels "
+        f"of {args.baseline}\n"
+    )
     print("| kernel | grains | baseline s | off s | on s | off vs baseline | on vs off |")
     print("|---|---:|---:|---:|---:|---:|---:|")
     for name, n, row in (("disks", args.disks, disks), ("spheres", args.spheres, sph)):
