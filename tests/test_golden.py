@@ -3,6 +3,9 @@
 Every value here was produced by this code (stream version 1, PINV sampling) on the
 development machine (x86-64 Linux, numpy 2.4.6, scipy 1.17.1, numba 0.68.1); a change in
 any of them means the particles or the packs changed, which needs a new stream version.
+Radii go through the C library's exp and pow (`porepack.psd.base.libm_map`), not numpy's
+SIMD ufuncs: the first pinned checksum of the weighted normal was made on an AVX-512
+machine, whose numpy exp differs by an ulp on some radii, and failed on an AVX2 one.
 """
 
 from __future__ import annotations
@@ -46,7 +49,7 @@ def test_stream_particles_are_pinned(i, x, r, tie):
 # sha256 of packing.csv (write_packing_csv) of simulate(mu=20, sigma=4, width=400,
 # height=600, seed=7), per law, computed once with this code; also n disks.
 GOLDEN_PACKS = [
-    ("weighted-normal", 164, "29ede25cbc57b6ba243fc124dc01a5cfc128518fcad7e37b9776e06cc0466420"),
+    ("weighted-normal", 164, "1299e4ade4873f518c6f479816064aa2b570eb95680022486d2cdc42bcbc23c3"),
     ("truncated-normal", 141, "03e2df1f86cc7991fecb717a637732447b4e7eb77d74239978dae749ee828a6d"),
 ]
 

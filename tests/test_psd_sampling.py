@@ -206,3 +206,23 @@ def test_no_hand_built_inverse_tables_remain():
 
     assert not [name for name in vars(normal) if "table" in name.lower()]
     assert math.isfinite(WeightedNormalPSD(20.0, 9.99).ppf(0.5))
+
+
+@pytest.mark.parametrize("k", [2, 3])
+def test_radii_are_drawn_without_numpy_transcendental_ufuncs(monkeypatch, k):
+    # numpy's exp and power pick SIMD code by CPU (AVX-512 and AVX2 machines differ by an
+    # ulp on some inputs), so the radii of a stream go through the C library instead.
+    u = np.linspace(0.001, 0.999, 257)
+    laws = _laws(k)
+    expected = [law.ppf(u) for law in laws]  # builds the PINV tables before the patch
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a radius went through a numpy transcendental ufunc")
+
+    monkeypatch.setattr(np, "exp", refuse)
+    monkeypatch.setattr(np, "power", refuse)
+    for law, radii in zip(laws, expected, strict=True):
+        assert np.array_equal(law.ppf(u), radii)
+    normal = laws[0]
+    y = pinv_generator(normal.sigma / normal.mu, k).ppf(u)
+    assert normal.ppf(u).tolist() == [normal.mu * math.exp(v) for v in y]

@@ -23,6 +23,7 @@ import abc
 import dataclasses
 import math
 import numbers
+from collections.abc import Callable
 from typing import Any, ClassVar, Final, Protocol, overload, runtime_checkable
 
 import numpy as np
@@ -40,6 +41,7 @@ __all__ = [
     "LawBase",
     "MeanSigmaLaw",
     "check_weight_exponent",
+    "libm_map",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -59,6 +61,25 @@ HALF_WIDTH: Final[float] = 2.0
 INV_SQRT_2PI: Final[float] = 1.0 / math.sqrt(2.0 * math.pi)
 #: Options of scipy.integrate.quad for the moments.
 QUAD_OPTS: Final[dict[str, Any]] = {"epsabs": 0.0, "epsrel": 1e-12, "limit": 200}
+
+
+def libm_map(func: Callable[[float], float], values: npt.ArrayLike) -> FloatArray:
+    """``func`` (a function of :mod:`math`) applied to each of ``values``.
+
+    numpy's transcendental ufuncs pick SIMD routines by CPU (AVX-512 machines run other
+    code than AVX2 ones, an ulp apart on some inputs), so a stream drawn through them would
+    depend on the machine. Sampling maps :mod:`math` instead, which calls the C library's
+    routines, the same on every x86-64 machine with the same C library.
+
+    Examples
+    --------
+    >>> import math
+    >>> libm_map(math.exp, [0.0, 1.0]).tolist() == [1.0, math.e]
+    True
+    """
+    array = np.asarray(values, dtype=np.float64)
+    flat = np.fromiter(map(func, array.ravel().tolist()), dtype=np.float64, count=array.size)
+    return flat.reshape(array.shape)
 
 
 @runtime_checkable

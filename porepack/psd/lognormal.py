@@ -22,6 +22,7 @@ from porepack.psd.base import (
     FloatArray,
     MeanSigmaLaw,
     fmt,
+    libm_map,
     phi,
 )
 
@@ -160,7 +161,7 @@ class WeightedLognormalPSD(MeanSigmaLaw):
         m1, s_ln, za, zb, qa, mass = self._log_law
         z = -special.ndtri(qa - u * mass)
         np.clip(z, za, zb, out=z)
-        return np.asarray(np.exp(m1 + s_ln * z), dtype=np.float64)
+        return libm_map(math.exp, m1 + s_ln * z)
 
     # -- moments --------------------------------------------------------------------------
 

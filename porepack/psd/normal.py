@@ -69,6 +69,7 @@ from porepack.psd.base import (
     FloatArray,
     MeanSigmaLaw,
     fmt,
+    libm_map,
     phi,
 )
 
@@ -362,7 +363,7 @@ class WeightedNormalPSD(_NormalFamilyPSD):
 
     def _quantile(self, u: FloatArray) -> FloatArray:
         y = pinv_generator(self._ratio, self.weight_exponent).ppf(u)
-        return np.asarray(self.mu * np.exp(y), dtype=np.float64)
+        return self.mu * libm_map(math.exp, y)
 
 
 @dataclasses.dataclass(frozen=True)

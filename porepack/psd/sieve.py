@@ -72,6 +72,7 @@ from porepack.psd.base import (
     LawBase,
     check_weight_exponent,
     fmt,
+    libm_map,
 )
 
 __all__ = [
@@ -419,7 +420,8 @@ class SievePSD(LawBase):
             inverse = ak * bk / (bk - t * (bk - ak))
         else:
             q = 1 - self.weight_exponent
-            inverse = (ak**q - t * (ak**q - bk**q)) ** (1.0 / q)
+            power = libm_map(lambda v: v**q, ak), libm_map(lambda v: v**q, bk)
+            inverse = libm_map(lambda v: v ** (1.0 / q), power[0] - t * (power[0] - power[1]))
         return np.asarray(np.clip(inverse, ak, bk), dtype=np.float64)
 
     # -- moments ---------------------------------------------------------------------------
