@@ -18,6 +18,7 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
+from porepack.cli.analyze import add_analyze
 from porepack.cli.bench import add_bench
 from porepack.cli.common import (
     EXIT_ERROR,
@@ -49,6 +50,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[Parser]], None], ...] = 
     add_stress,
     add_validate,
     add_export,
+    add_analyze,
 )
 
 
