@@ -32,9 +32,9 @@ from porepack.measure.voxels import voxelize
 def main() -> None:
     """Print (and write) the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sigma", type=float, default=0.2, help="sigma/mu of the pack (mu = 1)")
-    ap.add_argument("--width", type=float, default=12.0)
-    ap.add_argument("--height", type=float, default=18.0)
+    ap.add_argument("--sigma", type=float, default=0.0, help="sigma/mu of the pack (mu = 1)")
+    ap.add_argument("--width", type=float, default=8.0)
+    ap.add_argument("--height", type=float, default=16.0)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--resolutions", default="4,5,6,8,10")
     ap.add_argument("--out", type=Path)

@@ -23,6 +23,8 @@ from porepack.cli import app as cli
 from porepack.domain import Strip
 from porepack.engines.native.invariants import check_packing
 from porepack.errors import InputError
+from porepack.flow.analysis import AnalysisConfig, analyze
+from porepack.flow.connectivity import check_open
 from porepack.io import packfiles as pio
 from porepack.measure import porosity, porosity_profile
 from porepack.packing import NONE, Packing
@@ -487,7 +489,30 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         lambda tmp: ["export", str(tmp), "--to", "vtk", "--out", str(tmp.parent / "p.png")],
         ".png",
     ),
+    # analyze
+    ("analyze-disk-pack", lambda tmp: ["analyze", disk_pack(tmp)], "a pack of disks"),
+    (
+        "analyze-resolution-low",
+        lambda tmp: ["analyze", str(tmp), "--resolution", "2"],
+        "at least 4 voxels per mean radius",
+    ),
+    (
+        "analyze-directions-bad",
+        lambda tmp: ["analyze", str(tmp), "--directions", "xw"],
+        "directions must be letters among x, y, z",
+    ),
+    (
+        "analyze-solver-unknown",
+        lambda tmp: ["analyze", str(tmp), "--solver", "lbm,fem"],
+        "solvers must be among lbm, network",
+    ),
 ]
+
+
+def disk_pack(tmp: Path) -> str:
+    """A pack of disks written into ``tmp/pack``; its path."""
+    folder = write_pack(tmp / "pack", hand_pack([5.0, 15.0], [1.0, 1.0], [1.0, 1.0]))
+    return str(folder)
 
 
 @pytest.mark.parametrize(("case", "make", "fragment"), CLI_CASES, ids=[c[0] for c in CLI_CASES])
@@ -658,6 +683,17 @@ API_CASES: list[tuple[str, Callable[[], object], str]] = [
     ),
     ("api-stress-config-streams", lambda: StressConfig(streams=0), "streams must be at least 1"),
     ("api-stress-config-tol", lambda: StressConfig(tol=NAN), "tol must be finite"),
+    ("api-analyze-resolution-low", lambda: AnalysisConfig(resolution=3), "at least 4 voxels"),
+    (
+        "api-analyze-closed-window",
+        lambda: check_open(np.zeros((4, 4, 4), dtype=bool), 2),
+        "no connected pore path across the window in z",
+    ),
+    (
+        "api-analyze-disk-pack",
+        lambda: analyze(hand_pack([5.0, 15.0], [1.0, 1.0], [1.0, 1.0])),
+        "analyze takes a pack of spheres",
+    ),
     (
         "api-sweep-dim-unknown",
         lambda: SweepConfig(combinations=((1.0, 0.0),), width=40.0, height=30.0, dim=4),

@@ -85,6 +85,10 @@ class AnalysisConfig:
         Parameters of the direct solve.
     structure : bool
         Compute the pore sizes and the tortuosity too.
+    voxel_size : float, optional
+        The voxel side instead of ``resolution`` (so that packs of different mean radius
+        give images of one shape); the resolution it gives must still be at least
+        `MIN_RESOLUTION`.
     """
 
     resolution: float = DEFAULT_RESOLUTION
@@ -93,6 +97,7 @@ class AnalysisConfig:
     window: Window = "bulk"
     lbm: LBMSettings = field(default_factory=LBMSettings)
     structure: bool = True
+    voxel_size: float | None = None
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.resolution) and self.resolution >= MIN_RESOLUTION):
@@ -216,6 +221,7 @@ class FlowAnalysis:
                     "z_boundary": "mirror",
                 },
                 "structure": cfg.structure,
+                "voxel_size": cfg.voxel_size,
             },
             "image": self.voxels.record(),
             "mean_radius": self.mean_radius,
@@ -261,8 +267,16 @@ def analyze(packing: Packing, config: AnalysisConfig | None = None) -> FlowAnaly
             "analyze takes a pack of spheres (porepack simulate --dim 3); a pack of disks "
             "has no 3D pore space"
         )
-    voxels = voxelize(packing, resolution=config.resolution, window=config.window)
-    image = np.asarray(voxels.image)
+    if config.voxel_size is None:
+        voxels = voxelize(packing, resolution=config.resolution, window=config.window)
+    else:
+        voxels = voxelize(packing, voxel_size=config.voxel_size, window=config.window)
+        if voxels.resolution < MIN_RESOLUTION:
+            raise InputError(
+                f"voxel_size {config.voxel_size:g} gives {voxels.resolution:.3g} voxels per "
+                f"mean radius, fewer than {MIN_RESOLUTION:g}; use a smaller voxel size"
+            )
+    image = np.array(voxels.image)  # a writable copy (PoreSpy writes into it)
     axes = parse_directions(config.directions)
     for axis in axes:
         check_open(image, axis)
@@ -311,7 +325,7 @@ def resolution_series(
     for res in resolutions:
         AnalysisConfig(resolution=res, directions=direction)  # checks the resolution
         v = voxelize(packing, resolution=res, window=window)
-        image = np.asarray(v.image)
+        image = np.array(v.image)
         check_open(image, axis)
         r = slab_permeability(image, axis, settings)
         k = r.permeability * v.voxel_size**2

@@ -137,15 +137,15 @@ def periodic_permeability(
 
     Examples
     --------
-    A slit 6 voxels wide between solid layers: the exact Poiseuille parabola sampled at the
-    voxel centres (mean ``H^2 / 12 + 1/24`` over the slit, ``H = 6``) plus the stated TRT
-    offset ``nu``, times the open fraction 6/8.
+    A slit 14 voxels wide between solid layers: the exact Poiseuille parabola sampled at
+    the voxel centres (mean ``H^2 / 12 + 1/24`` over the slit, ``H = 14``) plus the stated
+    TRT offset ``nu``, times the open fraction 14/16.
 
     >>> import numpy as np
-    >>> im = np.ones((2, 2, 8), dtype=bool); im[:, :, :2] = False
+    >>> im = np.ones((16, 16, 16), dtype=bool); im[:, :, :2] = False
     >>> res = periodic_permeability(im, 0)
-    >>> round(res.permeability, 4), round((36 / 12 + 1 / 24 + 1 / 6) * 6 / 8, 4)
-    (2.4062, 2.4062)
+    >>> round(res.permeability, 4), round((196 / 12 + 1 / 24 + 1 / 6) * 14 / 16, 4)
+    (14.474, 14.474)
     """
     start = time.perf_counter()
     settings = LBMSettings() if settings is None else settings
@@ -217,7 +217,7 @@ def slab_permeability(
     A slit open along z, solid rows at ``y = 0, 1``: the mirror does not change it.
 
     >>> import numpy as np
-    >>> im = np.ones((2, 8, 3), dtype=bool); im[:, :2, :] = False
+    >>> im = np.ones((16, 16, 8), dtype=bool); im[:, :2, :] = False
     >>> a = slab_permeability(im, 2).permeability
     >>> b = periodic_permeability(im, 2).permeability
     >>> bool(abs(a - b) < 1e-9 * b)
