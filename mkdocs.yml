@@ -21,6 +21,7 @@ nav:
       - The porosity window: guide/porosity.md
       - Export to PoreSpy and ParaView: guide/export.md
       - "Spheres in 3D": guide/spheres.md
+      - "Permeability and pore structure": guide/flow.md
   - Reports:
       - Method reference: method.md
       - The engine cross-check: validation.md
@@ -31,6 +32,7 @@ nav:
   - Design:
       - Architecture: architecture.md
       - "Spheres: the 3D rule (design)": spheres-design.md
+      - "Flow: permeability (design)": flow-design.md
   - Reference:
       - Command line: reference/cli.md
       - Python API: reference/api.md

@@ -47,7 +47,7 @@ __all__ = [
 #: Voxels per mean radius below which `analyze` refuses to solve (docs/flow-design.md).
 MIN_RESOLUTION: Final[float] = 4.0
 #: The default resolution, chosen from the error-against-cost table (docs/benchmarks.md).
-DEFAULT_RESOLUTION: Final[float] = 6.0
+DEFAULT_RESOLUTION: Final[float] = 8.0
 #: The permeability routes.
 SOLVERS: Final[tuple[str, ...]] = ("lbm", "network")
 

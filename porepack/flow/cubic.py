@@ -49,7 +49,8 @@ def cubic_cell(c: float, n: int) -> tuple[np.ndarray, float]:
     """A periodic cell of ``n^3`` voxels with one sphere of solid fraction ``c`` at its
     centre; returns the image (True = pore) and the sphere radius in voxels.
 
-    A voxel is solid when its centre lies strictly inside the sphere.
+    A voxel is solid when its centre lies strictly inside the sphere. ``c = 0.5236`` (Zick
+    & Homsy's touching array) is taken as ``pi / 6``, spheres touching their neighbours.
 
     Examples
     --------
@@ -57,9 +58,9 @@ def cubic_cell(c: float, n: int) -> tuple[np.ndarray, float]:
     >>> im.shape, round(a, 3)
     ((16, 16, 16), 4.963)
     """
-    if not (0.0 < c < math.pi / 6 and n >= 2):
-        raise InputError(f"need 0 < c < pi/6 and n >= 2 (got c={c}, n={n})")
-    a = (3.0 * c / (4.0 * math.pi)) ** (1.0 / 3.0) * n
+    if not (0.0 < c <= 0.5236 and n >= 2):
+        raise InputError(f"need 0 < c <= pi/6 and n >= 2 (got c={c}, n={n})")
+    a = (3.0 * min(c, math.pi / 6) / (4.0 * math.pi)) ** (1.0 / 3.0) * n
     g = np.arange(n) + 0.5 - n / 2.0
     x, y, z = np.meshgrid(g, g, g, indexing="ij")
     return x * x + y * y + z * z >= a * a, a

@@ -1,9 +1,11 @@
 """The network route: a SNOW2 pore network (PoreSpy) and its Stokes flow (OpenPNM).
 
 `network_permeability` extracts the pore network of a slab image with
-``porespy.networks.snow2`` (boundary pores on every face), takes pore and throat diameters
-as their inscribed diameters (a throat never wider than 0.99 of its smaller pore, as the
-``spheres_and_cylinders`` conduit model needs), Hagen-Poiseuille conductances, viscosity 1,
+``porespy.networks.snow2`` (boundary pores on every face), takes pore diameters as their
+volume-equivalent diameters (a boundary pore that of the internal pore it touches) and
+throat diameters as their inscribed diameters (never wider than 0.99 of the smaller pore,
+as the ``spheres_and_cylinders`` conduit model needs), Hagen-Poiseuille conductances,
+viscosity 1,
 and solves ``StokesFlow`` with pressure 1 on the inlet face's boundary pores and 0 on the
 outlet's: ``k = Q mu L / (A dP)``. The image is not wrapped (snow2 has no periodic mode).
 """
@@ -80,6 +82,21 @@ class NetworkResult:
         }
 
 
+def _conduit_diameters(pn: Any) -> None:
+    """Pore and throat diameters of the conduits (see the module docstring)."""
+    conns = pn["throat.conns"]
+    boundary = pn["pore.boundary"]
+    d = np.array(pn["pore.equivalent_diameter"], dtype=float)
+    # a boundary pore takes the diameter of the internal pore it serves, so the face it
+    # stands for is no bottleneck
+    for a, b in ((0, 1), (1, 0)):
+        edge = boundary[conns[:, a]] & ~boundary[conns[:, b]]
+        d[conns[edge, a]] = d[conns[edge, b]]
+    pn["pore.diameter"] = d
+    smaller = d[conns].min(axis=1)
+    pn["throat.diameter"] = np.minimum(pn["throat.inscribed_diameter"], 0.99 * smaller)
+
+
 def network_permeability(
     pore: np.ndarray, voxel_size: float, axes: Sequence[int] = (0, 1, 2)
 ) -> NetworkResult:
@@ -105,9 +122,7 @@ def network_permeability(
     with quiet_libraries():
         snow = ps.networks.snow2(pore, voxel_size=voxel_size, boundary_width=3)
         pn = op.io.network_from_porespy(snow.network)
-        pn["pore.diameter"] = pn["pore.inscribed_diameter"]
-        smaller = pn["pore.diameter"][pn["throat.conns"]].min(axis=1)
-        pn["throat.diameter"] = np.minimum(pn["throat.inscribed_diameter"], 0.99 * smaller)
+        _conduit_diameters(pn)
         geometry = op.models.collections.geometry.spheres_and_cylinders
         for name in (
             "pore.seed",

@@ -37,7 +37,7 @@ SEEDS = (0, 1)
 WIDTH, HEIGHT = 14.0, 26.5
 #: The slab analysed, the same for every pack (above 2 d_max = 6.8 at s = 0.35, and below
 #: the lowest top surface less d_max of every pack), so that every image has one shape.
-WINDOW = (7.0, 17.0)
+WINDOW = (7.0, 15.0)
 
 
 def scene(s: float, seed: int, resolution: float) -> dict[str, object]:
@@ -136,7 +136,7 @@ def main() -> None:
     ap.add_argument(
         "--resolution",
         type=float,
-        default=5.0,
+        default=4.0,
         help="voxels per mu (the voxel side is mu / resolution)",
     )
     args = ap.parse_args()
