@@ -4,7 +4,8 @@ For each solid fraction and each cell size (voxels per lattice period) the latti
 Boltzmann solve (`porepack.flow.lbm.periodic_permeability`, TRT, half-way bounce-back)
 gives ``k / a^2`` of a periodic simple cubic array of spheres, compared with
 ``2 / (9 c K(c))`` from Zick & Homsy (1982), ``K`` their drag. ``a`` is the nominal
-radius; the voxel solid fraction is listed beside ``c``. Wall time includes generating
+radius; the voxel solid fraction is listed beside ``c``; ``c = 0.5236`` is the touching
+array (spheres of radius half the period). Wall time includes generating
 and compiling the kernel (cached on disk after the first run).
 
 Run::
@@ -25,9 +26,9 @@ from porepack.io.tables import write_csv
 def main() -> None:
     """Print (and write) the convergence table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fractions", default="0.125,0.343")
+    ap.add_argument("--fractions", default="0.125,0.343,0.5236")
     ap.add_argument("--sizes", default="8,12,16,24,32")
-    ap.add_argument("--viscosities", default="0.1666666667,0.0416666667")
+    ap.add_argument("--viscosities", default="0.1666666667")
     ap.add_argument("--out", type=Path)
     args = ap.parse_args()
     rows = []

@@ -124,18 +124,20 @@ def slit(axis_open: tuple[int, ...] = (0, 1)) -> np.ndarray:
     return im
 
 
-def test_slit_is_poiseuille_with_the_stated_offset() -> None:
-    # the exact parabola sampled at voxel centres (mean H^2/12 + 1/24) plus the TRT offset nu
-    H, nu = 14, 1.0 / 6.0
-    expected = (H * H / 12 + 1 / 24 + nu) * H / 16
+def test_slit_is_poiseuille() -> None:
+    # the exact parabola sampled at voxel centres: mean H^2/12 + 1/24 over the slit
+    H = 14
+    expected = (H * H / 12 + 1 / 24) * H / 16
     for axis in (0, 1):
         res = periodic_permeability(slit(), axis)
         assert res.converged
         assert res.permeability == pytest.approx(expected, rel=1e-5)
         assert res.flux_spread < 1e-9
-        profile = res.velocity.mean(axis=(0, 1))  # against z
+        u = res.velocity.mean(axis=(0, 1))  # against z
+        s = np.arange(H) + 0.5
+        exact = 1e-6 / (2 * (1 / 6)) * s * (H - s)  # F / (2 nu) s (H - s)
         assert np.all(res.velocity[:, :, :2] == 0.0)
-        assert profile[2:].min() > 0.0
+        assert u[2:] == pytest.approx(exact, rel=1e-5)
 
 
 def test_mirror_keeps_a_slab_that_is_already_symmetric() -> None:
@@ -155,9 +157,7 @@ def test_simple_cubic_array_against_zick_homsy_on_a_small_grid(c: float) -> None
     res = periodic_permeability(im, 2)
     assert res.converged
     assert res.permeability / a**2 == pytest.approx(zick_homsy_permeability(c), rel=0.10)
-    # mass conservation: the per-layer sum of nodal velocities is the flux up to the
-    # nodal-vs-link difference (0.5% measured on this grid)
-    assert res.flux_spread < 1e-2
+    assert res.flux_spread < 1e-8  # mass conservation through every cross-section
 
 
 def test_cubic_array_is_isotropic() -> None:

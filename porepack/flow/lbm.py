@@ -4,8 +4,12 @@ D3Q19, TRT collision with the magic parameter ``Lambda = 3/16`` (the bounce-back
 half-way between fluid and solid voxels whatever the viscosity), half-way bounce-back on
 every solid voxel, Guo forcing by a uniform body force along one axis, incompressible
 equilibrium. The permeability in voxel units is ``k = nu <u> / F`` with ``<u>`` the
-superficial velocity (mean over all voxels). A slab that is not periodic in z is mirrored
-in z first (`slab_permeability`). See docs/flow-design.md for the choices and their bias.
+superficial velocity (mean over all voxels). The velocity lbmpy reports for this kernel
+carries a uniform extra ``F`` in every fluid voxel (at ``Lambda = 3/16``); ``u - F`` is the
+field whose flux is the same through every cross-section (to 1e-12 on the cubic array)
+and whose slit profile is the exact parabola, so ``u - F`` is used. A slab that is not
+periodic in z is mirrored in z first (`slab_permeability`). See docs/flow-design.md for
+the choices and their bias.
 """
 
 from __future__ import annotations
@@ -138,14 +142,14 @@ def periodic_permeability(
     Examples
     --------
     A slit 14 voxels wide between solid layers: the exact Poiseuille parabola sampled at
-    the voxel centres (mean ``H^2 / 12 + 1/24`` over the slit, ``H = 14``) plus the stated
-    TRT offset ``nu``, times the open fraction 14/16.
+    the voxel centres (mean ``H^2 / 12 + 1/24`` over the slit, ``H = 14``) times the open
+    fraction 14/16.
 
     >>> import numpy as np
     >>> im = np.ones((16, 16, 16), dtype=bool); im[:, :, :2] = False
     >>> res = periodic_permeability(im, 0)
-    >>> round(res.permeability, 4), round((196 / 12 + 1 / 24 + 1 / 6) * 14 / 16, 4)
-    (14.474, 14.474)
+    >>> round(res.permeability, 4), round((196 / 12 + 1 / 24) * 14 / 16, 4)
+    (14.3281, 14.3281)
     """
     start = time.perf_counter()
     settings = LBMSettings() if settings is None else settings
@@ -182,7 +186,7 @@ def periodic_permeability(
     while steps < settings.max_steps:
         step.run(settings.check_every)
         steps += settings.check_every
-        u = np.where(flow, np.asarray(step.velocity[:, :, :, 2]), 0.0)
+        u = np.where(flow, np.asarray(step.velocity[:, :, :, 2]) - settings.force, 0.0)
         mean = float(u.mean())
         if not np.isfinite(mean):
             raise InputError("the lattice Boltzmann solve diverged; lower the force")
@@ -190,7 +194,7 @@ def periodic_permeability(
             converged = True
             break
         old = mean
-    u = np.where(flow, np.asarray(step.velocity[:, :, :, 2], dtype=float), 0.0)
+    u = np.where(flow, np.asarray(step.velocity[:, :, :, 2], dtype=float) - settings.force, 0.0)
     layers = u.sum(axis=(0, 1))
     spread = float((layers.max() - layers.min()) / layers.mean()) if layers.mean() else 0.0
     return LBMResult(

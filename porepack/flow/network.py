@@ -2,7 +2,8 @@
 
 `network_permeability` extracts the pore network of a slab image with
 ``porespy.networks.snow2`` (boundary pores on every face), takes pore diameters as their
-volume-equivalent diameters (a boundary pore that of the internal pore it touches) and
+volume-equivalent diameters (a boundary pore that of the internal pore it touches; none
+wider than 0.99 of the distance to a neighbour's centre) and
 throat diameters as their inscribed diameters (never wider than 0.99 of the smaller pore,
 as the ``spheres_and_cylinders`` conduit model needs), Hagen-Poiseuille conductances,
 viscosity 1,
@@ -92,6 +93,13 @@ def _conduit_diameters(pn: Any) -> None:
     for a, b in ((0, 1), (1, 0)):
         edge = boundary[conns[:, a]] & ~boundary[conns[:, b]]
         d[conns[edge, a]] = d[conns[edge, b]]
+    # and no pore reaches past the centre of a neighbour (the conduit model needs room
+    # for a throat between two pores)
+    ctc = np.linalg.norm(np.diff(pn["pore.coords"][conns], axis=1)[:, 0, :], axis=1)
+    cap = np.full(d.shape, np.inf)
+    np.minimum.at(cap, conns[:, 0], 0.99 * ctc)
+    np.minimum.at(cap, conns[:, 1], 0.99 * ctc)
+    d = np.minimum(d, cap)
     pn["pore.diameter"] = d
     smaller = d[conns].min(axis=1)
     pn["throat.diameter"] = np.minimum(pn["throat.inscribed_diameter"], 0.99 * smaller)

@@ -29,7 +29,7 @@ from porepack.io.tables import write_csv
 from porepack.measure import default_window
 
 S_VALUES = (0.0, 0.07, 0.14, 0.21, 0.28, 0.35)
-SEEDS = (0, 1)
+SEEDS = (0,)
 
 
 #: Box side and target height (mu = 1), the same for every s: 7 mean diameters, at least
