@@ -20,6 +20,13 @@ def pack(tmp: Path) -> Path:
     return out
 
 
+def pack3d(tmp: Path) -> Path:
+    out = tmp / "pack3d"
+    args = ["simulate", "--dim", "3", "--mu", "1", "--sigma", "0", "--width", "8"]
+    assert main([*args, "--height", "12", "--out", str(out), "--no-plot", "--quiet"]) == 0
+    return out
+
+
 def sweep(tmp: Path) -> Path:
     out = tmp / "sweep"
     assert main(["sweep", *GRID, "--out", str(out), "--quiet", "--executor", "serial"]) == 0
@@ -54,6 +61,23 @@ COMMANDS: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         lambda t: ["export", str(pack(t)), "--to", "npz", "--out", str(t / "p.npz")],
         "disks",
     ),
+    "analyze": (
+        lambda t: [
+            "analyze",
+            str(pack3d(t)),
+            "--resolution",
+            "4",
+            "--directions",
+            "z",
+            "--solver",
+            "network",
+            "--no-structure",
+            "--no-plot",
+            "--out",
+            str(t / "a"),
+        ],
+        "kozeny_carman",
+    ),
     "bench": (lambda t: ["bench", "polygon", "--out", str(t / "b")], "polygon"),
     "validate": (
         lambda t: [
@@ -87,6 +111,10 @@ def test_every_command_is_covered():
 def test_json_prints_one_json_document(name, tmp_path, capsys):
     if name in ("bench", "validate"):
         pytest.importorskip("shapely")
+    if name == "analyze":
+        pytest.importorskip("porespy")
+        pytest.importorskip("openpnm")
+        pytest.importorskip("lbmpy")
     if name == "validate":
         pytest.importorskip("pymunk")
     make, key = COMMANDS[name]
