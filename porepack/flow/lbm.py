@@ -14,7 +14,9 @@ the choices and their bias.
 
 from __future__ import annotations
 
+import multiprocessing
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -158,43 +160,14 @@ def periodic_permeability(
         raise InputError("the direct solve takes a 3D image and an axis 0, 1 or 2")
     if not pore.any():
         raise InputError("the image has no pore voxel; there is nothing to flow through")
-    lbmpy = require("lbmpy")
     # the flow axis is moved to z, so one generated kernel (force along z) serves all axes
     flow = np.ascontiguousarray(np.moveaxis(pore, axis, 2))
-    config = lbmpy.LBMConfig(
-        stencil=lbmpy.LBStencil(lbmpy.Stencil.D3Q19),
-        method=lbmpy.Method.TRT,
-        relaxation_rates=settings.rates(),
-        force=(0.0, 0.0, settings.force),
-        force_model=lbmpy.ForceModel.GUO,
-        compressible=False,
-    )
-    step = lbmpy.LatticeBoltzmannStep(
-        domain_size=flow.shape, periodicity=True, lbm_config=config, fixed_loop_sizes=False
-    )
-    solid = ~flow
-    if solid.any():
-        # the ghost layers are the periodic copy: they must be walls where the copy is
-        wrapped = np.pad(solid, 1, mode="wrap")
-        step.boundary_handling.set_boundary(
-            lbmpy.boundaries.NoSlip(), mask_callback=lambda *_: wrapped
-        )
-    old = None
-    steps = 0
-    converged = False
-    mean = 0.0
-    while steps < settings.max_steps:
-        step.run(settings.check_every)
-        steps += settings.check_every
-        u = np.where(flow, np.asarray(step.velocity[:, :, :, 2]) - settings.force, 0.0)
-        mean = float(u.mean())
-        if not np.isfinite(mean):
-            raise InputError("the lattice Boltzmann solve diverged; lower the force")
-        if old is not None and abs(mean - old) <= settings.tol * abs(mean):
-            converged = True
-            break
-        old = mean
-    u = np.where(flow, np.asarray(step.velocity[:, :, :, 2], dtype=float) - settings.force, 0.0)
+    # the solve runs in a fresh process: the kernels pystencils compiles are built with
+    # -ffast-math, and loading one switches subnormal floats off for the whole process
+    # (which changes later results bit for bit, e.g. deposition)
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
+        u, steps, converged = pool.submit(_solve, flow, settings).result()
     layers = u.sum(axis=(0, 1))
     spread = float((layers.max() - layers.min()) / layers.mean()) if layers.mean() else 0.0
     return LBMResult(
@@ -241,3 +214,43 @@ def slab_permeability(
         velocity=res.velocity[:, :, : pore.shape[2]],
         seconds=res.seconds,
     )
+
+
+def _solve(flow: np.ndarray, settings: LBMSettings) -> tuple[np.ndarray, int, bool]:
+    """Run the lattice Boltzmann solve with the force along z (in a worker process);
+    return the velocity ``u_z - F`` (0 in solid voxels), the steps and convergence."""
+    lbmpy = require("lbmpy")
+    config = lbmpy.LBMConfig(
+        stencil=lbmpy.LBStencil(lbmpy.Stencil.D3Q19),
+        method=lbmpy.Method.TRT,
+        relaxation_rates=settings.rates(),
+        force=(0.0, 0.0, settings.force),
+        force_model=lbmpy.ForceModel.GUO,
+        compressible=False,
+    )
+    step = lbmpy.LatticeBoltzmannStep(
+        domain_size=flow.shape, periodicity=True, lbm_config=config, fixed_loop_sizes=False
+    )
+    solid = ~flow
+    if solid.any():
+        # the ghost layers are the periodic copy: they must be walls where the copy is
+        wrapped = np.pad(solid, 1, mode="wrap")
+        step.boundary_handling.set_boundary(
+            lbmpy.boundaries.NoSlip(), mask_callback=lambda *_: wrapped
+        )
+    old = None
+    steps = 0
+    converged = False
+    while steps < settings.max_steps:
+        step.run(settings.check_every)
+        steps += settings.check_every
+        u = np.where(flow, np.asarray(step.velocity[:, :, :, 2]) - settings.force, 0.0)
+        mean = float(u.mean())
+        if not np.isfinite(mean):
+            raise InputError("the lattice Boltzmann solve diverged; lower the force")
+        if old is not None and abs(mean - old) <= settings.tol * abs(mean):
+            converged = True
+            break
+        old = mean
+    u = np.where(flow, np.asarray(step.velocity[:, :, :, 2], dtype=float) - settings.force, 0.0)
+    return u, steps, converged

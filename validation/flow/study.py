@@ -28,16 +28,16 @@ from porepack.io.jsonfiles import write_json
 from porepack.io.tables import write_csv
 from porepack.measure import default_window
 
-S_VALUES = (0.0, 0.07, 0.14, 0.21, 0.28, 0.35)
+S_VALUES = (0.0, 0.08, 0.16, 0.24)
 SEEDS = (0,)
 
 
-#: Box side and target height (mu = 1), the same for every s: 7 mean diameters, at least
-#: 4 largest diameters at s = 0.35 (13.6); tall enough that every bulk window contains WINDOW.
-WIDTH, HEIGHT = 14.0, 26.5
-#: The slab analysed, the same for every pack (above 2 d_max = 6.8 at s = 0.35, and below
+#: Box side and target height (mu = 1), the same for every s: 6 mean diameters, at least
+#: 4 largest diameters at s = 0.24 (11.84); tall enough that every bulk window holds WINDOW.
+WIDTH, HEIGHT = 12.0, 20.0
+#: The slab analysed, the same for every pack (above 2 d_max = 5.92 at s = 0.24 and below
 #: the lowest top surface less d_max of every pack), so that every image has one shape.
-WINDOW = (7.0, 15.0)
+WINDOW = (6.0, 12.0)
 
 
 def scene(s: float, seed: int, resolution: float) -> dict[str, object]:
@@ -136,8 +136,9 @@ def main() -> None:
     ap.add_argument(
         "--resolution",
         type=float,
-        default=4.0,
-        help="voxels per mu (the voxel side is mu / resolution)",
+        default=5.0,
+        help="voxels per mu (the voxel side is mu / resolution; 4.25 to 5 voxels per mean "
+        "radius on this grid, whose mean radius falls to 0.84 mu at s = 0.24)",
     )
     args = ap.parse_args()
     scenes = args.out / "scenes"
