@@ -22,6 +22,7 @@ nav:
       - Export to PoreSpy and ParaView: guide/export.md
       - "Spheres in 3D": guide/spheres.md
       - Films of the deposition: guide/films.md
+      - "Permeability and pore structure": guide/flow.md
   - Reports:
       - Method reference: method.md
       - The engine cross-check: validation.md
@@ -35,6 +36,7 @@ nav:
       - "Collective settling (design)": collective-design.md
       - "Spheres through Bullet (design)": engine3d-design.md
       - "Films: paths and pores (design)": films.md
+      - "Flow: permeability (design)": flow-design.md
   - Reference:
       - Command line: reference/cli.md
       - Python API: reference/api.md

@@ -19,6 +19,7 @@ import sys
 from collections.abc import Callable, Sequence
 
 from porepack.cli.animate import add_animate
+from porepack.cli.analyze import add_analyze
 from porepack.cli.bench import add_bench
 from porepack.cli.common import (
     EXIT_ERROR,
@@ -51,6 +52,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[Parser]], None], ...] = 
     add_validate,
     add_export,
     add_animate,
+    add_analyze,
 )
 
 
