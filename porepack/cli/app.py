@@ -18,8 +18,8 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from porepack.cli.animate import add_animate
 from porepack.cli.analyze import add_analyze
+from porepack.cli.animate import add_animate
 from porepack.cli.bench import add_bench
 from porepack.cli.common import (
     EXIT_ERROR,
