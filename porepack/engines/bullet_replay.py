@@ -43,26 +43,27 @@ from __future__ import annotations
 import heapq
 import math
 import time
-import warnings
-from collections.abc import Callable, Iterator
-from dataclasses import asdict, dataclass, field, fields
+from collections.abc import Iterator
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 
-from porepack.checks import (
-    check_integer,
-    check_max_disks,
-    check_number,
-    check_positive,
-    check_sphere_sequence,
-)
+from porepack.checks import check_max_disks, check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.base import EngineRun
+from porepack.engines.replay import (
+    ReplayConfig,
+    ReplayTrace,
+    Source,
+    config_from_params,
+    replay_blocks,
+    warn_unsettled,
+)
 from porepack.errors import InputError
 from porepack.optional import require
 from porepack.packing import NONE, Packing
-from porepack.stream import BLOCK_SIZE, ParticleStream
+from porepack.stream import ParticleStream
 
 __all__ = ["SETTLE_MODES", "BulletConfig", "BulletEngine", "UnsettledSphereWarning"]
 
@@ -83,15 +84,13 @@ Settle = Literal["frozen", "collective"]
 #: The settling modes: settled spheres frozen, or dynamic above the freeze depth.
 SETTLE_MODES: tuple[str, ...] = ("frozen", "collective")
 
-SphereSource = Callable[[int, int], tuple[np.ndarray, ...]]
-
 
 class UnsettledSphereWarning(UserWarning):
     """Some spheres did not come to rest within ``max_time`` and were frozen where they were."""
 
 
 @dataclass(frozen=True, kw_only=True)
-class BulletConfig:
+class BulletConfig(ReplayConfig):
     """Parameters of the Bullet replay, in units of the mean radius ``rbar`` and ``g = 1``.
 
     Lengths are in units of ``rbar``, times in units of ``sqrt(rbar / g)``. The defaults
@@ -156,13 +155,11 @@ class BulletConfig:
     freeze_depth: float = 1.0
     pack_rest_move: float = 0.01
 
-    def __post_init__(self) -> None:
-        def check(name: str, ok: Callable[[float], bool], rule: str) -> None:
-            value = getattr(self, name)
-            number = check_number(f"bullet parameter {name}", value)
-            if math.isnan(number) or not ok(number):
-                raise InputError(f"bullet parameter {name} = {value!r} is invalid; {rule}")
+    engine = "bullet"
+    inf_as_none = ("band_depth",)
 
+    def __post_init__(self) -> None:
+        check = self.check
         finite = math.isfinite
         check("friction", lambda v: 0 <= v <= 10, "give a friction in [0, 10]")
         check("rolling_friction", lambda v: 0 <= v <= 10, "give a rolling friction in [0, 10]")
@@ -177,35 +174,18 @@ class BulletConfig:
         check("band_depth", lambda v: v >= 1, "give a band depth >= 1 (or inf)")
         check("freeze_depth", lambda v: finite(v) and v > 0, "give a finite freeze depth > 0")
         check("pack_rest_move", lambda v: finite(v) and v > 0, "give a pack rest move > 0")
-        for name in ("substeps", "iterations"):
-            check_integer(f"bullet parameter {name}", getattr(self, name), low=1)
+        self.check_counts("substeps", "iterations")
         if self.settle not in SETTLE_MODES:
             raise InputError(
                 f"bullet parameter settle = {self.settle!r} is invalid; use one of "
                 f"{', '.join(SETTLE_MODES)}"
             )
-        if self.max_time < self.dt:
-            raise InputError(
-                f"bullet parameter max_time = {self.max_time!r} is shorter than dt = "
-                f"{self.dt!r}; give max_time >= dt"
-            )
+        self.check_max_time()
         if self.settle == "collective" and not self.freeze_depth < self.band_depth:
             raise InputError(
                 f"bullet parameter freeze_depth = {self.freeze_depth!r} is not below "
                 f"band_depth = {self.band_depth!r}; give freeze_depth < band_depth"
             )
-
-    @classmethod
-    def names(cls) -> tuple[str, ...]:
-        """The parameter names."""
-        return tuple(f.name for f in fields(cls))
-
-    def to_dict(self) -> dict[str, Any]:
-        """The parameters as a JSON-serialisable dict (``inf`` band depth as None)."""
-        d = asdict(self)
-        if math.isinf(d["band_depth"]):
-            d["band_depth"] = None
-        return d
 
 
 def _offsets(x: float, y: float, reach: float, width: float) -> list[tuple[float, float]]:
@@ -408,6 +388,22 @@ class _Scene:
         self.moving = body
         return centre, contacts, settled, t
 
+    def place(
+        self, i: int, point: tuple[float, ...], r: float
+    ) -> tuple[tuple[float, ...], int, bool, float]:
+        """Drop sphere ``i`` at ``point = (x, y)``, run it to rest and add it to the pack.
+
+        Returns ``(centre, contacts, settled, time)``.
+        """
+        x, y = point
+        centre, contacts, settled, t = self.settle(x, y, r)
+        self.add(i, centre, r)
+        return centre, contacts, settled, t
+
+    def after_drop(self, trace: ReplayTrace) -> None:
+        """Work once the drop is recorded (none: `add` did it all)."""
+        return
+
     def _wrap(self, body: int, centre: Any, orn: Any) -> tuple[float, float, float]:
         """Move a sphere whose centre left the box back by one period (velocity kept)."""
         px, py, pz = centre
@@ -597,38 +593,6 @@ def _moved(a: Any, b: Any, width: float) -> float:
     return math.sqrt(dx * dx + dy * dy + (a[2] - b[2]) ** 2)
 
 
-@dataclass
-class _Trace:
-    """What a replay records sphere by sphere: where each first came to rest (scaled)."""
-
-    start: float
-    centres: list[tuple[float, float, float]] = field(default_factory=list)
-    r: list[float] = field(default_factory=list)
-    contacts: list[int] = field(default_factory=list)
-    settle_time: list[float] = field(default_factory=list)
-    unsettled: list[int] = field(default_factory=list)
-    clock: list[float] = field(default_factory=list)
-
-    @property
-    def n(self) -> int:
-        """Spheres settled so far."""
-        return len(self.r)
-
-    def add(
-        self, centre: tuple[float, float, float], r: float, contacts: int, settled: bool,
-        t: float,
-    ) -> None:  # fmt: skip
-        """Record the next sphere where it came to rest (or was frozen)."""
-        if not settled:
-            self.unsettled.append(self.n)
-        self.centres.append(centre)
-        self.r.append(r)
-        self.contacts.append(contacts)
-        self.settle_time.append(t)
-        if self.n % _CLOCK_EVERY == 0:
-            self.clock.append(time.perf_counter() - self.start)
-
-
 @dataclass(frozen=True)
 class BulletEngine:
     """Replay sphere streams through Bullet (see the module docstring).
@@ -658,13 +622,7 @@ class BulletEngine:
     @classmethod
     def from_params(cls, **params: Any) -> BulletEngine:
         """An engine whose `BulletConfig` has the given parameters (the rest default)."""
-        unknown = sorted(set(params) - set(BulletConfig.names()))
-        if unknown:
-            raise InputError(
-                f"unknown bullet parameter(s) {', '.join(unknown)}; known: "
-                f"{', '.join(BulletConfig.names())}"
-            )
-        return cls(BulletConfig(**params))
+        return cls(config_from_params(BulletConfig, params))
 
     def replay(
         self,
@@ -727,7 +685,7 @@ class BulletEngine:
 
     def _run(
         self,
-        source: SphereSource,
+        source: Source,
         *,
         length: int | None,
         box: Box,
@@ -743,17 +701,17 @@ class BulletEngine:
         cfg = self.config
         scene = _Scene(cfg=cfg, width=box.width / unit, rmax=rmax / unit, pb=pb)
         scene.build()
-        trace = _Trace(start=start_clock)
+        trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
         try:
-            stop = _replay_blocks(
-                scene, trace, source, length=length, max_spheres=max_spheres, unit=unit,
+            stop = replay_blocks(
+                scene, trace, source, length=length, max_grains=max_spheres, unit=unit,
                 height=height / unit,
             )  # fmt: skip
         finally:
             scene.close()
         n = trace.n
         final = scene.pos[:n] * unit
-        rest = np.asarray(trace.centres, dtype=float).reshape(n, 3) * unit
+        rest = trace.rest() * unit
         packing = Packing(
             x=np.asarray(box.wrap(final[:, 0])),
             y=np.asarray(box.wrap(final[:, 1])),
@@ -767,7 +725,9 @@ class BulletEngine:
             stop=stop,  # type: ignore[arg-type]
         )
         seconds = time.perf_counter() - start_clock
-        _warn_unsettled(trace.unsettled, n, cfg.max_time)
+        warn_unsettled(
+            trace.unsettled, n, cfg.max_time, noun="sphere", category=UnsettledSphereWarning
+        )
         return EngineRun(
             engine=self.name,
             packing=packing,
@@ -787,48 +747,4 @@ class BulletEngine:
                 "clock": trace.clock,
             },
             rest_centres=rest if cfg.settle == "collective" else None,
-        )
-
-
-def _replay_blocks(
-    scene: _Scene,
-    trace: _Trace,
-    source: SphereSource,
-    *,
-    length: int | None,
-    max_spheres: int,
-    unit: float,
-    height: float,
-) -> str:
-    """Drop the spheres of ``source`` block by block; returns the stop reason.
-
-    ``height`` is in scene units; the first sphere resting above it ends the replay.
-    """
-    taken = 0
-    while True:
-        count = BLOCK_SIZE if length is None else min(BLOCK_SIZE, length - taken)
-        count = min(count, max_spheres - trace.n)
-        if count <= 0:
-            return "stream_end" if length is not None and taken == length else "max_disks"
-        xs, ys, rs, _ = source(taken, count)
-        taken += count
-        for x, y, r, r_given in zip(
-            (xs / unit).tolist(), (ys / unit).tolist(), (rs / unit).tolist(), rs.tolist(),
-            strict=True,
-        ):  # fmt: skip
-            centre, contacts, settled, t = scene.settle(x, y, r)
-            scene.add(trace.n, centre, r)
-            trace.add(centre, r_given, contacts, settled, t)
-            if centre[2] > height:
-                return "height"
-
-
-def _warn_unsettled(unsettled: list[int], n: int, max_time: float) -> None:
-    """Warn (`UnsettledSphereWarning`) when spheres were frozen before they came to rest."""
-    if unsettled:
-        warnings.warn(
-            f"{len(unsettled)} of {n} spheres did not come to rest within max_time = "
-            f"{max_time:g} and were frozen where they were (first: sphere {unsettled[0]})",
-            UnsettledSphereWarning,
-            stacklevel=4,
         )

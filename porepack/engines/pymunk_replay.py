@@ -40,26 +40,26 @@ from __future__ import annotations
 import heapq
 import math
 import time
-import warnings
-from collections.abc import Callable
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from porepack.checks import (
-    check_integer,
-    check_max_disks,
-    check_number,
-    check_positive,
-    check_sequence,
-)
+from porepack.checks import check_max_disks, check_positive, check_sequence
 from porepack.domain import Strip
 from porepack.engines.base import EngineRun
+from porepack.engines.replay import (
+    ReplayConfig,
+    ReplayTrace,
+    Source,
+    config_from_params,
+    replay_blocks,
+    warn_unsettled,
+)
 from porepack.errors import InputError
 from porepack.optional import require
 from porepack.packing import NONE, Packing
-from porepack.stream import BLOCK_SIZE, ParticleStream
+from porepack.stream import ParticleStream
 
 __all__ = ["SETTLE_MODES", "PymunkConfig", "PymunkEngine", "UnsettledDiskWarning"]
 
@@ -69,15 +69,13 @@ SETTLE_MODES = ("frozen", "collective")
 #: The run records its wall-clock time after every this many disks (``info["clock"]``).
 _CLOCK_EVERY = 1000
 
-Source = Callable[[int, int], tuple[np.ndarray, np.ndarray, np.ndarray]]
-
 
 class UnsettledDiskWarning(UserWarning):
     """Some disks did not come to rest within ``max_time`` and were frozen where they were."""
 
 
 @dataclass(frozen=True, kw_only=True)
-class PymunkConfig:
+class PymunkConfig(ReplayConfig):
     """Parameters of the pymunk replay, in units of the mean radius ``rbar`` and ``g = 1``.
 
     Lengths are in units of ``rbar``, times in units of ``sqrt(rbar / g)``, speeds in
@@ -147,19 +145,16 @@ class PymunkConfig:
     settle: str = "frozen"
     freeze_depth: float = 1.0
 
+    engine = "pymunk"
+    inf_as_none = ("band_depth", "freeze_depth")
+
     def __post_init__(self) -> None:
         if self.settle not in SETTLE_MODES:
             raise InputError(
                 f"pymunk parameter settle = {self.settle!r} is invalid; give "
                 f"{' or '.join(repr(m) for m in SETTLE_MODES)}"
             )
-
-        def check(name: str, ok: Callable[[float], bool], rule: str) -> None:
-            value = getattr(self, name)
-            number = check_number(f"pymunk parameter {name}", value)
-            if math.isnan(number) or not ok(number):
-                raise InputError(f"pymunk parameter {name} = {value!r} is invalid; {rule}")
-
+        check = self.check
         finite = math.isfinite
         check("friction", lambda v: finite(v) and v >= 0, "give a finite friction >= 0")
         check("elasticity", lambda v: 0 <= v <= 1, "give an elasticity in [0, 1]")
@@ -173,26 +168,8 @@ class PymunkConfig:
         check("contact_gap", lambda v: finite(v) and v >= 0, "give a contact gap >= 0")
         check("band_depth", lambda v: v >= 1, "give a band depth >= 1 (or inf)")
         check("freeze_depth", lambda v: v > 0, "give a freeze depth > 0 (or inf)")
-        for name in ("substeps", "iterations"):
-            check_integer(f"pymunk parameter {name}", getattr(self, name), low=1)
-        if self.max_time < self.dt:
-            raise InputError(
-                f"pymunk parameter max_time = {self.max_time!r} is shorter than dt = "
-                f"{self.dt!r}; give max_time >= dt"
-            )
-
-    @classmethod
-    def names(cls) -> tuple[str, ...]:
-        """The parameter names."""
-        return tuple(f.name for f in fields(cls))
-
-    def to_dict(self) -> dict[str, Any]:
-        """The parameters as a JSON-serialisable dict (``inf`` depths as None)."""
-        d = asdict(self)
-        for name in ("band_depth", "freeze_depth"):
-            if math.isinf(d[name]):
-                d[name] = None
-        return d
+        self.check_counts("substeps", "iterations")
+        self.check_max_time()
 
 
 @dataclass
@@ -376,13 +353,26 @@ class _Scene:
                 self.coltop[c] = top
         return
 
-    def place(self, i: int, x: float, r: float) -> tuple[float, float, int, bool, float]:
+    def place(
+        self, i: int, point: tuple[float, ...], r: float
+    ) -> tuple[tuple[float, ...], int, bool, float]:
+        """Drop disk ``i`` at ``point = (x,)`` (kept off the walls) and settle it.
+
+        Returns ``((x, y), contacts, settled, time)``.
+        """
+        (x,) = point
+        if not self.periodic:
+            x = min(max(x, r), self.width - r)
+        px, py, contacts, settled, t = self.drop(i, x, r)
+        return (px, py), contacts, settled, t
+
+    def drop(self, i: int, x: float, r: float) -> tuple[float, float, int, bool, float]:
         """Drop disk ``i`` and settle it; returns ``(x, y, contacts, settled, time)``."""
         px, py, contacts, settled, t = self.settle(x, r)
         self.freeze(i, px, py, r)
         return px, py, contacts, settled, t
 
-    def after_drop(self, trace: _Trace) -> None:
+    def after_drop(self, trace: ReplayTrace) -> None:
         """Work after a drop came to rest (none: every settled disk is frozen)."""
         return
 
@@ -446,7 +436,7 @@ class _CollectiveScene(_Scene):
     def bury_depth(self) -> float:
         return float(self.cfg.freeze_depth) + float(self.cfg.band_depth)
 
-    def place(self, i: int, x: float, r: float) -> tuple[float, float, int, bool, float]:
+    def drop(self, i: int, x: float, r: float) -> tuple[float, float, int, bool, float]:
         """Drop disk ``i`` and run the whole dynamic band to rest."""
         body, shape = self._release(x, r)
         grain = _Grain(body, shape, r)
@@ -460,8 +450,9 @@ class _CollectiveScene(_Scene):
         self._raise_columns(px, r, top)
         return px, py, contacts, settled, t
 
-    def after_drop(self, trace: _Trace) -> None:
+    def after_drop(self, trace: ReplayTrace) -> None:
         """Freeze every dynamic disk buried deeper than the freeze depth."""
+        assert isinstance(trace, _Trace)
         depth = float(self.cfg.freeze_depth)
         if math.isinf(depth):
             return
@@ -642,13 +633,7 @@ class PymunkEngine:
     @classmethod
     def from_params(cls, **params: Any) -> PymunkEngine:
         """An engine whose `PymunkConfig` has the given parameters (the rest default)."""
-        unknown = sorted(set(params) - set(PymunkConfig.names()))
-        if unknown:
-            raise InputError(
-                f"unknown pymunk parameter(s) {', '.join(unknown)}; known: "
-                f"{', '.join(PymunkConfig.names())}"
-            )
-        return cls(PymunkConfig(**params))
+        return cls(config_from_params(PymunkConfig, params))
 
     def replay(
         self,
@@ -667,7 +652,7 @@ class PymunkEngine:
         psd = stream.psd
         strip.check_width(2.0 * psd.rmax)
         return self._run(
-            stream.take,  # type: ignore[arg-type]
+            stream.take,
             length=None,
             strip=strip,
             height=check_positive("height", height),
@@ -730,9 +715,9 @@ class PymunkEngine:
             cfg=cfg, width=strip.width / unit, periodic=strip.periodic, rmax=rmax / unit, pm=pm
         )
         scene.build()
-        trace = _Trace(start=start_clock)
-        stop = _replay_blocks(
-            scene, trace, source, length=length, max_disks=max_disks, unit=unit,
+        trace = _Trace(start=start_clock, clock_every=_CLOCK_EVERY, dim=2)
+        stop = replay_blocks(
+            scene, trace, source, length=length, max_grains=max_disks, unit=unit,
             height=height / unit,
         )  # fmt: skip
         scene.finish(trace)
@@ -740,7 +725,9 @@ class PymunkEngine:
             unit=unit, strip=strip, height=height, psd=psd, seed=seed, stop=stop
         )
         seconds = time.perf_counter() - start_clock
-        _warn_unsettled(trace.unsettled, packing.n, cfg.max_time)
+        warn_unsettled(
+            trace.unsettled, packing.n, cfg.max_time, noun="disk", category=UnsettledDiskWarning
+        )
         extra: dict[str, Any] = {}
         if isinstance(scene, _CollectiveScene):
             extra = {
@@ -770,45 +757,23 @@ class PymunkEngine:
 
 
 @dataclass
-class _Trace:
-    """What a replay records disk by disk (positions in scene units, radii as given)."""
+class _Trace(ReplayTrace):
+    """The trace of a disk replay, with where disks that moved after coming to rest ended.
 
-    start: float
-    x: list[float] = field(default_factory=list)
-    y: list[float] = field(default_factory=list)
-    r: list[float] = field(default_factory=list)
-    contacts: list[int] = field(default_factory=list)
-    settle_time: list[float] = field(default_factory=list)
-    unsettled: list[int] = field(default_factory=list)
-    clock: list[float] = field(default_factory=list)
+    ``final`` maps a disk's index to its position at the end (scene units), for disks that
+    moved on after their rest (collective settling).
+    """
+
     final: dict[int, tuple[float, float]] = field(default_factory=dict)
-
-    @property
-    def n(self) -> int:
-        """Disks settled so far."""
-        return len(self.x)
-
-    def add(self, x: float, y: float, r: float, contacts: int, settled: bool, t: float) -> None:
-        """Record the next disk where it came to rest (or was frozen)."""
-        if not settled:
-            self.unsettled.append(self.n)
-        self.x.append(x)
-        self.y.append(y)
-        self.r.append(r)
-        self.contacts.append(contacts)
-        self.settle_time.append(t)
-        if self.n % _CLOCK_EVERY == 0:
-            self.clock.append(time.perf_counter() - self.start)
 
     def packing(
         self, *, unit: float, strip: Strip, height: float, psd: Any, seed: int | None, stop: str
     ) -> Packing:
         """The pack in the stream's units (where each disk is at the end)."""
-        xs, ys = np.asarray(self.x), np.asarray(self.y)
-        if self.final:
-            xs, ys = xs.copy(), ys.copy()
-            for i, (fx, fy) in self.final.items():
-                xs[i], ys[i] = fx, fy
+        end = self.rest()
+        for i, xy in self.final.items():
+            end[i] = xy
+        xs, ys = end[:, 0], end[:, 1]
         x = xs * unit
         if strip.periodic:
             x = np.asarray(strip.wrap(x))
@@ -827,51 +792,8 @@ class _Trace:
 
     def rest_centres(self, *, unit: float, strip: Strip) -> np.ndarray:
         """Where each disk first came to rest, shape ``(n, 2)``, in the stream's units."""
-        x = np.asarray(self.x) * unit
+        rest = self.rest()
+        x = rest[:, 0] * unit
         if strip.periodic:
             x = np.asarray(strip.wrap(x))
-        return np.column_stack((x, np.asarray(self.y) * unit)).reshape(self.n, 2)
-
-
-def _replay_blocks(
-    scene: _Scene,
-    trace: _Trace,
-    source: Source,
-    *,
-    length: int | None,
-    max_disks: int,
-    unit: float,
-    height: float,
-) -> str:
-    """Drop the particles of ``source`` block by block; returns the stop reason.
-
-    ``height`` is in scene units; the first disk resting above it ends the replay.
-    """
-    taken = 0
-    while True:
-        count = BLOCK_SIZE if length is None else min(BLOCK_SIZE, length - taken)
-        count = min(count, max_disks - trace.n)
-        if count <= 0:
-            return "stream_end" if length is not None and taken == length else "max_disks"
-        xs, rs, _ = source(taken, count)
-        taken += count
-        for x, r, r_given in zip((xs / unit).tolist(), (rs / unit).tolist(), rs.tolist(),
-                                 strict=True):  # fmt: skip
-            if not scene.periodic:
-                x = min(max(x, r), scene.width - r)
-            px, py, contacts, settled, t = scene.place(trace.n, x, r)
-            trace.add(px, py, r_given, contacts, settled, t)
-            scene.after_drop(trace)
-            if py > height:
-                return "height"
-
-
-def _warn_unsettled(unsettled: list[int], n: int, max_time: float) -> None:
-    """Warn (`UnsettledDiskWarning`) when disks were frozen before they came to rest."""
-    if unsettled:
-        warnings.warn(
-            f"{len(unsettled)} of {n} disks did not come to rest within max_time = "
-            f"{max_time:g} and were frozen where they were (first: disk {unsettled[0]})",
-            UnsettledDiskWarning,
-            stacklevel=4,
-        )
+        return np.column_stack((x, rest[:, 1] * unit)).reshape(self.n, 2)
