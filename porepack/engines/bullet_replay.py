@@ -49,13 +49,13 @@ from typing import Any, Literal
 
 import numpy as np
 
-from porepack.checks import check_max_disks, check_positive, check_sphere_sequence
+from porepack.checks import check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.base import EngineRun
 from porepack.engines.replay import (
     ReplayConfig,
+    ReplayInput,
     ReplayTrace,
-    Source,
     config_from_params,
     replay_blocks,
     warn_unsettled,
@@ -638,19 +638,8 @@ class BulletEngine:
                 "bullet is a 3D engine and replays spheres in a box, not disks on a "
                 f"{box.kind}; use --engine pymunk for disks"
             )
-        psd = stream.psd
-        box.check_width(2.0 * psd.rmax)
-        return self._run(
-            stream.take,
-            length=None,
-            box=box,
-            height=check_positive("height", height),
-            max_spheres=check_max_disks(max_disks),
-            unit=float(psd.mean()),
-            rmax=float(psd.rmax),
-            psd=psd,
-            seed=stream.seed,
-        )
+        box.check_width(2.0 * stream.psd.rmax)
+        return self._run(ReplayInput.of_stream(stream, height=height, max_disks=max_disks), box)
 
     def replay_sequence(
         self,
@@ -666,47 +655,19 @@ class BulletEngine:
         box = Box(check_positive("width", width))
         xs, ys, rs, ths = check_sphere_sequence(x, y, r, width=box.width)
         box.check_width(2.0 * float(rs.max()))
+        job = ReplayInput.of_sequence(xs, ys, rs, ths, height=height, max_disks=max_disks)
+        return self._run(job, box)
 
-        def source(start: int, count: int) -> tuple[np.ndarray, ...]:
-            sl = slice(start, start + count)
-            return xs[sl], ys[sl], rs[sl], ths[sl]
-
-        return self._run(
-            source,
-            length=xs.size,
-            box=box,
-            height=check_positive("height", height),
-            max_spheres=check_max_disks(max_disks),
-            unit=float(rs.mean()),
-            rmax=float(rs.max()),
-            psd=None,
-            seed=None,
-        )
-
-    def _run(
-        self,
-        source: Source,
-        *,
-        length: int | None,
-        box: Box,
-        height: float,
-        max_spheres: int,
-        unit: float,
-        rmax: float,
-        psd: Any,
-        seed: int | None,
-    ) -> EngineRun:
+    def _run(self, job: ReplayInput, box: Box) -> EngineRun:
         pb = require("pybullet")
         start_clock = time.perf_counter()
         cfg = self.config
-        scene = _Scene(cfg=cfg, width=box.width / unit, rmax=rmax / unit, pb=pb)
+        unit = job.unit
+        scene = _Scene(cfg=cfg, width=box.width / unit, rmax=job.rmax / unit, pb=pb)
         scene.build()
         trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
         try:
-            stop = replay_blocks(
-                scene, trace, source, length=length, max_grains=max_spheres, unit=unit,
-                height=height / unit,
-            )  # fmt: skip
+            stop = replay_blocks(scene, trace, job)
         finally:
             scene.close()
         n = trace.n
@@ -719,9 +680,9 @@ class BulletEngine:
             r=np.asarray(trace.r),
             support=np.full((n, 3), NONE, dtype=np.int32),
             width=box.width,
-            height=height,
-            psd=psd,
-            seed=seed,
+            height=job.height,
+            psd=job.psd,
+            seed=job.seed,
             stop=stop,  # type: ignore[arg-type]
         )
         seconds = time.perf_counter() - start_clock

@@ -45,13 +45,13 @@ from typing import Any
 
 import numpy as np
 
-from porepack.checks import check_max_disks, check_positive, check_sequence
+from porepack.checks import check_positive, check_sequence
 from porepack.domain import Strip
 from porepack.engines.base import EngineRun
 from porepack.engines.replay import (
     ReplayConfig,
+    ReplayInput,
     ReplayTrace,
-    Source,
     config_from_params,
     replay_blocks,
     warn_unsettled,
@@ -649,19 +649,8 @@ class PymunkEngine:
                 "pymunk is a 2D engine and replays disks on a strip, not spheres in a "
                 f"{strip.kind}; use a 3D engine for spheres"
             )
-        psd = stream.psd
-        strip.check_width(2.0 * psd.rmax)
-        return self._run(
-            stream.take,
-            length=None,
-            strip=strip,
-            height=check_positive("height", height),
-            max_disks=check_max_disks(max_disks),
-            unit=float(psd.mean()),
-            rmax=float(psd.rmax),
-            psd=psd,
-            seed=stream.seed,
-        )
+        strip.check_width(2.0 * stream.psd.rmax)
+        return self._run(ReplayInput.of_stream(stream, height=height, max_disks=max_disks), strip)
 
     def replay_sequence(
         self,
@@ -677,52 +666,28 @@ class PymunkEngine:
         strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
         xs, rs, ties = check_sequence(x, r, width=strip.width)
         strip.check_width(2.0 * float(rs.max()))
+        job = ReplayInput.of_sequence(xs, rs, ties, height=height, max_disks=max_disks)
+        return self._run(job, strip)
 
-        def source(start: int, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-            sl = slice(start, start + count)
-            return xs[sl], rs[sl], ties[sl]
-
-        return self._run(
-            source,
-            length=xs.size,
-            strip=strip,
-            height=check_positive("height", height),
-            max_disks=check_max_disks(max_disks),
-            unit=float(rs.mean()),
-            rmax=float(rs.max()),
-            psd=None,
-            seed=None,
-        )
-
-    def _run(
-        self,
-        source: Source,
-        *,
-        length: int | None,
-        strip: Strip,
-        height: float,
-        max_disks: int,
-        unit: float,
-        rmax: float,
-        psd: Any,
-        seed: int | None,
-    ) -> EngineRun:
+    def _run(self, job: ReplayInput, strip: Strip) -> EngineRun:
         pm = require("pymunk")
         start_clock = time.perf_counter()
         cfg = self.config
+        unit = job.unit
         collective = cfg.settle == "collective"
         scene = (_CollectiveScene if collective else _Scene)(
-            cfg=cfg, width=strip.width / unit, periodic=strip.periodic, rmax=rmax / unit, pm=pm
+            cfg=cfg,
+            width=strip.width / unit,
+            periodic=strip.periodic,
+            rmax=job.rmax / unit,
+            pm=pm,
         )
         scene.build()
         trace = _Trace(start=start_clock, clock_every=_CLOCK_EVERY, dim=2)
-        stop = replay_blocks(
-            scene, trace, source, length=length, max_grains=max_disks, unit=unit,
-            height=height / unit,
-        )  # fmt: skip
+        stop = replay_blocks(scene, trace, job)
         scene.finish(trace)
         packing = trace.packing(
-            unit=unit, strip=strip, height=height, psd=psd, seed=seed, stop=stop
+            unit=unit, strip=strip, height=job.height, psd=job.psd, seed=job.seed, stop=stop
         )
         seconds = time.perf_counter() - start_clock
         warn_unsettled(

@@ -16,12 +16,13 @@ from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
-from porepack.checks import check_integer, check_number
+from porepack.checks import check_integer, check_max_disks, check_number, check_positive
 from porepack.errors import InputError
-from porepack.stream import BLOCK_SIZE
+from porepack.stream import BLOCK_SIZE, ParticleStream
 
 __all__ = [
     "ReplayConfig",
+    "ReplayInput",
     "ReplayScene",
     "ReplayTrace",
     "Source",
@@ -95,6 +96,64 @@ def config_from_params(config: type[Config], params: dict[str, Any]) -> Config:
     return config(**params)
 
 
+@dataclass(frozen=True)
+class ReplayInput:
+    """The particles of one replay, where it stops, and what its pack records of them.
+
+    ``unit`` (the mean radius) is the length unit of the scene; ``rmax`` the largest
+    radius; ``length`` the number of particles of a given sequence (None for a stream).
+    """
+
+    source: Source
+    length: int | None
+    height: float
+    max_grains: int
+    unit: float
+    rmax: float
+    psd: Any = None
+    seed: int | None = None
+
+    @classmethod
+    def of_stream(
+        cls, stream: ParticleStream, *, height: float, max_disks: int | None
+    ) -> ReplayInput:
+        """The particles of ``stream``, in units of its PSD's mean radius."""
+        psd = stream.psd
+        return cls(
+            source=stream.take,
+            length=None,
+            height=check_positive("height", height),
+            max_grains=check_max_disks(max_disks),
+            unit=float(psd.mean()),
+            rmax=float(psd.rmax),
+            psd=psd,
+            seed=stream.seed,
+        )
+
+    @classmethod
+    def of_sequence(
+        cls, *columns: np.ndarray, height: float, max_disks: int | None
+    ) -> ReplayInput:
+        """A checked sequence: the coordinate columns, the radii, the tie-breaks.
+
+        The unit is the sequence's mean radius.
+        """
+        rs = columns[-2]
+
+        def source(start: int, count: int) -> tuple[np.ndarray, ...]:
+            sl = slice(start, start + count)
+            return tuple(c[sl] for c in columns)
+
+        return cls(
+            source=source,
+            length=columns[0].size,
+            height=check_positive("height", height),
+            max_grains=check_max_disks(max_disks),
+            unit=float(rs.mean()),
+            rmax=float(rs.max()),
+        )
+
+
 @dataclass
 class ReplayTrace:
     """What a replay records grain by grain: where each first came to rest (scene units).
@@ -150,21 +209,15 @@ class ReplayScene(Protocol):
         ...
 
 
-def replay_blocks(
-    scene: ReplayScene,
-    trace: ReplayTrace,
-    source: Source,
-    *,
-    length: int | None,
-    max_grains: int,
-    unit: float,
-    height: float,
-) -> str:
-    """Drop the particles of ``source`` block by block; returns the stop reason.
+def replay_blocks(scene: ReplayScene, trace: ReplayTrace, job: ReplayInput) -> str:
+    """Drop the particles of ``job`` block by block; returns the stop reason.
 
-    Coordinates and radii are divided by ``unit`` for the scene; ``height`` is in scene
-    units, and the first grain resting above it ends the replay.
+    Coordinates and radii are divided by ``job.unit`` for the scene; the first grain
+    resting above ``job.height`` ends the replay.
     """
+    source, length, max_grains = job.source, job.length, job.max_grains
+    unit = job.unit
+    height = job.height / unit
     taken = 0
     while True:
         count = BLOCK_SIZE if length is None else min(BLOCK_SIZE, length - taken)
