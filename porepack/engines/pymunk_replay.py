@@ -40,6 +40,7 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -266,6 +267,24 @@ class _Scene:
         Returns ``(settled, contacts, time)``; the disk is at rest once it has been quiet
         for ``rest_time`` and touches the floor or two bodies.
         """
+
+        def speed() -> float:
+            if self.periodic:
+                self._wrap(body)
+            vx, vy = body.velocity
+            return math.hypot(vx, vy) + abs(body.angular_velocity) * r
+
+        return self._step_to_rest(speed, lambda: self.contacts(body, shape, r))
+
+    def _step_to_rest(
+        self, speed: Callable[[], float], contacts_of: Callable[[], tuple[int, bool]]
+    ) -> tuple[bool, int, float]:
+        """Step the space, checking every ``dt``, until a drop rests (or ``max_time`` passes).
+
+        ``speed()`` (called once a check, after the steps) is the speed that must stay below
+        ``rest_speed`` for ``rest_time``; then the drop rests if ``contacts_of()`` says it
+        touches the floor or two bodies. Returns ``(settled, contacts, time)``.
+        """
         cfg = self.cfg
         h = cfg.dt / cfg.substeps
         sub = range(cfg.substeps)
@@ -280,13 +299,10 @@ class _Scene:
                 step(h)
             t += cfg.dt
             nchecks += 1
-            if self.periodic:
-                self._wrap(body)
-            vx, vy = body.velocity
-            if math.hypot(vx, vy) + abs(body.angular_velocity) * r < cfg.rest_speed:
+            if speed() < cfg.rest_speed:
                 quiet += cfg.dt
                 if quiet >= cfg.rest_time:
-                    contacts, floor = self.contacts(body, shape, r)
+                    contacts, floor = contacts_of()
                     if floor or contacts >= 2:
                         settled = True
                         break
@@ -294,7 +310,7 @@ class _Scene:
                 quiet = 0.0
         self.steps += nchecks * cfg.substeps
         if not settled:
-            contacts, _ = self.contacts(body, shape, r)
+            contacts, _ = contacts_of()
         return settled, contacts, t
 
     def _wrap(self, body: Any) -> None:
@@ -569,40 +585,18 @@ class _CollectiveScene(_Scene):
 
         Returns ``(settled, contacts, time)`` of the new disk (``max_time`` bounds it).
         """
-        cfg = self.cfg
-        h = cfg.dt / cfg.substeps
-        sub = range(cfg.substeps)
-        step = self.space.step
-        quiet = 0.0
-        t = 0.0
-        nchecks = 0
-        settled = False
-        contacts = 0
-        while t < cfg.max_time:
-            for _ in sub:
-                step(h)
-            t += cfg.dt
-            nchecks += 1
-            fastest = 0.0
+
+        def fastest() -> float:
+            top = 0.0
             for i, g in list(self.dynamic.items()):
                 body = g.body
                 if self.periodic:
                     self._wrap_grain(i, g)
                 vx, vy = body.velocity
-                fastest = max(fastest, math.hypot(vx, vy) + abs(body.angular_velocity) * g.r)
-            if fastest < cfg.rest_speed:
-                quiet += cfg.dt
-                if quiet >= cfg.rest_time:
-                    contacts, floor = self.grain_contacts(grain)
-                    if floor or contacts >= 2:
-                        settled = True
-                        break
-            else:
-                quiet = 0.0
-        self.steps += nchecks * cfg.substeps
-        if not settled:
-            contacts, _ = self.grain_contacts(grain)
-        return settled, contacts, t
+                top = max(top, math.hypot(vx, vy) + abs(body.angular_velocity) * g.r)
+            return top
+
+        return self._step_to_rest(fastest, lambda: self.grain_contacts(grain))
 
 
 @dataclass(frozen=True)
