@@ -8,7 +8,6 @@ kernel (`porepack.engines.native.spheres`). `deposit_stream`, `simulate` and
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,6 +15,14 @@ import numpy as np
 from porepack.checks import check_max_disks, check_positive, check_seed, check_sequence
 from porepack.domain import Box, Strip
 from porepack.engines.native import kernel as kernel
+from porepack.engines.native.driver import (
+    ChunkSource,
+    GrowableState,
+    Progress,
+    first_capacity,
+    frozen,
+    run_chunks,
+)
 from porepack.engines.native.paths import Paths, disk_paths
 from porepack.engines.native.spheres import (
     deposit_sphere_sequence,
@@ -26,7 +33,7 @@ from porepack.engines.native.spheres import (
 from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD, make_psd
-from porepack.stream import BLOCK_SIZE, ParticleStream
+from porepack.stream import ParticleStream
 
 __all__ = [
     "deposit_sequence",
@@ -40,17 +47,12 @@ __all__ = [
     "simulate_psd",
 ]
 
-#: Particles handed to the kernel per call: one stream block.
-CHUNK = BLOCK_SIZE
-
-ChunkSource = Callable[[int, int], tuple[np.ndarray, ...]]
-#: Called with the number of disks deposited so far after every chunk (for progress bars).
-Progress = Callable[[int], None]
-
 
 @dataclass
-class _State:
+class _State(GrowableState):
     """Growable kernel state: disk arrays and the neighbour grid."""
+
+    ARRAYS = ("X", "Y", "R", "support", "events", "link")
 
     X: np.ndarray
     Y: np.ndarray
@@ -83,32 +85,10 @@ class _State:
         grown[:old] = self.head
         self.head = grown
 
-    def grow_record(self, rows: int) -> None:
-        """Give the path record at least ``rows`` rows (twice as many as now, or more)."""
-        grown = np.empty((max(2 * self.rec.shape[0], rows), kernel.REC_COLUMNS))
-        grown[: self.nrec] = self.rec[: self.nrec]
-        self.rec = grown
-
-    def reserve(self, n: int, capacity: int) -> None:
-        """Grow the disk arrays to ``capacity`` keeping the first ``n`` entries."""
-        if capacity <= self.X.shape[0]:
-            return
-        for name in ("X", "Y", "R", "support", "events", "link"):
-            old = getattr(self, name)
-            new = np.empty((capacity, *old.shape[1:]), dtype=old.dtype)
-            new[:n] = old[:n]
-            setattr(self, name, new)
-
 
 #: First size of the path record, in rows per grain of the first allocation (it grows
 #: when full).
 RECORD_ROWS_PER_GRAIN = 8
-
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    out = np.array(a, copy=True)
-    out.setflags(write=False)
-    return out
 
 
 def _run(
@@ -134,53 +114,43 @@ def _run(
     # a dense pack (porosity ~0.1) of the target height bounds the likely disk count; in
     # floats, since a huge (finite) height makes the estimate overflow to inf
     estimate = 1.15 * width * (height + 2.0 * rmax) / mean_area + 16.0
-    limit = max_disks if length is None else min(max_disks, length)
-    capacity = max(16, int(min(float(limit), estimate)))
+    limit, capacity = first_capacity(estimate, length=length, max_grains=max_disks)
     rows = (height + 2.0 * rmax) / cw + 1.0
     nrows = max(1, int(min(rows, float(capacity // ncols + 2))))
     state = _State.empty(capacity, ncols, nrows)
     if record:
         state.grow_record(max(1, RECORD_ROWS_PER_GRAIN * capacity))
-    n = 0
-    taken = 0
-    while True:
-        count = CHUNK if length is None else min(CHUNK, length - taken)
-        count = min(count, max_disks - n)
-        if count <= 0:
-            return n, ("stream_end" if taken == length else "max_disks"), state
-        xs, rs, ties = source(taken, count)
-        if n + count > state.X.shape[0]:
-            state.reserve(n, min(limit, max(2 * state.X.shape[0], n + count)))
+
+    def deposit(chunk: tuple[np.ndarray, ...], n: int) -> tuple[int, int, int, int]:
+        xs, rs, ties = chunk
         n, status, consumed, rows, state.nrec = kernel.deposit_chunk(
             xs, rs, ties, state.X, state.Y, state.R, state.support, state.events,
             state.link, state.head, state.coltop, n, width, periodic, cw, rmax, height,
             max_disks, state.rec, state.nrec,
         )  # fmt: skip
-        taken += consumed
-        if status == kernel.STATUS_GRID:  # rare: a disk above the grid; it goes again
-            state.grow_rows(rows)
-            continue
-        if status == kernel.STATUS_PATHS:  # the path record is full; the disk goes again
-            state.grow_record(2 * state.rec.shape[0])
-            continue
-        if progress is not None:
-            progress(n)
-        if status == kernel.STATUS_HEIGHT:
-            return n, "height", state
-        if status == kernel.STATUS_MAX_DISKS:
-            return n, "max_disks", state
-        if status < 0:
-            i = taken - 1
-            what = (
-                f"took more than {kernel.MAX_EVENTS} events"
-                if status == kernel.STATUS_EVENTS
-                else "ended at a non-finite position"
-            )
-            raise DepositionError(
-                f"particle {i} (x={float(xs[consumed - 1])!r}, r={float(rs[consumed - 1])!r}) "
-                f"{what}; "
-                "this is a bug: please report it with the stream that reproduces it"
-            )
+        return n, status, consumed, rows
+
+    def grow_grid(chunk: tuple[np.ndarray, ...], consumed: int, rows: int) -> None:
+        state.grow_rows(rows)
+
+    def failure(status: int, i: int, chunk: tuple[np.ndarray, ...], j: int) -> DepositionError:
+        xs, rs, _ = chunk
+        what = (
+            f"took more than {kernel.MAX_EVENTS} events"
+            if status == kernel.STATUS_EVENTS
+            else "ended at a non-finite position"
+        )
+        return DepositionError(
+            f"particle {i} (x={float(xs[j])!r}, r={float(rs[j])!r}) "
+            f"{what}; "
+            "this is a bug: please report it with the stream that reproduces it"
+        )
+
+    n, stop = run_chunks(
+        source, state, kernel, deposit, grow_grid, failure,
+        length=length, limit=limit, max_grains=max_disks, progress=progress,
+    )  # fmt: skip
+    return n, stop, state
 
 
 def _packing(
@@ -193,11 +163,11 @@ def _packing(
     seed: int | None,
 ) -> Packing:
     return Packing(
-        x=_frozen(state.X[:n]),
-        y=_frozen(state.Y[:n]),
-        r=_frozen(state.R[:n]),
-        support=_frozen(state.support[:n]),
-        events=_frozen(state.events[:n]),
+        x=frozen(state.X[:n]),
+        y=frozen(state.Y[:n]),
+        r=frozen(state.R[:n]),
+        support=frozen(state.support[:n]),
+        events=frozen(state.events[:n]),
         width=strip.width,
         height=height,
         boundary=strip.boundary,

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -11,11 +10,19 @@ import numpy as np
 from porepack.checks import check_max_disks, check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.native import sphere_kernel as kernel
+from porepack.engines.native.driver import (
+    ChunkSource,
+    GrowableState,
+    Progress,
+    first_capacity,
+    frozen,
+    run_chunks,
+)
 from porepack.engines.native.paths import Paths, sphere_paths
 from porepack.errors import DepositionError, InputError
 from porepack.packing import Packing, StopReason
 from porepack.psd import PSD
-from porepack.stream import BLOCK_SIZE, ParticleStream
+from porepack.stream import ParticleStream
 
 __all__ = [
     "deposit_sphere_sequence",
@@ -23,13 +30,6 @@ __all__ = [
     "record_sphere_sequence",
     "record_sphere_stream",
 ]
-
-#: Particles handed to the kernel per call: one stream block.
-CHUNK = BLOCK_SIZE
-
-ChunkSource = Callable[[int, int], tuple[np.ndarray, ...]]
-#: Called with the number of spheres deposited so far after every chunk.
-Progress = Callable[[int], None]
 
 
 @dataclass
@@ -60,9 +60,11 @@ class _Grid:
 
 
 @dataclass
-class _State:
+class _State(GrowableState):
     """Growable kernel state: sphere rows ``x, y, z, r``, supports, event counts, the grid
     links, and the grids of the small and the large spheres."""
+
+    ARRAYS = ("pos", "support", "events", "link")
 
     pos: np.ndarray
     support: np.ndarray
@@ -72,12 +74,6 @@ class _State:
     large: _Grid
     rec: np.ndarray = field(default_factory=kernel.no_record)
     nrec: int = 0
-
-    def grow_record(self, rows: int) -> None:
-        """Give the path record at least ``rows`` rows (twice as many as now, or more)."""
-        grown = np.empty((max(2 * self.rec.shape[0], rows), kernel.REC_COLUMNS))
-        grown[: self.nrec] = self.rec[: self.nrec]
-        self.rec = grown
 
     @classmethod
     def empty(cls, capacity: int, small: _Grid, large: _Grid) -> _State:
@@ -90,16 +86,6 @@ class _State:
             large=large,
         )
 
-    def reserve(self, n: int, capacity: int) -> None:
-        """Grow the sphere arrays to ``capacity`` keeping the first ``n`` entries."""
-        if capacity <= self.pos.shape[0]:
-            return
-        for name in ("pos", "support", "events", "link"):
-            old = getattr(self, name)
-            new = np.empty((capacity, *old.shape[1:]), dtype=old.dtype)
-            new[:n] = old[:n]
-            setattr(self, name, new)
-
 
 #: Radii above ``SPLIT * rmax`` go in the grid of the large spheres when the smallest
 #: radius is below it: a search then reaches only ``r + SPLIT * rmax`` into the many
@@ -110,12 +96,6 @@ SPLIT = 0.5
 #: First size of the path record, in rows per grain of the first allocation (it grows
 #: when full).
 RECORD_ROWS_PER_GRAIN = 8
-
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    out = np.array(a, copy=True)
-    out.setflags(write=False)
-    return out
 
 
 def _run(
@@ -138,8 +118,7 @@ def _run(
     scale = 1.0 if cell_width is None else cell_width / (2.0 * rmax)
     # a dense pack (packing fraction 0.74) of the target height bounds the sphere count
     estimate = 0.75 * width * width * (height + 2.0 * rmax) / mean_volume + 16.0
-    limit = max_spheres if length is None else min(max_spheres, length)
-    capacity = max(16, int(min(float(limit), estimate)))
+    limit, capacity = first_capacity(estimate, length=length, max_grains=max_spheres)
 
     def grid(r_class: float, count: int) -> _Grid:
         cw_min = 2.0 * r_class * scale
@@ -154,47 +133,38 @@ def _run(
     state = _State.empty(capacity, small, large)
     if record:
         state.grow_record(max(1, RECORD_ROWS_PER_GRAIN * capacity))
-    n = 0
-    taken = 0
-    while True:
-        count = CHUNK if length is None else min(CHUNK, length - taken)
-        count = min(count, max_spheres - n)
-        if count <= 0:
-            return n, ("stream_end" if taken == length else "max_disks"), state
-        xs, ys, rs, thetas = source(taken, count)
-        if n + count > state.pos.shape[0]:
-            state.reserve(n, min(limit, max(2 * state.pos.shape[0], n + count)))
+
+    def deposit(chunk: tuple[np.ndarray, ...], n: int) -> tuple[int, int, int, int]:
+        xs, ys, rs, thetas = chunk
         g0, g1 = state.small, state.large
         n, status, consumed, need, state.nrec = kernel.deposit_spheres_chunk(
             xs, ys, rs, thetas, state.pos, state.support,
             state.events, state.link, g0.head, g0.coltop, g1.head, g1.coltop, n, width,
             g0.cw, g0.rmax, g1.cw, g1.rmax, height, max_spheres, state.rec, state.nrec,
         )  # fmt: skip
-        taken += consumed
-        if status == kernel.STATUS_GRID:  # rare: a sphere above its grid; it goes again
-            (g1 if rs[consumed] > g0.rmax else g0).grow(need)
-            continue
-        if status == kernel.STATUS_PATHS:  # the path record is full; the sphere goes again
-            state.grow_record(2 * state.rec.shape[0])
-            continue
-        if progress is not None:
-            progress(n)
-        if status == kernel.STATUS_HEIGHT:
-            return n, "height", state
-        if status == kernel.STATUS_MAX_DISKS:
-            return n, "max_disks", state
-        if status < 0:
-            i = taken - 1
-            j = consumed - 1
-            what = (
-                f"took more than {kernel.MAX_EVENTS} events"
-                if status == kernel.STATUS_EVENTS
-                else "met a degenerate contact or ended at a non-finite position"
-            )
-            raise DepositionError(
-                f"sphere {i} (x={float(xs[j])!r}, y={float(ys[j])!r}, r={float(rs[j])!r}) "
-                f"{what}; this is a bug: please report it with the stream that reproduces it"
-            )
+        return n, status, consumed, need
+
+    def grow_grid(chunk: tuple[np.ndarray, ...], consumed: int, need: int) -> None:
+        g0, g1 = state.small, state.large
+        (g1 if chunk[2][consumed] > g0.rmax else g0).grow(need)
+
+    def failure(status: int, i: int, chunk: tuple[np.ndarray, ...], j: int) -> DepositionError:
+        xs, ys, rs, _ = chunk
+        what = (
+            f"took more than {kernel.MAX_EVENTS} events"
+            if status == kernel.STATUS_EVENTS
+            else "met a degenerate contact or ended at a non-finite position"
+        )
+        return DepositionError(
+            f"sphere {i} (x={float(xs[j])!r}, y={float(ys[j])!r}, r={float(rs[j])!r}) "
+            f"{what}; this is a bug: please report it with the stream that reproduces it"
+        )
+
+    n, stop = run_chunks(
+        source, state, kernel, deposit, grow_grid, failure,
+        length=length, limit=limit, max_grains=max_spheres, progress=progress,
+    )  # fmt: skip
+    return n, stop, state
 
 
 def _packing(
@@ -207,12 +177,12 @@ def _packing(
     seed: int | None,
 ) -> Packing:
     return Packing(
-        x=_frozen(state.pos[:n, 0]),
-        y=_frozen(state.pos[:n, 1]),
-        z=_frozen(state.pos[:n, 2]),
-        r=_frozen(state.pos[:n, 3]),
-        support=_frozen(state.support[:n]),
-        events=_frozen(state.events[:n]),
+        x=frozen(state.pos[:n, 0]),
+        y=frozen(state.pos[:n, 1]),
+        z=frozen(state.pos[:n, 2]),
+        r=frozen(state.pos[:n, 3]),
+        support=frozen(state.support[:n]),
+        events=frozen(state.events[:n]),
         width=box.width,
         height=height,
         psd=psd,
