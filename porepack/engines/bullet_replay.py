@@ -57,6 +57,8 @@ from porepack.engines.replay import (
     ReplayInput,
     ReplayTrace,
     config_from_params,
+    engine_run,
+    pop_buried,
     replay_blocks,
     warn_unsettled,
 )
@@ -567,13 +569,7 @@ class _Scene:
 
     def _drop_buried(self) -> None:
         """Remove the batches whose highest top lies below the band."""
-        depth = self.cfg.band_depth
-        if math.isinf(depth):
-            return
-        limit = float(self.coltop.min()) - depth * 2.0 * self.rmax
-        heap = self.heap
-        while heap and heap[0][0] < limit:
-            _, body = heapq.heappop(heap)
+        for body in pop_buried(self.heap, self.coltop, self.cfg.band_depth, self.rmax):
             self.pb.removeBody(body, physicsClientId=self.cid)
             for i in self.batches.pop(body):
                 self.cells[self._cell(self.pos[i, 0], self.pos[i, 1])].discard(i)
@@ -689,23 +685,13 @@ class BulletEngine:
         warn_unsettled(
             trace.unsettled, n, cfg.max_time, noun="sphere", category=UnsettledSphereWarning
         )
-        return EngineRun(
-            engine=self.name,
-            packing=packing,
-            seconds=seconds,
-            unsettled=np.asarray(trace.unsettled, dtype=np.int64),
-            contacts=np.asarray(trace.contacts, dtype=np.int64),
-            info={
-                "config": cfg.to_dict(),
-                "unit": unit,
-                "steps": scene.steps,
-                "settle_time": np.asarray(trace.settle_time),
-                "removed_statics": scene.removed,
+        return engine_run(
+            self.name, trace, packing, seconds, config=cfg, unit=unit, steps=scene.steps,
+            removed=scene.removed,
+            engine_info={
                 "frozen_below_depth": scene.frozen_late,
                 "max_bodies": scene.max_bodies,
                 "pybullet_api_version": int(pb.getAPIVersion()),
-                "clock_every": _CLOCK_EVERY,
-                "clock": trace.clock,
             },
             rest_centres=rest if cfg.settle == "collective" else None,
-        )
+        )  # fmt: skip

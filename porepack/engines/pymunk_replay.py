@@ -54,6 +54,8 @@ from porepack.engines.replay import (
     ReplayInput,
     ReplayTrace,
     config_from_params,
+    engine_run,
+    pop_buried,
     replay_blocks,
     warn_unsettled,
 )
@@ -401,13 +403,7 @@ class _Scene:
         return float(self.cfg.band_depth)
 
     def _drop_buried(self) -> None:
-        depth = self.bury_depth()
-        if math.isinf(depth):
-            return
-        limit = float(self.coltop.min()) - depth * 2.0 * self.rmax
-        heap = self.heap
-        while heap and heap[0][0] < limit:
-            _, i = heapq.heappop(heap)
+        for i in pop_buried(self.heap, self.coltop, self.bury_depth(), self.rmax):
             self.space.remove(*self.statics.pop(i))
             self.removed += 1
 
@@ -693,26 +689,13 @@ class PymunkEngine:
                 "max_dynamic": scene.max_dynamic,
                 "frozen_by_depth": scene.frozen_by_depth,
             }
-        return EngineRun(
-            engine=self.name,
-            packing=packing,
-            seconds=seconds,
-            unsettled=np.asarray(trace.unsettled, dtype=np.int64),
-            contacts=np.asarray(trace.contacts, dtype=np.int64),
-            info={
-                "config": cfg.to_dict(),
-                "unit": unit,
-                "steps": scene.steps,
-                "settle_time": np.asarray(trace.settle_time),
-                "removed_statics": scene.removed,
-                "max_statics": scene.max_statics,
-                "pymunk_version": str(pm.version),
-                "clock_every": _CLOCK_EVERY,
-                "clock": trace.clock,
-                **extra,
-            },
+        return engine_run(
+            self.name, trace, packing, seconds, config=cfg, unit=unit, steps=scene.steps,
+            removed=scene.removed,
+            engine_info={"max_statics": scene.max_statics, "pymunk_version": str(pm.version)},
             rest_centres=trace.rest_centres(unit=unit, strip=strip) if collective else None,
-        )
+            last_info=extra,
+        )  # fmt: skip
 
 
 @dataclass

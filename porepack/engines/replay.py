@@ -7,17 +7,20 @@ parameters the same way. The scene itself (the physics) is each engine's own.
 
 from __future__ import annotations
 
+import heapq
 import math
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
 from porepack.checks import check_integer, check_max_disks, check_number, check_positive
+from porepack.engines.base import EngineRun
 from porepack.errors import InputError
+from porepack.packing import Packing
 from porepack.stream import BLOCK_SIZE, ParticleStream
 
 __all__ = [
@@ -27,6 +30,8 @@ __all__ = [
     "ReplayTrace",
     "Source",
     "config_from_params",
+    "engine_run",
+    "pop_buried",
     "replay_blocks",
     "warn_unsettled",
 ]
@@ -249,3 +254,56 @@ def warn_unsettled(
             category,
             stacklevel=4,
         )
+
+
+def pop_buried(
+    heap: list[tuple[float, int]], coltop: np.ndarray, depth: float, rmax: float
+) -> Iterator[int]:
+    """Pop, lowest first, the keys of ``(top, key)`` entries buried below the band.
+
+    An entry is buried when its top lies more than ``depth`` largest diameters
+    (``2 rmax``) below the lowest column top; ``depth = inf`` buries none.
+    """
+    if math.isinf(depth):
+        return
+    limit = float(coltop.min()) - depth * 2.0 * rmax
+    while heap and heap[0][0] < limit:
+        yield heapq.heappop(heap)[1]
+
+
+def engine_run(
+    engine: str,
+    trace: ReplayTrace,
+    packing: Packing,
+    seconds: float,
+    *,
+    config: ReplayConfig,
+    unit: float,
+    steps: int,
+    removed: int,
+    engine_info: dict[str, Any],
+    rest_centres: np.ndarray | None,
+    last_info: dict[str, Any] | None = None,
+) -> EngineRun:
+    """The `EngineRun` of a replay; ``info`` holds the parameters, the unit, the physics
+    steps, every grain's settle time, the statics removed below the band, then
+    ``engine_info``, the wall clock of the trace, and ``last_info``."""
+    return EngineRun(
+        engine=engine,
+        packing=packing,
+        seconds=seconds,
+        unsettled=np.asarray(trace.unsettled, dtype=np.int64),
+        contacts=np.asarray(trace.contacts, dtype=np.int64),
+        info={
+            "config": config.to_dict(),
+            "unit": unit,
+            "steps": steps,
+            "settle_time": np.asarray(trace.settle_time),
+            "removed_statics": removed,
+            **engine_info,
+            "clock_every": trace.clock_every,
+            "clock": trace.clock,
+            **(last_info or {}),
+        },
+        rest_centres=rest_centres,
+    )
