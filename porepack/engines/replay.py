@@ -54,6 +54,9 @@ class ReplayConfig:
 
     engine: ClassVar[str]
     inf_as_none: ClassVar[tuple[str, ...]] = ()
+    __dataclass_fields__: ClassVar[dict[str, Any]]  # a subclass is a dataclass
+    dt: float
+    max_time: float
 
     def check(self, name: str, ok: Callable[[float], bool], rule: str) -> None:
         """Raise `InputError` unless parameter ``name`` is a number, not NaN, with ``ok``."""
@@ -69,25 +72,24 @@ class ReplayConfig:
 
     def check_max_time(self) -> None:
         """Raise `InputError` if ``max_time`` is shorter than one rest check ``dt``."""
-        max_time, dt = getattr(self, "max_time"), getattr(self, "dt")  # noqa: B009
-        if max_time < dt:
+        if self.max_time < self.dt:
             raise InputError(
-                f"{self.engine} parameter max_time = {max_time!r} is shorter than dt = "
-                f"{dt!r}; give max_time >= dt"
+                f"{self.engine} parameter max_time = {self.max_time!r} is shorter than dt = "
+                f"{self.dt!r}; give max_time >= dt"
             )
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
         """The parameter names."""
-        return tuple(f.name for f in fields(cls))  # type: ignore[arg-type]
+        return tuple(f.name for f in fields(cls))
 
     def to_dict(self) -> dict[str, Any]:
         """The parameters as a JSON-serialisable dict (infinite depths as None)."""
-        d = asdict(self)  # type: ignore[call-overload]
+        d = asdict(self)
         for name in self.inf_as_none:
             if math.isinf(d[name]):
                 d[name] = None
-        return d  # type: ignore[no-any-return]
+        return d
 
 
 def config_from_params(config: type[Config], params: dict[str, Any]) -> Config:
