@@ -1,3 +1,3 @@
 """Every figure porepack draws: packs (`pack`), study figures (`study`), the engine
-cross-check (`compare`), benchmark plots (`bench`). matplotlib is imported only when a
-figure is drawn."""
+cross-check (`compare`) and its campaigns (`campaign`), benchmark plots (`bench`).
+matplotlib is imported only when a figure is drawn."""

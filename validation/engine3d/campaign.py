@@ -36,8 +36,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine
 from porepack.io.jsonfiles import write_json
@@ -45,6 +43,7 @@ from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 from porepack.study.compare import SeedComparison, aggregate, compare_seed
 from porepack.study.executors import LocalExecutor
+from porepack.viz.campaign import plot_campaign
 
 HERE = Path(__file__).resolve().parent
 MU = 1.0
@@ -206,53 +205,17 @@ def summarize(
 
 
 def figures(summary: dict[str, Any], rows: list[dict[str, Any]], out: Path) -> None:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    base = [b for b in summary["blocks"] if b["block"] == "default"]
-    s = np.array([b["s"] for b in base])
-    m = np.array([b["difference_mean"] for b in base])
-    lo = np.array([b["ci_low"] if b["ci_low"] is not None else b["difference_mean"] for b in base])
-    hi = np.array(
-        [b["ci_high"] if b["ci_high"] is not None else b["difference_mean"] for b in base]
-    )
-    fig = Figure(figsize=(6.5, 4.2), layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    ax.axhline(0.0, color="black", lw=0.8)
-    ax.errorbar(s, m, yerr=[m - lo, hi - m], fmt="o-", capsize=3, label="default parameters")
     others = [b for b in summary["blocks"] if b["block"] not in ("default", "test")]
-    for k, b in enumerate(others):
-        if b["ci_low"] is not None:
-            ax.errorbar(
-                b["s"] + 0.004 * (k + 1),
-                b["difference_mean"],
-                yerr=[[b["difference_mean"] - b["ci_low"]], [b["ci_high"] - b["difference_mean"]]],
-                fmt="s",
-                capsize=3,
-                label=b["block"],
-            )
-    ax.set_xlabel("sigma / mu")
-    ax.set_ylabel("porosity Bullet - native (95% CI)")
-    ax.legend(fontsize="small", ncol=2)
-    fig.savefig(out / "difference.png", dpi=130)
-
-    fig = Figure(figsize=(5.5, 5.0), layout="constrained")
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    d = [r for r in rows if r["block"] == "default"]
-    pn = np.array([r["phi_native"] for r in d])
-    pe = np.array([r["phi_engine_union"] for r in d])
-    sc = ax.scatter(pn, pe, c=[r["s"] for r in d], s=12, cmap="viridis")
-    lim = [min(pn.min(), pe.min()) - 0.005, max(pn.max(), pe.max()) + 0.005]
-    ax.plot(lim, lim, color="black", lw=0.8)
-    ax.set_xlim(lim)
-    ax.set_ylim(lim)
-    ax.set_aspect("equal")
-    ax.set_xlabel("porosity, native sphere rule (exact)")
-    ax.set_ylabel("porosity, Bullet (caps minus lenses)")
-    fig.colorbar(sc, ax=ax, label="sigma / mu")
-    fig.savefig(out / "porosity.png", dpi=130)
+    plot_campaign(
+        out,
+        summary,
+        rows,
+        engine="Bullet",
+        sensitivity=[(0.004 * (k + 1), b) for k, b in enumerate(others)],
+        native_label="porosity, native sphere rule (exact)",
+        engine_label="porosity, Bullet (caps minus lenses)",
+        legend_columns=2,
+    )
 
 
 if __name__ == "__main__":
