@@ -19,7 +19,6 @@ from porepack.engines.native.driver import (
     ChunkSource,
     GrowableState,
     Progress,
-    first_capacity,
     frozen,
     run_chunks,
 )
@@ -114,7 +113,8 @@ def _run(
     # a dense pack (porosity ~0.1) of the target height bounds the likely disk count; in
     # floats, since a huge (finite) height makes the estimate overflow to inf
     estimate = 1.15 * width * (height + 2.0 * rmax) / mean_area + 16.0
-    limit, capacity = first_capacity(estimate, length=length, max_grains=max_disks)
+    limit = max_disks if length is None else min(max_disks, length)
+    capacity = max(16, int(min(float(limit), estimate)))
     rows = (height + 2.0 * rmax) / cw + 1.0
     nrows = max(1, int(min(rows, float(capacity // ncols + 2))))
     state = _State.empty(capacity, ncols, nrows)

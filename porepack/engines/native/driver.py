@@ -24,7 +24,6 @@ __all__ = [
     "ChunkSource",
     "GrowableState",
     "Progress",
-    "first_capacity",
     "frozen",
     "run_chunks",
 ]
@@ -82,15 +81,6 @@ def frozen(a: np.ndarray) -> np.ndarray:
     out = np.array(a, copy=True)
     out.setflags(write=False)
     return out
-
-
-def first_capacity(estimate: float, *, length: int | None, max_grains: int) -> tuple[int, int]:
-    """``(limit, capacity)``: the most grains the run can hold, and the first allocation.
-
-    ``estimate`` (a float: it may be huge) bounds the likely grain count.
-    """
-    limit = max_grains if length is None else min(max_grains, length)
-    return limit, max(16, int(min(float(limit), estimate)))
 
 
 def run_chunks(

@@ -14,7 +14,6 @@ from porepack.engines.native.driver import (
     ChunkSource,
     GrowableState,
     Progress,
-    first_capacity,
     frozen,
     run_chunks,
 )
@@ -118,7 +117,8 @@ def _run(
     scale = 1.0 if cell_width is None else cell_width / (2.0 * rmax)
     # a dense pack (packing fraction 0.74) of the target height bounds the sphere count
     estimate = 0.75 * width * width * (height + 2.0 * rmax) / mean_volume + 16.0
-    limit, capacity = first_capacity(estimate, length=length, max_grains=max_spheres)
+    limit = max_spheres if length is None else min(max_spheres, length)
+    capacity = max(16, int(min(float(limit), estimate)))
 
     def grid(r_class: float, count: int) -> _Grid:
         cw_min = 2.0 * r_class * scale
