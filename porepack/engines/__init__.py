@@ -6,7 +6,8 @@
 - `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver, pack
   invariants), the product;
 - `porepack.engines.pymunk_replay`: the same streams through rigid-body mechanics (the
-  ``validation`` extra).
+  ``validation`` extra); `porepack.engines.bullet_replay` the same for spheres;
+  `porepack.engines.replay` what the two replays share.
 """
 
 from __future__ import annotations
