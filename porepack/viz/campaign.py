@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from porepack.viz.pack import save_figure
+
 __all__ = ["plot_campaign"]
 
 
@@ -82,7 +84,7 @@ def plot_campaign(
     ax.set_xlabel("sigma / mu")
     ax.set_ylabel(f"porosity {engine} - native (95% CI)")
     ax.legend(fontsize="small", ncol=legend_columns)
-    fig.savefig(out / "difference.png", dpi=130)
+    save_figure(fig, out / "difference.png", dpi=130)
     difference = fig
 
     fig = Figure(figsize=(5.5, 5.0), layout="constrained")
@@ -100,5 +102,5 @@ def plot_campaign(
     ax.set_xlabel(native_label)
     ax.set_ylabel(engine_label)
     fig.colorbar(sc, ax=ax, label="sigma / mu")
-    fig.savefig(out / "porosity.png", dpi=130)
+    save_figure(fig, out / "porosity.png", dpi=130)
     return difference, fig
