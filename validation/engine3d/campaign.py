@@ -11,6 +11,8 @@ tests/test_validation_bullet.py (s = 0.1, box 10, height 14), whose spread sets 
 test's tolerance. Writes, next to this file:
 
     results.csv     one row per (block, s, seed): every field of SeedComparison
+    excluded.csv    packs left out: no bulk window common to both packs (a tall d_max in
+                    a short pack), with the message; listed again in summary.json
     summary.json    per (block, s): the aggregate (mean difference, 95% CI, ...)
     difference.png  mean porosity difference Bullet - native with its CI against s
     porosity.png    porosity native against Bullet, every seed of the default block
@@ -38,6 +40,7 @@ from typing import Any
 
 from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine
+from porepack.errors import InputError
 from porepack.io.jsonfiles import write_json
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
@@ -84,8 +87,11 @@ def run_job(job: tuple[str, float, int, dict[str, Any], float, float]) -> dict[s
     engine = BulletEngine(BulletConfig(**over))
     psd = WeightedNormalPSD(MU, s * MU, weight_exponent=3)
     stream = ParticleStream(seed, psd, Box(side))
-    c, _, _ = compare_seed(stream, engine, height=height)
     info = {"block": name, "s": s, "mu": MU, "sigma": s * MU, "width": side, "height": height}
+    try:
+        c, _, _ = compare_seed(stream, engine, height=height)
+    except InputError as exc:  # no bulk window common to both packs: left out, and counted
+        return {**info, "seed": seed, "excluded": str(exc)}
     return {**info, **c.to_dict()}
 
 
@@ -130,6 +136,9 @@ def main() -> None:
             writer: csv.DictWriter[str] | None = None
             done = LocalExecutor(args.jobs).map_unordered(run_job, jobs)
             for row in tqdm(done, total=len(jobs), desc="campaign", unit="pack"):
+                if "excluded" in row:
+                    record_excluded(args.out / "excluded.csv", row)
+                    continue
                 if writer is None:
                     writer = csv.DictWriter(fh, fieldnames=list(row))
                     if not append:
@@ -139,6 +148,25 @@ def main() -> None:
     rows = read_rows(path)
     command = " ".join(["python validation/engine3d/campaign.py", *sys.argv[1:]])
     summarize(rows, plan, args.out, seconds=time.perf_counter() - start, command=command)
+
+
+def record_excluded(path: Path, row: dict[str, Any]) -> None:
+    """Append a pack left out (no common bulk window) to ``excluded.csv``."""
+    fields = ["block", "s", "seed", "width", "height", "excluded"]
+    new = not path.exists()
+    with open(path, "a", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
+
+
+def read_excluded(path: Path) -> list[dict[str, Any]]:
+    """The packs left out so far (none if ``excluded.csv`` does not exist)."""
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        return [dict(r) for r in csv.DictReader(fh)]
 
 
 def read_rows(path: Path) -> list[dict[str, Any]]:
@@ -186,6 +214,7 @@ def summarize(
         "default_config": BulletConfig().to_dict(),
         "seconds": seconds,
         "rows": len(rows),
+        "excluded": read_excluded(out / "excluded.csv"),
         "blocks": [
             {
                 "block": name,
