@@ -1,11 +1,12 @@
 """Permeability and porosity of deposited sphere packs against sigma/mu (porepack analyze).
 
-For each s = sigma/mu of the subset and each seed, a pack of spheres is deposited
-(``porepack.simulate``, mu = 1, weighted-normal law), its bulk window analysed by
-`porepack.flow.analyze` (lattice Boltzmann and network permeability along z, tortuosity,
-pore sizes) at ``--resolution`` voxels per mean radius, and one row per pack written to
-``results.csv``; ``fit.json`` holds the fits against s and the comparison with
-Kozeny-Carman, ``figures/`` the plots. Each scene is kept in ``scenes/`` as it finishes, so
+For each s = sigma/mu of the subset and each seed (``--seeds``, default 3), a pack of
+spheres is deposited (``porepack.simulate``, mu = 1, weighted-normal law), its bulk
+window analysed by `porepack.flow.analyze` (lattice Boltzmann and network permeability
+along z, tortuosity, pore sizes) at ``--resolution`` voxels per mean radius, and one row
+per pack written to ``results.csv``; ``fit.json`` holds the fits against s, the means per
+s with their intervals over seeds and the comparison with Kozeny-Carman, ``figures/`` the
+plots. Each scene is kept in ``scenes/`` as it finishes, so
 an interrupted run resumes.
 
 Run from the repository root::
@@ -29,7 +30,10 @@ from porepack.io.tables import write_csv
 from porepack.measure import default_window
 
 S_VALUES = (0.0, 0.08, 0.16, 0.24)
-SEEDS = (0,)
+#: Seeds per s by default (seeds 0, 1, 2).
+SEEDS = 3
+#: The quantities summarised per s (mean and Student-t interval over seeds) in fit.json.
+PER_S = ("porosity", "k_lbm_over_d32sq", "k_kc_over_d32sq", "lbm_over_kc", "network_over_lbm")
 
 
 #: Box side and target height (mu = 1), the same for every s: 6 mean diameters, at least
@@ -98,6 +102,26 @@ def fit(rows: list[dict[str, object]]) -> dict[str, object]:
     return out
 
 
+def per_s(rows: list[dict[str, object]], confidence: float = 0.95) -> list[dict[str, object]]:
+    """Per s: the mean of each of `PER_S` over the seeds and its Student-t interval."""
+    from scipy import stats
+
+    out: list[dict[str, object]] = []
+    for s in sorted({float(r["s"]) for r in rows}):  # type: ignore[arg-type]
+        group = [r for r in rows if float(r["s"]) == s]  # type: ignore[arg-type]
+        entry: dict[str, object] = {"s": s, "seeds": len(group)}
+        for name in PER_S:
+            y = np.array([float(r[name]) for r in group])  # type: ignore[arg-type]
+            mean = float(y.mean())
+            half = None
+            if y.size > 1:
+                sem = float(y.std(ddof=1) / np.sqrt(y.size))
+                half = float(stats.t.ppf(0.5 + confidence / 2, y.size - 1) * sem)
+            entry[name] = {"mean": mean, "ci_half_width": half}
+        out.append(entry)
+    return out
+
+
 def figures(rows: list[dict[str, object]], folder: Path, fits: dict[str, object]) -> None:
     """k/d32^2 (LBM, network, Kozeny-Carman) and porosity against s."""
     from porepack.viz.pack import new_figure, save_figure
@@ -140,11 +164,13 @@ def main() -> None:
         help="voxels per mu (the voxel side is mu / resolution; 4.25 to 5 voxels per mean "
         "radius on this grid, whose mean radius falls to 0.84 mu at s = 0.24)",
     )
+    ap.add_argument("--seeds", type=int, default=SEEDS, help="seeds 0..N-1 per s (default 3)")
     args = ap.parse_args()
     scenes = args.out / "scenes"
     scenes.mkdir(parents=True, exist_ok=True)
     rows = []
-    for seed in SEEDS:  # seed-major: the first seed covers every s before the second starts
+    # seed-major: the first seed covers every s before the second starts
+    for seed in range(args.seeds):
         for s in S_VALUES:
             path = scenes / f"s{s:.2f}-seed{seed}.json"
             if path.exists():
@@ -160,6 +186,7 @@ def main() -> None:
     write_csv(args.out / "results.csv", rows)
     fits = fit(rows)
     fits["kc_over_d32sq_note"] = "k_KC / d32^2 = eps^3 / (180 (1 - eps)^2)"
+    fits["per_s"] = per_s(rows)
     write_json(args.out / "fit.json", fits)
     figures(rows, args.out / "figures", fits)
 
