@@ -1,6 +1,6 @@
 """Permeability and porosity of deposited sphere packs against sigma/mu (porepack analyze).
 
-For each s = sigma/mu of the subset and each seed (``--seeds``, default 3), a pack of
+For each s = sigma/mu of the subset and each seed (``--seeds``, default 5), a pack of
 spheres is deposited (``porepack.simulate``, mu = 1, weighted-normal law), its bulk
 window analysed by `porepack.flow.analyze` (lattice Boltzmann and network permeability
 along z, tortuosity, pore sizes) at ``--resolution`` voxels per mean radius, and one row
@@ -30,8 +30,8 @@ from porepack.io.tables import write_csv
 from porepack.measure import default_window
 
 S_VALUES = (0.0, 0.08, 0.16, 0.24)
-#: Seeds per s by default (seeds 0, 1, 2).
-SEEDS = 3
+#: Seeds per s by default (seeds 0 to 4).
+SEEDS = 5
 #: The quantities summarised per s (mean and Student-t interval over seeds) in fit.json.
 PER_S = ("porosity", "k_lbm_over_d32sq", "k_kc_over_d32sq", "lbm_over_kc", "network_over_lbm")
 
@@ -164,7 +164,7 @@ def main() -> None:
         help="voxels per mu (the voxel side is mu / resolution; 4.25 to 5 voxels per mean "
         "radius on this grid, whose mean radius falls to 0.84 mu at s = 0.24)",
     )
-    ap.add_argument("--seeds", type=int, default=SEEDS, help="seeds 0..N-1 per s (default 3)")
+    ap.add_argument("--seeds", type=int, default=SEEDS, help="seeds 0..N-1 per s (default 5)")
     args = ap.parse_args()
     scenes = args.out / "scenes"
     scenes.mkdir(parents=True, exist_ok=True)
