@@ -517,6 +517,24 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "--settle collective",
     ),
     (
+        "validate-hold-time-negative",
+        lambda tmp: [
+            *VALIDATE,
+            "--settle",
+            "collective",
+            "--hold-time",
+            "-1",
+            "--out",
+            out_of(tmp),
+        ],
+        "give a finite hold time >= 0",
+    ),
+    (
+        "validate-hold-time-frozen",
+        lambda tmp: [*VALIDATE, "--hold-time", "50", "--out", out_of(tmp)],
+        "--hold-time only applies to collective settling",
+    ),
+    (
         "validate-bullet-without-dim",
         lambda tmp: [*replace(VALIDATE, "--engine", "bullet"), "--out", out_of(tmp)],
         "add --dim 3",

@@ -56,6 +56,9 @@ def _drop(
         ({"freeze_depth": 0.0}, "give a freeze depth > 0 (or inf)"),
         ({"freeze_depth": math.nan}, "freeze_depth = nan is invalid"),
         ({"freeze_depth": "4"}, "freeze_depth must be a number"),
+        ({"hold_time": -1.0}, "give a finite hold time >= 0"),
+        ({"hold_time": math.inf}, "hold_time = inf is invalid"),
+        ({"settle": "collective", "substeps": 0}, "substeps must be at least 1 (got 0)"),
     ],
 )
 def test_config_rejects_bad_settle_and_freeze_depth(params, fragment):
@@ -71,6 +74,38 @@ def test_config_defaults_and_record():
     d = PymunkConfig(settle="collective", freeze_depth=math.inf).to_dict()
     assert d["settle"] == "collective" and d["freeze_depth"] is None
     json.dumps(d)
+
+
+def test_solver_defaults_follow_the_settle_mode():
+    """Frozen replays keep the solver they were measured with; a collective band gets
+    the finer one under which a pile at rest stays put (SOLVER_DEFAULTS)."""
+    assert PymunkConfig().solver == (2, 10)
+    assert PymunkConfig(settle="collective").solver == (8, 20)
+    cfg = PymunkConfig(settle="collective", substeps=4)
+    assert cfg.solver == (4, 20) and cfg.to_dict()["substeps"] == 4
+    assert PymunkConfig(settle="collective").to_dict()["iterations"] == 20
+    assert PymunkConfig(**PymunkConfig(settle="collective").to_dict()).solver == (8, 20)
+
+
+def test_a_whole_pile_left_dynamic_stays_put():
+    """Every disk of an s = 0.35 pack stays dynamic (freeze depth inf); held 50 time units
+    with nothing dropped, no disk moves by 1e-3 r (validation/collective/stay_put.py
+    measures 1e-4 r at most on 113-disk packs). The solver that the old collective default
+    used, (2, 10), lets this pile creep by 0.13 r (and leaves 12 of 41 drops unsettled)."""
+    stream = ParticleStream(0, WeightedNormalPSD(1.0, 0.35), 14.0)
+    cfg = PymunkConfig(settle="collective", freeze_depth=math.inf, hold_time=50.0)
+    run = PymunkEngine(cfg).replay(stream, height=10.0)
+    assert run.unsettled.size == 0
+    assert run.info["hold_grains"] == run.packing.n  # nothing was frozen
+    assert run.info["hold_creep_max"] < 1e-3
+    assert 0.0 <= run.info["hold_creep_median"] <= run.info["hold_creep_max"]
+
+
+def test_no_hold_no_creep_record():
+    run = _drop(COLLECTIVE, [10.0, 10.3])
+    assert "hold_creep_max" not in run.info
+    held = _drop(PymunkEngine(PymunkConfig(settle="collective", hold_time=5.0)), [10.0, 10.3])
+    assert held.info["hold_grains"] == 2 and held.info["hold_creep_max"] < 1e-3
 
 
 def test_frozen_mode_is_unchanged_bit_for_bit():
@@ -89,7 +124,7 @@ def test_frozen_mode_is_unchanged_bit_for_bit():
 
 def test_a_disk_landing_on_a_loose_disk_pushes_it_sideways():
     """Disk 1 lands 0.3 r off the top of disk 0 lying on the floor and rolls off to the
-    right; in collective mode it pushes disk 0 to the left (measured 0.115 r), frozen mode
+    right; in collective mode it pushes disk 0 to the left (measured 0.093 r), frozen mode
     never moves it."""
     run = _drop(COLLECTIVE, [10.0, 10.3])
     d = displacements(run)
@@ -105,7 +140,8 @@ def test_a_disk_landing_on_a_loose_disk_pushes_it_sideways():
 def test_a_pack_at_rest_that_nothing_hits_stays_put():
     """Disks side by side on the floor (touching, and apart): each later drop lands on
     the floor and touches nothing that moves. They move by the creep of pymunk's contact
-    correction only, below 5e-3 r (measured 2.3e-3 r)."""
+    correction only, below 5e-3 r (measured 0 with the collective solver of
+    SOLVER_DEFAULTS, 2.3e-3 r with the frozen mode's)."""
     for x in ([2.0, 4.0, 6.0, 8.0, 10.0], [2.0, 5.0, 8.0, 11.0, 14.0]):
         run = _drop(COLLECTIVE, x)
         assert displacements(run).max() < 5e-3
@@ -123,7 +159,7 @@ def test_rest_centres_are_where_each_disk_first_rested():
 def test_the_scene_across_the_seam_behaves_like_the_scene_in_the_middle():
     """The loose-disk scene with disk 0 at 19.9 of a strip of 20: disk 1 lands at 0.2 and
     meets disk 0 through its ghost. The ghost's two bodies add half the disk's mass each
-    (no weight), so the push moves it less (measured 0.068 r against 0.115 r): within a
+    (no weight), so the push moves it less (measured 0.065 r against 0.093 r): within a
     factor 2 and the same direction."""
     middle = displacements(_drop(COLLECTIVE, [10.0, 10.3]))[0]
     run = _drop(COLLECTIVE, [19.9, 0.2])
@@ -274,10 +310,11 @@ def test_study_arguments_in_2d_and_3d():
     study = _study_module()
     two = study.parse([])
     assert (two.engine, two.width, two.height, two.seeds) == ("pymunk", 16.0, 22.0, 10)
-    assert two.s == [0.0, 0.2, 0.35] and two.depths == [1.0, 2.0]
+    assert two.s == [0.0, 0.2, 0.35] and two.depths == [1.0, 2.0, 4.0, math.inf]
+    assert two.hold_time == 100.0
     three = study.parse(["--dim", "3", "--seeds", "3", "--depths", "2,4"])
     assert (three.engine, three.width, three.out.name) == ("bullet", 14.0, "3d")
-    assert three.depths == [2.0, 4.0] and three.seeds == 3
+    assert three.depths == [2.0, 4.0] and three.seeds == 3 and three.hold_time == 0.0
     with pytest.raises(SystemExit):
         study.parse(["--dim", "4"])
 

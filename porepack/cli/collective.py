@@ -1,4 +1,4 @@
-"""Collective settling in ``porepack validate``: ``--settle`` and ``--freeze-depth``.
+"""Collective settling in ``porepack validate``: ``--settle``, ``--freeze-depth``, ``--hold-time``.
 
 With ``--settle collective`` the engine keeps settled grains dynamic down to the freeze
 depth (``docs/collective-design.md``). Each seed then has three packs: the rule, a frozen
@@ -42,7 +42,8 @@ SETTLE_CHOICES = ("frozen", "collective")
 
 
 def add_settle_options(group: Any, number: Any) -> None:
-    """Declare ``--settle`` and ``--freeze-depth`` (``number`` converts the depth)."""
+    """Declare ``--settle``, ``--freeze-depth`` and ``--hold-time`` (``number`` converts
+    the depth and the time)."""
     group.add_argument(
         "--settle",
         choices=SETTLE_CHOICES,
@@ -58,6 +59,14 @@ def add_settle_options(group: Any, number: Any) -> None:
         help="with --settle collective: freeze grains D largest diameters below the "
         "surface (> 0, or inf; default 1)",
     )
+    group.add_argument(
+        "--hold-time",
+        type=number,
+        default=None,
+        metavar="T",
+        help="with --settle collective (pymunk): after the last drop, hold the pile T time "
+        "units with nothing dropped and report how far its grains creep (default 0: no hold)",
+    )
 
 
 def is_collective(args: argparse.Namespace) -> bool:
@@ -66,18 +75,22 @@ def is_collective(args: argparse.Namespace) -> bool:
 
 
 def engine_params(args: argparse.Namespace) -> dict[str, Any]:
-    """The engine parameters ``settle`` and ``freeze_depth`` that were given."""
+    """The engine parameters ``settle``, ``freeze_depth`` and ``hold_time`` that were given."""
     depth = getattr(args, "freeze_depth", None)
-    if depth is not None and not is_collective(args):
-        raise InputError(
-            "--freeze-depth only applies to collective settling; add --settle collective "
-            "or drop --freeze-depth"
-        )
+    hold = getattr(args, "hold_time", None)
+    for value, option in ((depth, "--freeze-depth"), (hold, "--hold-time")):
+        if value is not None and not is_collective(args):
+            raise InputError(
+                f"{option} only applies to collective settling; add --settle collective "
+                f"or drop {option}"
+            )
     params: dict[str, Any] = {}
     if getattr(args, "settle", None) is not None:
         params["settle"] = args.settle
     if depth is not None:
         params["freeze_depth"] = depth
+    if hold is not None:
+        params["hold_time"] = hold
     return params
 
 
@@ -184,4 +197,6 @@ def format_lines(agg: SettlingAggregate) -> str:
     ]
     if agg.displacement_bulk is not None:
         lines.append(moved(agg.displacement_bulk, "first rest in the window"))
+    if agg.hold_creep_max is not None:
+        lines.append(f"  creep of the pile held at rest (radii): max {agg.hold_creep_max:.2e}")
     return "\n".join(lines)

@@ -69,6 +69,14 @@ __all__ = ["SETTLE_MODES", "PymunkConfig", "PymunkEngine", "UnsettledDiskWarning
 #: The values of ``PymunkConfig.settle``: settled disks static, or dynamic near the top.
 SETTLE_MODES = ("frozen", "collective")
 
+#: ``(substeps, iterations)`` of each settle mode when not given. Frozen mode's were
+#: measured against the rule (``docs/validation.md``). A collective band needs finer steps:
+#: with (2, 10) a whole pack of unequal disks left dynamic never comes to rest (67 of 121
+#: drops unsettled, overlaps of 0.17 r, grains creeping by a radius), with (8, 20) a pile at
+#: rest stays put to 1e-4 r (``python validation/collective/stay_put.py``,
+#: ``docs/collective-design.md``).
+SOLVER_DEFAULTS = {"frozen": (2, 10), "collective": (8, 20)}
+
 #: The run records its wall-clock time after every this many disks (``info["clock"]``).
 _CLOCK_EVERY = 1000
 
@@ -101,10 +109,12 @@ class PymunkConfig(ReplayConfig):
         default 0.2 is on the Pareto front of time per disk against porosity difference to
         the rule (``porepack bench engine --size full``: dt 0.1 took 911 us a disk for a
         mean difference of -0.00145, dt 0.2 took 417 us for -0.00115).
-    substeps : int
-        pymunk steps per ``dt``.
-    iterations : int
-        Solver iterations per pymunk step.
+    substeps : int or None
+        pymunk steps per ``dt``; None (default) takes the settle mode's value of
+        `SOLVER_DEFAULTS` (2 frozen, 8 collective).
+    iterations : int or None
+        Solver iterations per pymunk step; None takes `SOLVER_DEFAULTS` (10 frozen, 20
+        collective).
     slop : float
         pymunk's collision slop (allowed penetration), in units of ``rbar``. pymunk's
         default of 0.1 length units would be a tenth of a radius for unit disks.
@@ -130,14 +140,19 @@ class PymunkConfig(ReplayConfig):
     freeze_depth : float
         Collective mode: a dynamic disk whose top is more than this many largest diameters
         below the lowest column top of the surface is frozen; ``inf`` freezes none.
+    hold_time : float
+        Collective mode: after the last drop the disks still dynamic are stepped this much
+        longer with nothing dropped, and how far they move meanwhile (the creep of a pile
+        at rest, in radii) is reported in ``info`` (``hold_creep_median``,
+        ``hold_creep_max``); 0 (default) skips it. Ignored in frozen mode.
     """
 
     friction: float = 100.0
     elasticity: float = 0.0
     damping: float = 3.0
     dt: float = 0.2
-    substeps: int = 2
-    iterations: int = 10
+    substeps: int | None = None
+    iterations: int | None = None
     slop: float = 1e-3
     rest_speed: float = 2e-3
     rest_time: float = 0.25
@@ -147,6 +162,7 @@ class PymunkConfig(ReplayConfig):
     band_depth: float = 3.0
     settle: str = "frozen"
     freeze_depth: float = 1.0
+    hold_time: float = 0.0
 
     engine = "pymunk"
     inf_as_none = ("band_depth", "freeze_depth")
@@ -171,8 +187,18 @@ class PymunkConfig(ReplayConfig):
         check("contact_gap", lambda v: finite(v) and v >= 0, "give a contact gap >= 0")
         check("band_depth", lambda v: v >= 1, "give a band depth >= 1 (or inf)")
         check("freeze_depth", lambda v: v > 0, "give a freeze depth > 0 (or inf)")
+        check("hold_time", lambda v: finite(v) and v >= 0, "give a finite hold time >= 0")
+        solver = SOLVER_DEFAULTS[self.settle]
+        for name, default in zip(("substeps", "iterations"), solver, strict=True):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, default)
         self.check_counts("substeps", "iterations")
         self.check_max_time()
+
+    @property
+    def solver(self) -> tuple[int, int]:
+        """``(substeps, iterations)``, the settle mode's defaults filled in."""
+        return int(self.substeps or 0), int(self.iterations or 0)
 
 
 @dataclass
@@ -201,7 +227,7 @@ class _Scene:
         pm, cfg = self.pm, self.cfg
         space = pm.Space()
         space.gravity = (0.0, -1.0)
-        space.iterations = int(cfg.iterations)
+        space.iterations = cfg.solver[1]
         space.collision_slop = float(cfg.slop)
         space.damping = math.exp(-float(cfg.damping))
         self.space = space
@@ -288,8 +314,8 @@ class _Scene:
         touches the floor or two bodies. Returns ``(settled, contacts, time)``.
         """
         cfg = self.cfg
-        h = cfg.dt / cfg.substeps
-        sub = range(cfg.substeps)
+        h = cfg.dt / cfg.solver[0]
+        sub = range(cfg.solver[0])
         step = self.space.step
         quiet = 0.0
         t = 0.0
@@ -310,7 +336,7 @@ class _Scene:
                         break
             else:
                 quiet = 0.0
-        self.steps += nchecks * cfg.substeps
+        self.steps += nchecks * cfg.solver[0]
         if not settled:
             contacts, _ = contacts_of()
         return settled, contacts, t
@@ -444,6 +470,7 @@ class _CollectiveScene(_Scene):
     ghosted: dict[int, _Grain] = field(default_factory=dict)
     max_dynamic: int = 0
     frozen_by_depth: int = 0
+    hold_creep: np.ndarray | None = None
 
     def bury_depth(self) -> float:
         return float(self.cfg.freeze_depth) + float(self.cfg.band_depth)
@@ -479,9 +506,32 @@ class _CollectiveScene(_Scene):
             self.frozen_by_depth += 1
 
     def finish(self, trace: _Trace) -> None:
-        """Record where the disks still dynamic are at the end."""
+        """Hold the pile for ``hold_time`` (if any), then record where the disks still
+        dynamic are at the end."""
+        if self.cfg.hold_time > 0.0 and self.dynamic:
+            self.hold_creep = self._hold(float(self.cfg.hold_time))
         for i, grain in self.dynamic.items():
             trace.final[i] = self._position(grain)
+
+    def _hold(self, duration: float) -> np.ndarray:
+        """Step the dynamic disks ``duration`` longer with nothing dropped; returns how far
+        each moved meanwhile, in radii (minimum image across the seam)."""
+        grains = list(self.dynamic.items())
+        before = np.array([self._position(g) for _, g in grains])
+        h = self.cfg.dt / self.cfg.solver[0]
+        t = 0.0
+        while t < duration:
+            for _ in range(self.cfg.solver[0]):
+                self.space.step(h)
+            for i, g in grains:
+                self._wrap_grain(i, g)
+            t += self.cfg.dt
+        self.steps += round(t / h)
+        after = np.array([self._position(g) for _, g in grains])
+        d = after - before
+        if self.periodic:
+            d[:, 0] -= self.width * np.round(d[:, 0] / self.width)
+        return np.hypot(d[:, 0], d[:, 1]) / np.array([g.r for _, g in grains])
 
     def _position(self, grain: _Grain) -> tuple[float, float]:
         px, py = grain.body.position
@@ -689,6 +739,12 @@ class PymunkEngine:
                 "max_dynamic": scene.max_dynamic,
                 "frozen_by_depth": scene.frozen_by_depth,
             }
+            if scene.hold_creep is not None:
+                extra.update(
+                    hold_grains=int(scene.hold_creep.size),
+                    hold_creep_median=float(np.median(scene.hold_creep)),
+                    hold_creep_max=float(scene.hold_creep.max()),
+                )
         return engine_run(
             self.name, trace, packing, seconds, config=cfg, unit=unit, steps=scene.steps,
             removed=scene.removed,

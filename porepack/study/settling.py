@@ -150,6 +150,9 @@ class SettlingComparison:
     engine packs' by union); ``displacement`` summarises how far the collective pack's
     grains moved after they first came to rest, ``displacement_bulk`` the same for the
     grains that first came to rest inside the window (`bulk_displacements`).
+    ``hold_creep_median`` and ``hold_creep_max`` are how far the grains still dynamic at
+    the end moved while the pile was held with nothing dropped (radii; None when the
+    collective replay was not held, engine parameter ``hold_time``).
     """
 
     seed: int
@@ -169,6 +172,8 @@ class SettlingComparison:
     seconds_collective: float
     displacement: DisplacementStats
     displacement_bulk: DisplacementStats
+    hold_creep_median: float | None = None
+    hold_creep_max: float | None = None
 
     @property
     def collective_minus_native(self) -> float:
@@ -229,7 +234,8 @@ def compare_settling(
     w = window or _window3(native.packing, frozen.packing, collective.packing)
     fz = compare_runs(native, frozen, seed=seed, area_tol=area_tol, window=w)
     co = compare_runs(native, collective, seed=seed, area_tol=area_tol, window=w)
-    config = getattr(collective, "info", {}).get("config", {})
+    info = getattr(collective, "info", {})
+    config = info.get("config", {})
     depth = config.get("freeze_depth")
     return SettlingComparison(
         seed=int(seed),
@@ -249,6 +255,8 @@ def compare_settling(
         seconds_collective=collective.seconds,
         displacement=displacement_stats(displacements(collective)),
         displacement_bulk=displacement_stats(bulk_displacements(collective, w)),
+        hold_creep_median=info.get("hold_creep_median"),
+        hold_creep_max=info.get("hold_creep_max"),
     )
 
 
@@ -319,6 +327,7 @@ class SettlingAggregate:
     seconds_collective: float
     displacement: DisplacementStats
     displacement_bulk: DisplacementStats | None = None
+    hold_creep_max: float | None = None
 
     def to_dict(self) -> dict[str, object]:
         """A flat, JSON-serialisable record."""
@@ -335,6 +344,7 @@ class SettlingAggregate:
                       f"{name}_ci_high": hi})  # fmt: skip
         d["unsettled_collective"] = self.unsettled_collective
         d["seconds_collective"] = self.seconds_collective
+        d["hold_creep_max"] = self.hold_creep_max
         d.update(self.displacement.to_dict("displacement_"))
         if self.displacement_bulk is not None:
             d.update(self.displacement_bulk.to_dict("displacement_bulk_"))
@@ -357,6 +367,8 @@ def aggregate_settling(
     def diff(name: str) -> tuple[float, float | None, float | None, float | None]:
         return mean_interval([getattr(row, name) for row in rows], confidence)
 
+    creep = [row.hold_creep_max for row in rows if row.hold_creep_max is not None]
+
     return SettlingAggregate(
         n_seeds=len(rows),
         confidence=confidence,
@@ -372,4 +384,5 @@ def aggregate_settling(
         displacement_bulk=None
         if bulk_arrays is None
         else displacement_stats(np.concatenate(list(bulk_arrays))),
+        hold_creep_max=max(creep) if creep else None,
     )

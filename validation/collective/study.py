@@ -48,6 +48,7 @@ from porepack.study.settling import (
     aggregate_settling,
     compare_settling,
     displacements,
+    frozen_twin,
 )
 
 HERE = Path(__file__).resolve().parent
@@ -66,9 +67,21 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--dim", type=int, choices=(2, 3), default=2)
     ap.add_argument("--s", type=_floats, default=[0.0, 0.2, 0.35], help="sigma/mu values")
     ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 per s")
-    ap.add_argument("--depths", type=_floats, default=[1.0, 2.0], help="freeze depths")
+    ap.add_argument(
+        "--depths",
+        type=_floats,
+        default=None,
+        help="freeze depths, inf for none (default 2D: 1,2,4,inf; 3D: 1,2)",
+    )
     ap.add_argument("--width", type=float, default=None, help="width (box side), mean radii")
     ap.add_argument("--height", type=float, default=None, help="target height, mean radii")
+    ap.add_argument(
+        "--hold-time",
+        type=float,
+        default=None,
+        help="hold each collective pile this long after the last drop and report its creep "
+        "(default 100 in 2D; 0: no hold)",
+    )
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
     ap.add_argument("--out", type=Path, default=None, help="default: this folder (2D), 3d/")
     args = ap.parse_args(argv)
@@ -76,14 +89,21 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     args.engine = engine
     args.width = width if args.width is None else args.width
     args.height = height if args.height is None else args.height
+    if args.depths is None:
+        args.depths = [1.0, 2.0, 4.0, math.inf] if args.dim == 2 else [1.0, 2.0]
+    if args.hold_time is None:
+        args.hold_time = 100.0 if args.dim == 2 else 0.0
     if args.out is None:
         args.out = HERE if args.dim == 2 else HERE / "3d"
     return args
 
 
-def one_stream(job: tuple[int, str, float, int, list[float], float, float]) -> list[Any]:
+def one_stream(
+    job: tuple[int, str, float, int, list[float], float, float, float],
+) -> list[Any]:
     """Native, frozen and one collective replay per depth of one stream."""
-    dim, engine_name, s, seed, depths, width, height = job
+    dim, engine_name, s, seed, depths, width, height, hold_time = job
+    hold = {"hold_time": hold_time} if hold_time > 0 else {}
     from porepack.engines import NativeEngine
 
     psd = make_psd("weighted-normal", 1.0, s, weight_exponent=dim)
@@ -92,10 +112,13 @@ def one_stream(job: tuple[int, str, float, int, list[float], float, float]) -> l
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # unsettled grains are counted in the rows
         native = NativeEngine().replay(stream, height=height)
-        frozen = get_engine(engine_name, settle="frozen").replay(stream, height=height)
+        # the frozen replay with the collective mode's solver, so that the two differ only
+        # in whether settled grains may move
+        collective = get_engine(engine_name, settle="collective", freeze_depth=depths[0])
+        frozen = frozen_twin(collective).replay(stream, height=height)
         out = []
         for depth in depths:
-            engine = get_engine(engine_name, settle="collective", freeze_depth=depth)
+            engine = get_engine(engine_name, settle="collective", freeze_depth=depth, **hold)
             run = engine.replay(stream, height=height)
             try:
                 row = compare_settling(native, frozen, run, seed=seed)
@@ -110,7 +133,7 @@ def main(argv: list[str] | None = None) -> None:
     args = parse(argv)
     args.argv = sys.argv[1:] if argv is None else list(argv)
     jobs = [
-        (args.dim, args.engine, s, seed, args.depths, args.width, args.height)
+        (args.dim, args.engine, s, seed, args.depths, args.width, args.height, args.hold_time)
         for seed in range(args.seeds)
         for s in args.s
     ]
@@ -122,6 +145,11 @@ def main(argv: list[str] | None = None) -> None:
             results.extend(out)
             print(f"{k}/{len(jobs)} streams, {time.perf_counter() - start:.0f} s", flush=True)
             write(args, results, time.perf_counter() - start)
+
+
+def _json_depth(depth: float) -> float | None:
+    """A freeze depth for JSON: None for inf (nothing frozen)."""
+    return None if math.isinf(depth) else depth
 
 
 def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
@@ -148,7 +176,7 @@ def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
             agg = aggregate_settling(
                 [r for r, _, _ in sel], [d for _, d, _ in sel], bulk_arrays=bulk
             )
-            blocks.append({"s": s, "freeze_depth": depth, **agg.to_dict()})
+            blocks.append({"s": s, "freeze_depth": _json_depth(depth), **agg.to_dict()})
     command = " ".join(["python validation/collective/study.py", *args.argv])
     summary = {
         "command": command,
@@ -158,7 +186,8 @@ def write(args: argparse.Namespace, results: list[Any], seconds: float) -> None:
         "height": args.height,
         "s": args.s,
         "seeds": args.seeds,
-        "depths": args.depths,
+        "depths": [_json_depth(d) for d in args.depths],
+        "hold_time": args.hold_time,
         "seconds": seconds,
         "blocks": blocks,
     }
@@ -170,7 +199,8 @@ def figures(summary: dict[str, Any], arrays: dict[str, np.ndarray], out: Path) -
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    ss, depths = summary["s"], summary["depths"]
+    ss = summary["s"]
+    depths = [math.inf if d is None else d for d in summary["depths"]]
     fig = Figure(figsize=(4.0 * len(ss), 3.8), layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(1, len(ss), sharey=True, squeeze=False)[0]
@@ -202,7 +232,7 @@ def figures(summary: dict[str, Any], arrays: dict[str, np.ndarray], out: Path) -
         (("collective_minus_frozen", "o"), ("collective_minus_native", "s"))
     ):
         for j, depth in enumerate(depths):
-            bl = [b for b in summary["blocks"] if b["freeze_depth"] == depth]
+            bl = [b for b in summary["blocks"] if b["freeze_depth"] == _json_depth(depth)]
             x = np.array([b["s"] for b in bl]) + 0.006 * (j - 1) + 0.002 * k
             m = np.array([b[f"{name}_mean"] for b in bl])
             lo, hi = (
