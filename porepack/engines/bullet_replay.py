@@ -43,7 +43,6 @@ from __future__ import annotations
 import heapq
 import math
 import time
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -62,6 +61,7 @@ from porepack.engines.replay import (
     replay_blocks,
     warn_unsettled,
 )
+from porepack.engines.sphere_index import SphereIndex, moved, wrap_point
 from porepack.errors import InputError
 from porepack.optional import require
 from porepack.packing import NONE, Packing
@@ -205,30 +205,21 @@ class _Body:
     offsets: list[tuple[float, float]]
 
 
-@dataclass
-class _Scene:
+@dataclass(kw_only=True)
+class _Scene(SphereIndex):
     """The pybullet world of one replay and everything that changes while it runs."""
 
     cfg: BulletConfig
-    width: float  # scaled
-    rmax: float  # scaled
     pb: Any
     cid: int = -1
     floor: int = -1
     body_friction: float = 0.0
     body_rolling: float = 0.0
     lin_damping: float = 0.0
-    # settled spheres, scaled: current centres and radii (grown by doubling)
-    pos: np.ndarray = field(default_factory=lambda: np.zeros((64, 3)))
-    rad: np.ndarray = field(default_factory=lambda: np.zeros(64))
     dynamic: dict[int, _Body] = field(default_factory=dict)
     open_ids: list[int] = field(default_factory=list)
     open_members: list[int] = field(default_factory=list)
     batches: dict[int, list[int]] = field(default_factory=dict)
-    cells: dict[tuple[int, int], set[int]] = field(default_factory=dict)
-    heap: list[tuple[float, int]] = field(default_factory=list)
-    coltop: np.ndarray = field(default_factory=lambda: np.zeros((1, 1)))
-    colw: float = 1.0
     steps: int = 0
     removed: int = 0
     frozen_late: int = 0
@@ -268,9 +259,7 @@ class _Scene:
             )
         )  # fmt: skip
         self._material(self.floor)
-        ncols = max(1, int(self.width // (2.0 * self.rmax)))
-        self.colw = self.width / ncols
-        self.coltop = np.zeros((ncols, ncols))
+        self.setup_columns()
 
     def close(self) -> None:
         if self.cid >= 0:
@@ -306,41 +295,6 @@ class _Scene:
         self._material(body)
         return body
 
-    # -- the settled spheres near a point ------------------------------------------------
-
-    def _cell(self, x: float, y: float) -> tuple[int, int]:
-        n = self.coltop.shape[0]
-        return int(x // self.colw) % n, int(y // self.colw) % n
-
-    def _near(self, x: float, y: float) -> Iterator[int]:
-        """Settled spheres in the scene within one column of ``(x, y)``."""
-        n = self.coltop.shape[0]
-        cx, cy = self._cell(x, y)
-        seen: set[tuple[int, int]] = set()
-        for a in (-1, 0, 1):
-            for b in (-1, 0, 1):
-                key = ((cx + a) % n, (cy + b) % n)
-                if key in seen:
-                    continue
-                seen.add(key)
-                yield from self.cells.get(key, ())
-
-    def start_height(self, x: float, y: float, r: float) -> float:
-        """Centre height where a vertical fall at ``(x, y)`` first touches the pack."""
-        idx = np.fromiter(self._near(x, y), dtype=np.int64)
-        if idx.size == 0:
-            return r
-        half = 0.5 * self.width
-        p = self.pos[idx]
-        dx = np.mod(p[:, 0] - x + half, self.width) - half
-        dy = np.mod(p[:, 1] - y + half, self.width) - half
-        reach = (self.rad[idx] + r) ** 2
-        d2 = dx * dx + dy * dy
-        hit = d2 < reach
-        if not hit.any():
-            return r
-        return max(r, float(np.max(p[hit, 2] + np.sqrt(reach[hit] - d2[hit]))))
-
     # -- one sphere ------------------------------------------------------------------------
 
     def settle(
@@ -371,7 +325,7 @@ class _Scene:
             self.steps += cfg.substeps
             centre, orn = get_pos(body, physicsClientId=cid)
             centre = self._wrap(body, centre, orn)
-            still = _moved(centre, anchor, self.width) < limit
+            still = moved(centre, anchor, self.width) < limit
             if dyn:
                 still = self._sync(dyn, anchors) and still
             if still:
@@ -414,7 +368,7 @@ class _Scene:
             return float(px), float(py), float(pz)
         pb, cid = self.pb, self.cid
         v, omega = pb.getBaseVelocity(body, physicsClientId=cid)
-        nx, ny = _wrap_point(px, w), _wrap_point(py, w)
+        nx, ny = wrap_point(px, w), wrap_point(py, w)
         pb.resetBasePositionAndOrientation(body, [nx, ny, pz], orn, physicsClientId=cid)
         pb.resetBaseVelocity(body, v, omega, physicsClientId=cid)
         return nx, ny, float(pz)
@@ -428,7 +382,7 @@ class _Scene:
             centre, orn = pb.getBasePositionAndOrientation(b.ids[0], physicsClientId=cid)
             c = self._wrap(b.ids[0], centre, orn)
             self.pos[i] = c
-            if _moved(c, anchors[i], w) >= self.cfg.pack_rest_move * self.rad[i]:
+            if moved(c, anchors[i], w) >= self.cfg.pack_rest_move * self.rad[i]:
                 still = False
             offsets = _offsets(c[0], c[1], self.rad[i] + 3.0 * self.rmax, w)
             if offsets != b.offsets:
@@ -464,15 +418,8 @@ class _Scene:
 
     def add(self, i: int, centre: tuple[float, float, float], r: float) -> None:
         """Add settled sphere ``i`` (static, or dynamic in collective mode) with its ghosts."""
-        if i >= self.rad.size:
-            grow = 2 * self.rad.size
-            self.pos = np.resize(self.pos, (grow, 3))
-            self.rad = np.resize(self.rad, grow)
         x, y, z = centre
-        self.pos[i] = centre
-        self.rad[i] = r
-        self.cells.setdefault(self._cell(x, y), set()).add(i)
-        self._raise_columns(x, y, r, z + r)
+        self.store(i, centre, r)
         body, self.moving = self.moving, -1
         if self.cfg.settle == "collective":
             offsets = _offsets(x, y, r + 3.0 * self.rmax, self.width)
@@ -548,15 +495,6 @@ class _Scene:
                     members.discard(i)
                 self.cells.setdefault(new, set()).add(i)
 
-    def _raise_columns(self, x: float, y: float, r: float, top: float) -> None:
-        n = self.coltop.shape[0]
-        lo_x, hi_x = math.floor((x - r) / self.colw), math.floor((x + r) / self.colw)
-        lo_y, hi_y = math.floor((y - r) / self.colw), math.floor((y + r) / self.colw)
-        for a in range(lo_x, hi_x + 1):
-            for b in range(lo_y, hi_y + 1):
-                if self.coltop[a % n, b % n] < top:
-                    self.coltop[a % n, b % n] = top
-
     def _freeze_deep(self) -> None:
         """Collective mode: make dynamic spheres below the freeze depth static."""
         limit = float(self.coltop.min()) - self.cfg.freeze_depth * 2.0 * self.rmax
@@ -574,19 +512,6 @@ class _Scene:
             for i in self.batches.pop(body):
                 self.cells[self._cell(self.pos[i, 0], self.pos[i, 1])].discard(i)
                 self.removed += 1
-
-
-def _wrap_point(v: float, width: float) -> float:
-    v = float(v) % width
-    return 0.0 if v >= width else v
-
-
-def _moved(a: Any, b: Any, width: float) -> float:
-    """Distance between two centres (minimum image in x and y)."""
-    half = 0.5 * width
-    dx = (a[0] - b[0] + half) % width - half
-    dy = (a[1] - b[1] + half) % width - half
-    return math.sqrt(dx * dx + dy * dy + (a[2] - b[2]) ** 2)
 
 
 @dataclass(frozen=True)
