@@ -19,6 +19,7 @@ EXTRAS: dict[str, str] = {
     "shapely": "validation",
     "pyvista": "viz3d",
     "pybullet": "engine3d",
+    "mujoco": "engine3d",
     "porespy": "flow",
     "openpnm": "flow",
     "lbmpy": "flow",

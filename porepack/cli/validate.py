@@ -47,7 +47,7 @@ ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
 }
 
 #: The grains each physics engine replays: 2 (disks on a strip) or 3 (spheres in a box).
-ENGINE_DIMS: dict[str, int] = {"pymunk": 2, "bullet": 3}
+ENGINE_DIMS: dict[str, int] = {"pymunk": 2, "bullet": 3, "mujoco": 3}
 
 _SEED_LIMIT = 10_000
 
@@ -171,7 +171,7 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
         "--engine",
         required=True,
         metavar="NAME",
-        help="physics engine: pymunk (disks) or bullet (spheres, with --dim 3)",
+        help="physics engine: pymunk (disks), bullet or mujoco (spheres, with --dim 3)",
     )
     psd = p.add_argument_group("size distribution and strip (a box with --dim 3)")
     psd.add_argument(
@@ -265,7 +265,7 @@ def _check_validate_args(args: argparse.Namespace) -> float:
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "
             "the packs end there, choose Y1 <= height"
         )
-    require("shapely" if args.dim == 2 else "pybullet")
+    require("shapely" if args.dim == 2 else "mujoco" if args.engine == "mujoco" else "pybullet")
     return area_tol
 
 

@@ -46,13 +46,9 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-import numpy as np
-
-from porepack.checks import check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.base import EngineRun
 from porepack.engines.replay import (
-    ReplayConfig,
     ReplayInput,
     ReplayTrace,
     config_from_params,
@@ -62,10 +58,14 @@ from porepack.engines.replay import (
     warn_unsettled,
 )
 from porepack.engines.sphere_index import SphereIndex, moved, wrap_point
+from porepack.engines.sphere_replay import (
+    SphereReplayConfig,
+    SphereReplayEngine,
+    UnsettledSphereWarning,
+    sphere_packing,
+)
 from porepack.errors import InputError
 from porepack.optional import require
-from porepack.packing import NONE, Packing
-from porepack.stream import ParticleStream
 
 __all__ = ["SETTLE_MODES", "BulletConfig", "BulletEngine", "UnsettledSphereWarning"]
 
@@ -87,12 +87,8 @@ Settle = Literal["frozen", "collective"]
 SETTLE_MODES: tuple[str, ...] = ("frozen", "collective")
 
 
-class UnsettledSphereWarning(UserWarning):
-    """Some spheres did not come to rest within ``max_time`` and were frozen where they were."""
-
-
 @dataclass(frozen=True, kw_only=True)
-class BulletConfig(ReplayConfig):
+class BulletConfig(SphereReplayConfig):
     """Parameters of the Bullet replay, in units of the mean radius ``rbar`` and ``g = 1``.
 
     Lengths are in units of ``rbar``, times in units of ``sqrt(rbar / g)``. The defaults
@@ -161,22 +157,13 @@ class BulletConfig(ReplayConfig):
     inf_as_none = ("band_depth",)
 
     def __post_init__(self) -> None:
+        self.check_common()
         check = self.check
         finite = math.isfinite
-        check("friction", lambda v: 0 <= v <= 10, "give a friction in [0, 10]")
-        check("rolling_friction", lambda v: 0 <= v <= 10, "give a rolling friction in [0, 10]")
-        check("damping", lambda v: finite(v) and v >= 0, "give a finite damping rate >= 0")
-        check("dt", lambda v: finite(v) and v > 0, "give a time step dt > 0")
         check("erp", lambda v: 0 < v <= 1, "give an erp in (0, 1]")
-        check("rest_move", lambda v: finite(v) and v > 0, "give a rest move > 0")
-        check("rest_time", lambda v: finite(v) and v >= 0, "give a rest time >= 0")
-        check("max_time", lambda v: finite(v) and v > 0, "give a finite max_time > 0")
-        check("start_gap", lambda v: finite(v) and v >= 0, "give a start gap >= 0")
-        check("contact_gap", lambda v: finite(v) and v >= 0, "give a contact gap >= 0")
-        check("band_depth", lambda v: v >= 1, "give a band depth >= 1 (or inf)")
         check("freeze_depth", lambda v: finite(v) and v > 0, "give a finite freeze depth > 0")
         check("pack_rest_move", lambda v: finite(v) and v > 0, "give a pack rest move > 0")
-        self.check_counts("substeps", "iterations")
+        self.check_counts("iterations")
         if self.settle not in SETTLE_MODES:
             raise InputError(
                 f"bullet parameter settle = {self.settle!r} is invalid; use one of "
@@ -515,7 +502,7 @@ class _Scene(SphereIndex):
 
 
 @dataclass(frozen=True)
-class BulletEngine:
+class BulletEngine(SphereReplayEngine):
     """Replay sphere streams through Bullet (see the module docstring).
 
     Parameters
@@ -545,40 +532,6 @@ class BulletEngine:
         """An engine whose `BulletConfig` has the given parameters (the rest default)."""
         return cls(config_from_params(BulletConfig, params))
 
-    def replay(
-        self,
-        stream: ParticleStream,
-        *,
-        height: float,
-        max_disks: int | None = None,
-    ) -> EngineRun:
-        """Replay ``stream`` in its box until a sphere comes to rest above ``height``."""
-        box = stream.domain
-        if not isinstance(box, Box):
-            raise InputError(
-                "bullet is a 3D engine and replays spheres in a box, not disks on a "
-                f"{box.kind}; use --engine pymunk for disks"
-            )
-        box.check_width(2.0 * stream.psd.rmax)
-        return self._run(ReplayInput.of_stream(stream, height=height, max_disks=max_disks), box)
-
-    def replay_sequence(
-        self,
-        x: np.ndarray,
-        y: np.ndarray,
-        r: np.ndarray,
-        *,
-        width: float,
-        height: float,
-        max_disks: int | None = None,
-    ) -> EngineRun:
-        """Replay given drop points ``(x, y)`` and radii (unit: the mean radius)."""
-        box = Box(check_positive("width", width))
-        xs, ys, rs, ths = check_sphere_sequence(x, y, r, width=box.width)
-        box.check_width(2.0 * float(rs.max()))
-        job = ReplayInput.of_sequence(xs, ys, rs, ths, height=height, max_disks=max_disks)
-        return self._run(job, box)
-
     def _run(self, job: ReplayInput, box: Box) -> EngineRun:
         pb = require("pybullet")
         start_clock = time.perf_counter()
@@ -594,18 +547,7 @@ class BulletEngine:
         n = trace.n
         final = scene.pos[:n] * unit
         rest = trace.rest() * unit
-        packing = Packing(
-            x=np.asarray(box.wrap(final[:, 0])),
-            y=np.asarray(box.wrap(final[:, 1])),
-            z=final[:, 2].copy(),
-            r=np.asarray(trace.r),
-            support=np.full((n, 3), NONE, dtype=np.int32),
-            width=box.width,
-            height=job.height,
-            psd=job.psd,
-            seed=job.seed,
-            stop=stop,  # type: ignore[arg-type]
-        )
+        packing = sphere_packing(box, job, trace, final, stop)
         seconds = time.perf_counter() - start_clock
         warn_unsettled(
             trace.unsettled, n, cfg.max_time, noun="sphere", category=UnsettledSphereWarning

@@ -4,11 +4,12 @@ An engine replays a `porepack.stream.ParticleStream` on its domain (same x, same
 order, same stop rule) and returns an `EngineRun`: the `porepack.packing.Packing` it built
 plus what the engine measured on the way. The native rule engine (`NativeEngine`) is the
 product; physics engines (``"pymunk"`` for disks, in `porepack.engines.pymunk_replay`, and
-``"bullet"`` for spheres, in `porepack.engines.bullet_replay`) replay the same streams with
+``"bullet"`` and ``"mujoco"`` for spheres, in `porepack.engines.bullet_replay` and
+`porepack.engines.mujoco_replay`) replay the same streams with
 rigid-body mechanics so the two can be compared.
 
 Engines are looked up by name in `ENGINES`; a physics engine's module is imported only
-when it is asked for, so this module never imports pymunk or pybullet.
+when it is asked for, so this module never imports pymunk, pybullet or mujoco.
 
 Examples
 --------
@@ -51,11 +52,17 @@ def _bullet(**params: Any) -> Engine:
     return module.BulletEngine.from_params(**params)  # type: ignore[no-any-return]
 
 
+def _mujoco(**params: Any) -> Engine:
+    module = importlib.import_module("porepack.engines.mujoco_replay")
+    return module.MujocoEngine.from_params(**params)  # type: ignore[no-any-return]
+
+
 #: Engine factories by name; each takes the engine's parameters as keywords.
 ENGINES: dict[str, Callable[..., Engine]] = {
     "native": _native,
     "pymunk": _pymunk,
     "bullet": _bullet,
+    "mujoco": _mujoco,
 }
 
 
@@ -75,10 +82,10 @@ def get_engine(name: str, **params: Any) -> Engine:
 
     Examples
     --------
-    >>> get_engine("box2d")
+    >>> get_engine("box2d")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    porepack.errors.InputError: unknown engine 'box2d'; known engines: native, pymunk, bullet
+    porepack.errors.InputError: unknown engine 'box2d'; known engines: native, pymunk, ...
     """
     factory = ENGINES.get(name)
     if factory is None:

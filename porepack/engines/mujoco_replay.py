@@ -1,0 +1,452 @@
+"""The MuJoCo engine: the same sphere stream settled by rigid-body mechanics (mujoco).
+
+The design is ``docs/engine3d-mujoco.md``. The model is compiled once: a floor plane, a
+pool of static sphere geoms on the world body and one free body, the moving sphere. Only
+the sphere in motion is dynamic; settled spheres are kept in a column index
+(`porepack.engines.sphere_index`) and the pool holds, at their minimum image, the settled
+spheres within reach of the point it was loaded around (the window). The pool is reloaded
+whenever the moving sphere has moved ``_MARGIN`` from that point or was wrapped back
+into ``[0, L)^2``, so spheres across a seam or a corner are met without ghost copies.
+The midphase is disabled: the world body's bounding-volume tree is built at compile time
+and would miss moved pool geoms.
+
+Each sphere starts ``start_gap`` radii above the exact first contact under its
+``(x, y)``, settles under gravity with friction, rolling friction (``condim = 6``) and
+damping, and is at rest once its centre has stayed within ``rest_move`` radii of one point
+for ``rest_time``; a sphere not at rest after ``max_time`` stays where it is and is
+counted (`UnsettledSphereWarning`). A settled sphere whose top lies more than
+``band_depth`` largest diameters below the lowest column top leaves the index.
+
+Units: the scene works in units of the mean radius ``rbar`` with ``g = 1``; every parameter
+of `MujocoConfig` is dimensionless.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from porepack.checks import check_integer
+from porepack.domain import Box
+from porepack.engines.base import EngineRun
+from porepack.engines.replay import (
+    ReplayInput,
+    ReplayTrace,
+    config_from_params,
+    engine_run,
+    pop_buried,
+    replay_blocks,
+    warn_unsettled,
+)
+from porepack.engines.sphere_index import SphereIndex, wrap_point
+from porepack.engines.sphere_replay import (
+    SphereReplayConfig,
+    SphereReplayEngine,
+    UnsettledSphereWarning,
+    sphere_packing,
+)
+from porepack.errors import InputError
+from porepack.optional import require
+
+__all__ = ["CONES", "MujocoConfig", "MujocoEngine"]
+
+#: The run records its wall-clock time after every this many spheres (``info["clock"]``).
+_CLOCK_EVERY = 500
+#: The pool is reloaded once the moving sphere is this far (rbar) from where it was loaded.
+_MARGIN = 0.5
+#: Extra reach of the pool beyond ``r + r_j + _MARGIN``: the motion allowed between checks.
+_SKIN = 0.5
+#: A window's candidates are gathered once for this much horizontal travel (rbar).
+_TRAVEL = 2.0
+#: Slots of the first model; it is recompiled with more when a window needs them.
+_FIRST_POOL = 64
+#: ``solimp`` of every contact: impedance 0.95 rising to 0.99 over a penetration of 0.001.
+_SOLIMP = (0.95, 0.99, 0.001)
+#: MuJoCo's friction cones.
+CONES: tuple[str, ...] = ("elliptic", "pyramidal")
+#: Where unused pool slots sit (they collide with nothing anyway).
+_PARKED = -1.0e4
+
+
+@dataclass(frozen=True, kw_only=True)
+class MujocoConfig(SphereReplayConfig):
+    """Parameters of the MuJoCo replay, in units of the mean radius ``rbar`` and ``g = 1``.
+
+    Lengths are in units of ``rbar``, times in units of ``sqrt(rbar / g)``. The defaults
+    were measured (``docs/benchmarks.md``, ``docs/validation.md``).
+
+    Parameters
+    ----------
+    friction : float
+        Coulomb coefficient of every contact, in ``[0, 10]``.
+    rolling_friction : float
+        Rolling (and torsional) resistance of every contact, a length in units of
+        ``rbar``: the contact resists a rolling torque up to ``rolling_friction`` times
+        its normal force. It is what brings a rolling sphere to rest.
+    damping : float
+        Velocity decay rate ``gamma``: linear and angular velocities decay as
+        ``exp(-gamma t)`` (``dof_damping`` scaled by the mass and the inertia).
+    dt : float
+        Time between two rest checks; split into ``substeps`` MuJoCo steps.
+    substeps : int
+        MuJoCo steps per ``dt``.
+    contact_time : float
+        Time constant of the soft contacts (``solref``); at least two MuJoCo steps.
+    noslip_iterations : int
+        Iterations of MuJoCo's no-slip post-solver (0: off).
+    cone : {"elliptic", "pyramidal"}
+        MuJoCo's friction cone.
+    rest_move : float
+        A sphere is still while its centre stays within this many radii of one point.
+    rest_time : float
+        It is at rest once it has been still this long.
+    max_time : float
+        A sphere not at rest after this long stays where it is and is counted unsettled.
+    start_gap : float
+        Release height above the first contact, in units of the sphere's radius.
+    contact_gap : float
+        A geom within this distance (units of ``rbar``) counts as a contact at rest.
+    band_depth : float
+        Settled spheres whose top is more than this many largest diameters below the
+        lowest column top of the surface leave the scene; ``inf`` keeps all.
+    """
+
+    friction: float = 1.0
+    rolling_friction: float = 0.01
+    damping: float = 0.5
+    dt: float = 0.2
+    substeps: int = 4
+    contact_time: float = 0.1
+    noslip_iterations: int = 0
+    cone: str = "elliptic"
+    rest_move: float = 3e-3
+    rest_time: float = 1.0
+    max_time: float = 100.0
+    start_gap: float = 1e-3
+    contact_gap: float = 1e-2
+    band_depth: float = 2.0
+
+    engine = "mujoco"
+    inf_as_none = ("band_depth",)
+
+    def __post_init__(self) -> None:
+        self.check_common()
+        finite = math.isfinite
+        self.check("contact_time", lambda v: finite(v) and v > 0, "give a contact time > 0")
+        check_integer("mujoco parameter noslip_iterations", self.noslip_iterations, low=0)
+        if self.cone not in CONES:
+            raise InputError(
+                f"mujoco parameter cone = {self.cone!r} is invalid; use one of {', '.join(CONES)}"
+            )
+        self.check_max_time()
+        step = self.dt / self.substeps
+        if self.contact_time < 2.0 * step:
+            raise InputError(
+                f"mujoco parameter contact_time = {self.contact_time!r} is shorter than two "
+                f"steps (2 dt / substeps = {2.0 * step:g}); give a longer contact_time or "
+                "more substeps"
+            )
+
+
+def _model_xml(cfg: MujocoConfig, slots: int) -> str:
+    """The MJCF of the scene: floor, ``slots`` parked pool spheres, the moving sphere."""
+    h = cfg.dt / cfg.substeps
+    rf = cfg.rolling_friction
+    pool = "\n".join(
+        f'<geom type="sphere" size="1" pos="0 0 {_PARKED - 3.0 * k:.1f}" contype="0" '
+        'conaffinity="0"/>'
+        for k in range(slots)
+    )
+    return f"""<mujoco model="porepack-replay">
+<option timestep="{h!r}" gravity="0 0 -1" integrator="Euler" cone="{cfg.cone}"
+ noslip_iterations="{int(cfg.noslip_iterations)}"><flag midphase="disable"/></option>
+<default><geom condim="6" friction="{cfg.friction!r} {rf!r} {rf!r}"
+ solref="{cfg.contact_time!r} 1" solimp="{" ".join(map(repr, _SOLIMP))}"/></default>
+<worldbody>
+<geom name="floor" type="plane" size="0 0 1"/>
+{pool}
+<body name="moving"><freejoint/><geom name="moving" type="sphere" size="1" mass="1"/></body>
+</worldbody>
+</mujoco>"""
+
+
+@dataclass(kw_only=True)
+class _Scene(SphereIndex):
+    """The MuJoCo model of one replay and everything that changes while it runs."""
+
+    cfg: MujocoConfig
+    mj: Any
+    model: Any = None
+    data: Any = None
+    slots: int = 0
+    first_slot: int = 1
+    moving_geom: int = -1
+    floor_geom: int = 0
+    loaded: int = 0
+    window: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    cand_at: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    cand_pos: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    cand_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    radius: float = 1.0
+    steps: int = 0
+    removed: int = 0
+    reloads: int = 0
+    window_misses: int = 0
+    max_loaded: int = 0
+    recompiles: int = 0
+
+    def build(self, slots: int | None = None) -> None:
+        """Compile the model with ``slots`` pool slots (all parked; `_FIRST_POOL` if None)."""
+        mj = self.mj
+        slots = _FIRST_POOL if slots is None else slots
+        self.model = mj.MjModel.from_xml_string(_model_xml(self.cfg, slots))
+        self.data = mj.MjData(self.model)
+        self.slots = slots
+        self.floor_geom = mj.mj_name2id(self.model, mj.mjtObj.mjOBJ_GEOM, "floor")
+        self.first_slot = self.floor_geom + 1
+        self.moving_geom = mj.mj_name2id(self.model, mj.mjtObj.mjOBJ_GEOM, "moving")
+        self.loaded = 0
+
+    def _grow(self, need: int) -> None:
+        """Recompile with ``2 need`` slots, keeping the moving sphere's state and warm start."""
+        old = self.data
+        self.build(2 * need)
+        self._set_sphere(self.radius)
+        for name in ("qpos", "qvel", "qacc_warmstart"):
+            getattr(self.data, name)[:] = getattr(old, name)
+        self.data.time = old.time
+        self.recompiles += 1
+
+    def _set_sphere(self, r: float) -> None:
+        """Give the moving sphere radius ``r``, mass ``r^3`` and its damping."""
+        m, g = self.model, self.moving_geom
+        mass, inertia = r**3, 0.4 * r**5
+        m.geom_size[g, 0] = r
+        m.geom_rbound[g] = r
+        m.geom_aabb[g, 3:] = r
+        m.body_mass[1] = mass
+        m.body_inertia[1] = inertia
+        m.body_invweight0[1] = (1.0 / mass, 1.0 / inertia)
+        m.dof_invweight0[:3] = 1.0 / mass
+        m.dof_invweight0[3:] = 1.0 / inertia
+        gamma = float(self.cfg.damping)
+        m.dof_damping[:3] = gamma * mass
+        m.dof_damping[3:] = gamma * inertia
+        self.radius = r
+
+    def _gather(self, centre: np.ndarray) -> None:
+        """The candidates of the next windows: settled spheres whose centre lies within
+        ``r + r_max + _MARGIN + _SKIN + _TRAVEL`` of ``centre`` (horizontally, minimum image),
+        as offsets from ``centre``."""
+        reach = self.radius + self.rmax + _MARGIN + _SKIN + _TRAVEL
+        idx = np.fromiter(self._near(centre[0], centre[1], reach), dtype=np.int64)
+        w = self.width
+        half = 0.5 * w
+        d = self.pos[idx] - centre
+        d[:, :2] = np.mod(d[:, :2] + half, w) - half
+        keep = d[:, 0] ** 2 + d[:, 1] ** 2 < (reach + self.rmax) ** 2
+        self.cand_at = (float(centre[0]), float(centre[1]), float(centre[2]))
+        self.cand_pos = d[keep] + centre
+        self.cand_rad = self.rad[idx[keep]]
+
+    def load(self, centre: np.ndarray) -> None:
+        """Fill the pool with the settled spheres within reach of ``centre`` (minimum image)."""
+        ox, oy, _ = self.cand_at
+        if (centre[0] - ox) ** 2 + (centre[1] - oy) ** 2 > _TRAVEL**2:
+            self._gather(centre)
+        r = self.radius
+        d = self.cand_pos - centre
+        rj = self.cand_rad
+        keep = np.einsum("ij,ij->i", d, d) < (r + rj + _MARGIN + _SKIN) ** 2
+        n = int(keep.sum())
+        if n > self.slots:
+            self._grow(n)
+        m = self.model
+        if n:
+            sl = slice(self.first_slot, self.first_slot + n)
+            rk = rj[keep]
+            m.geom_pos[sl] = centre + d[keep]
+            m.geom_size[sl, 0] = rk
+            m.geom_rbound[sl] = rk
+            m.geom_aabb[sl, 3:] = rk[:, None]
+            m.geom_contype[sl] = 1
+            m.geom_conaffinity[sl] = 1
+        if n < self.loaded:
+            off = slice(self.first_slot + n, self.first_slot + self.loaded)
+            m.geom_contype[off] = 0
+            m.geom_conaffinity[off] = 0
+        self.loaded = n
+        self.max_loaded = max(self.max_loaded, n)
+        self.window = (float(centre[0]), float(centre[1]), float(centre[2]))
+        self.reloads += 1
+
+    # -- one sphere ------------------------------------------------------------------------
+
+    def settle(
+        self, x: float, y: float, r: float
+    ) -> tuple[tuple[float, float, float], int, bool, float]:
+        """Drop one sphere and run it to rest; returns ``(centre, contacts, settled, time)``."""
+        mj, cfg = self.mj, self.cfg
+        z = self.start_height(x, y, r) + cfg.start_gap * r
+        self._set_sphere(r)
+        mj.mj_resetData(self.model, self.data)
+        qpos = self.data.qpos
+        qpos[:3] = (x, y, z)
+        qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+        start = np.array((x, y, z))
+        self._gather(start)
+        self.load(start)
+        w = self.width
+        limit2 = (cfg.rest_move * r) ** 2
+        margin2 = _MARGIN**2
+        ax, ay, az = x, y, z  # the anchor of the rest criterion
+        quiet = 0.0
+        t = 0.0
+        settled = False
+        nstep = int(cfg.substeps)
+        step, model, data = mj.mj_step, self.model, self.data
+        cx, cy, cz = x, y, z
+        while t < cfg.max_time:
+            step(model, data, nstep=nstep)
+            t += cfg.dt
+            self.steps += nstep
+            cx, cy, cz = data.qpos[:3].tolist()
+            if not (0.0 <= cx < w and 0.0 <= cy < w):
+                nx, ny = wrap_point(cx, w), wrap_point(cy, w)
+                ax, ay = ax + nx - cx, ay + ny - cy  # the anchor moves by the same period
+                cx, cy = nx, ny
+                data.qpos[0], data.qpos[1] = cx, cy
+                self.load(np.array((cx, cy, cz)))
+                model, data = self.model, self.data  # a grown pool is a new model
+            else:
+                wx, wy, wz = self.window
+                off2 = (cx - wx) ** 2 + (cy - wy) ** 2 + (cz - wz) ** 2
+                if off2 > margin2:
+                    if off2 > (_MARGIN + _SKIN) ** 2:
+                        self.window_misses += 1
+                    self.load(np.array((cx, cy, cz)))
+                    model, data = self.model, self.data
+            if (cx - ax) ** 2 + (cy - ay) ** 2 + (cz - az) ** 2 < limit2:
+                quiet += cfg.dt
+                if quiet >= cfg.rest_time:
+                    settled = True
+                    break
+            else:
+                quiet = 0.0
+                ax, ay, az = cx, cy, cz
+        centre = (cx, cy, cz)
+        self._check_stable()
+        return centre, self._contacts(centre), settled, t
+
+    def _check_stable(self) -> None:
+        """Raise `InputError` if MuJoCo reset the data after a bad acceleration."""
+        mj = self.mj
+        warning = self.data.warning[int(mj.mjtWarning.mjWARN_BADQACC)]
+        if warning.number > 0:
+            step = self.cfg.dt / self.cfg.substeps
+            raise InputError(
+                f"mujoco became unstable (bad accelerations) with a step of {step:g}; give "
+                "more substeps or a longer contact_time"
+            )
+
+    def _contacts(self, centre: tuple[float, float, float]) -> int:
+        """Settled spheres (and the floor) within ``contact_gap`` of the sphere at ``centre``.
+
+        Counted from the geometry (MuJoCo reports only penetrating contacts).
+        """
+        r, gap = self.radius, self.cfg.contact_gap
+        d = self.cand_pos - np.asarray(centre)
+        near = np.sqrt(np.einsum("ij,ij->i", d, d)) - r - self.cand_rad < gap
+        return int(near.sum()) + int(centre[2] - r < gap)
+
+    def place(
+        self, i: int, point: tuple[float, ...], r: float
+    ) -> tuple[tuple[float, ...], int, bool, float]:
+        """Drop sphere ``i`` at ``point = (x, y)``, run it to rest and add it to the pack.
+
+        Returns ``(centre, contacts, settled, time)``.
+        """
+        x, y = point
+        centre, contacts, settled, t = self.settle(x, y, r)
+        self.add(i, centre, r)
+        return centre, contacts, settled, t
+
+    def after_drop(self, trace: ReplayTrace) -> None:
+        """Work once the drop is recorded (none: `add` did it all)."""
+        return
+
+    def add(self, i: int, centre: tuple[float, float, float], r: float) -> None:
+        """Add settled sphere ``i`` to the index and drop the spheres buried below the band."""
+        self.store(i, centre, r)
+        heapq.heappush(self.heap, (centre[2] + r, i))
+        for j in pop_buried(self.heap, self.coltop, self.cfg.band_depth, self.rmax):
+            self.cells[self._cell(self.pos[j, 0], self.pos[j, 1])].discard(j)
+            self.removed += 1
+
+
+@dataclass(frozen=True)
+class MujocoEngine(SphereReplayEngine):
+    """Replay sphere streams through MuJoCo (see the module docstring).
+
+    Parameters
+    ----------
+    config : MujocoConfig
+        The parameters of the replay.
+
+    Examples
+    --------
+    >>> from porepack.domain import Box
+    >>> from porepack.psd import WeightedNormalPSD
+    >>> from porepack.stream import ParticleStream
+    >>> stream = ParticleStream(1, WeightedNormalPSD(1.0, 0.2, weight_exponent=3), Box(12.0))
+    >>> run = MujocoEngine().replay(stream, height=2.0)
+    >>> run.packing.stop, run.packing.dim, int(run.unsettled.size)
+    ('height', 3, 0)
+    """
+
+    config: MujocoConfig = field(default_factory=MujocoConfig)
+
+    @property
+    def name(self) -> str:
+        return "mujoco"
+
+    @classmethod
+    def from_params(cls, **params: Any) -> MujocoEngine:
+        """An engine whose `MujocoConfig` has the given parameters (the rest default)."""
+        return cls(config_from_params(MujocoConfig, params))
+
+    def _run(self, job: ReplayInput, box: Box) -> EngineRun:
+        mj = require("mujoco")
+        start_clock = time.perf_counter()
+        cfg = self.config
+        unit = job.unit
+        scene = _Scene(cfg=cfg, width=box.width / unit, rmax=job.rmax / unit, mj=mj)
+        scene.setup_columns()
+        scene.build()
+        trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
+        stop = replay_blocks(scene, trace, job)
+        n = trace.n
+        final = scene.pos[:n] * unit
+        packing = sphere_packing(box, job, trace, final, stop)
+        seconds = time.perf_counter() - start_clock
+        warn_unsettled(
+            trace.unsettled, n, cfg.max_time, noun="sphere", category=UnsettledSphereWarning
+        )
+        return engine_run(
+            self.name, trace, packing, seconds, config=cfg, unit=unit, steps=scene.steps,
+            removed=scene.removed,
+            engine_info={
+                "max_pool": scene.max_loaded,
+                "pool_slots": scene.slots,
+                "recompiles": scene.recompiles,
+                "reloads": scene.reloads,
+                "window_misses": scene.window_misses,
+                "mujoco_version": str(mj.__version__),
+            },
+            rest_centres=None,
+        )  # fmt: skip
