@@ -532,6 +532,22 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "erp",
     ),
     (
+        "validate-mujoco-without-dim",
+        lambda tmp: [*replace(VALIDATE, "--engine", "mujoco"), "--out", out_of(tmp)],
+        "--engine mujoco replays spheres (dim 3); add --dim 3",
+    ),
+    (
+        "validate-mujoco-one-substep",
+        lambda tmp: [
+            *replace(VALIDATE3, "--engine", "mujoco"),
+            "--substeps",
+            "1",
+            "--out",
+            out_of(tmp),
+        ],
+        "shorter than two steps",
+    ),
+    (
         "validate-dim3-walls",
         lambda tmp: [*VALIDATE3, "--boundary", "walls", "--out", out_of(tmp)],
         "cannot be used with --dim 3",
@@ -706,6 +722,13 @@ def small_pack() -> Packing:
 
 STREAM = ParticleStream(seed=1, psd=WeightedNormalPSD(1.0, 0.2), domain=40.0)
 
+
+def _mujoco_config(**params: object) -> object:
+    from porepack.engines.mujoco_replay import MujocoConfig
+
+    return MujocoConfig(**params)  # type: ignore[arg-type]
+
+
 #: (id, the call, fragment of the InputError message)
 API_CASES: list[tuple[str, Callable[[], object], str]] = [
     ("api-simulate-mu-nan", sim(mu=NAN), "mu must be finite"),
@@ -808,6 +831,7 @@ API_CASES: list[tuple[str, Callable[[], object], str]] = [
         lambda: analyze(hand_pack([5.0, 15.0], [1.0, 1.0], [1.0, 1.0])),
         "analyze takes a pack of spheres",
     ),
+    ("api-mujoco-cone-unknown", lambda: _mujoco_config(cone="round"), "use one of elliptic"),
     (
         "api-sweep-dim-unknown",
         lambda: SweepConfig(combinations=((1.0, 0.0),), width=40.0, height=30.0, dim=4),

@@ -1,4 +1,7 @@
-"""The Bullet cross-check campaign: the sphere rule against mechanics over a grid of PSDs.
+"""The 3D cross-check campaign: the sphere rule against mechanics over a grid of PSDs.
+
+``--engine bullet`` (the default) writes next to this file; ``--engine mujoco`` replays
+the same streams through the MuJoCo engine and writes into ../engine3d-mujoco/.
 
 For every relative width s = sigma/mu in GRID (mu = 1), SEEDS streams of spheres are
 replayed by the native rule and by the Bullet engine with its default parameters, and
@@ -21,6 +24,7 @@ Regenerate (the full campaign, 30 seeds per s and 12 per sensitivity block: abou
 packs, 1.5 to 2 hours on two free cores)::
 
     python validation/engine3d/campaign.py --jobs 2
+    python validation/engine3d/campaign.py --jobs 2 --engine mujoco
 
 ``--seeds N``, ``--sensitivity-seeds N`` and ``--test-seeds N`` run fewer seeds, and
 ``--first-seed K`` appends seeds from K on to an earlier run;
@@ -40,6 +44,7 @@ from typing import Any
 
 from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine
+from porepack.engines.mujoco_replay import MujocoConfig, MujocoEngine
 from porepack.errors import InputError
 from porepack.io.jsonfiles import write_json
 from porepack.psd import WeightedNormalPSD
@@ -49,6 +54,11 @@ from porepack.study.executors import LocalExecutor
 from porepack.viz.campaign import plot_campaign
 
 HERE = Path(__file__).resolve().parent
+#: engine name -> (engine class, config class, its label in figures, default output folder)
+ENGINES: dict[str, tuple[Any, Any, str, Path]] = {
+    "bullet": (BulletEngine, BulletConfig, "Bullet", HERE),
+    "mujoco": (MujocoEngine, MujocoConfig, "MuJoCo", HERE.parent / "engine3d-mujoco"),
+}
 MU = 1.0
 #: target height, in units of mu; the box side is `width(s)`
 HEIGHT = 16.0
@@ -81,10 +91,11 @@ def blocks(seeds: int, sensitivity_seeds: int, test_seeds: int) -> list[Block]:
     ]
 
 
-def run_job(job: tuple[str, float, int, dict[str, Any], float, float]) -> dict[str, Any]:
+def run_job(job: tuple[str, str, float, int, dict[str, Any], float, float]) -> dict[str, Any]:
     """One pack of one block: the comparison row."""
-    name, s, seed, over, side, height = job
-    engine = BulletEngine(BulletConfig(**over))
+    kind, name, s, seed, over, side, height = job
+    engine_cls, config_cls, _, _ = ENGINES[kind]
+    engine = engine_cls(config_cls(**over))
     psd = WeightedNormalPSD(MU, s * MU, weight_exponent=3)
     stream = ParticleStream(seed, psd, Box(side))
     info = {"block": name, "s": s, "mu": MU, "sigma": s * MU, "width": side, "height": height}
@@ -106,7 +117,8 @@ def main() -> None:
     ap.add_argument("--sensitivity-seeds", type=int, default=SENSITIVITY_SEEDS)
     ap.add_argument("--test-seeds", type=int, default=TEST_SEEDS)
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
-    ap.add_argument("--out", type=Path, default=HERE)
+    ap.add_argument("--engine", choices=tuple(ENGINES), default="bullet")
+    ap.add_argument("--out", type=Path, default=None, help="default: the engine's folder")
     ap.add_argument("--no-sensitivity", action="store_true")
     ap.add_argument("--summary-only", action="store_true", help="rebuild from results.csv")
     ap.add_argument(
@@ -114,6 +126,8 @@ def main() -> None:
         "append to results.csv (to add seeds to an earlier run)",
     )  # fmt: skip
     args = ap.parse_args()
+    if args.out is None:
+        args.out = ENGINES[args.engine][3]
     plan = blocks(args.seeds, args.sensitivity_seeds, args.test_seeds)
     if args.no_sensitivity:
         plan = plan[:1]
@@ -124,13 +138,13 @@ def main() -> None:
         from tqdm import tqdm
 
         jobs = [
-            (name, s, seed, over, width(s) if w is None else w, h)
+            (args.engine, name, s, seed, over, width(s) if w is None else w, h)
             for name, ss, n, over, w, h in plan
             for s in ss
             for seed in range(args.first_seed, args.first_seed + n)
         ]
         # small packs first, so a partial run covers every block
-        jobs.sort(key=lambda j: (j[2], j[0] != "default", j[1]))
+        jobs.sort(key=lambda j: (j[3], j[1] != "default", j[2]))
         append = args.first_seed > 0 and path.exists()
         with open(path, "a" if append else "w", newline="") as fh:
             writer: csv.DictWriter[str] | None = None
@@ -147,7 +161,10 @@ def main() -> None:
                 fh.flush()
     rows = read_rows(path)
     command = " ".join(["python validation/engine3d/campaign.py", *sys.argv[1:]])
-    summarize(rows, plan, args.out, seconds=time.perf_counter() - start, command=command)
+    summarize(
+        rows, plan, args.out, seconds=time.perf_counter() - start, command=command,
+        engine=args.engine,
+    )  # fmt: skip
 
 
 def record_excluded(path: Path, row: dict[str, Any]) -> None:
@@ -200,8 +217,14 @@ def _block_order(item: tuple[tuple[str, float], Any]) -> tuple[bool, str, float]
 
 
 def summarize(
-    rows: list[dict[str, Any]], plan: list[Block], out: Path, seconds: float, command: str
+    rows: list[dict[str, Any]],
+    plan: list[Block],
+    out: Path,
+    seconds: float,
+    command: str,
+    engine: str = "bullet",
 ) -> None:
+    _, config_cls, label, _ = ENGINES[engine]
     groups: dict[tuple[str, float], list[SeedComparison]] = {}
     for r in sorted(rows, key=lambda r: (r["block"], r["s"], r["seed"])):
         groups.setdefault((r["block"], r["s"]), []).append(comparison(r))
@@ -209,9 +232,10 @@ def summarize(
     sides = {(r["block"], r["s"]): (r["width"], r["height"]) for r in rows}
     summary = {
         "command": command,
-        "full_campaign": COMMAND,
+        "full_campaign": COMMAND + ("" if engine == "bullet" else f" --engine {engine}"),
+        "engine": engine,
         "mu": MU,
-        "default_config": BulletConfig().to_dict(),
+        "default_config": config_cls().to_dict(),
         "seconds": seconds,
         "rows": len(rows),
         "excluded": read_excluded(out / "excluded.csv"),
@@ -230,19 +254,21 @@ def summarize(
         ],
     }
     write_json(out / "summary.json", summary)
-    figures(summary, rows, out)
+    figures(summary, rows, out, label)
 
 
-def figures(summary: dict[str, Any], rows: list[dict[str, Any]], out: Path) -> None:
+def figures(
+    summary: dict[str, Any], rows: list[dict[str, Any]], out: Path, label: str = "Bullet"
+) -> None:
     others = [b for b in summary["blocks"] if b["block"] not in ("default", "test")]
     plot_campaign(
         out,
         summary,
         rows,
-        engine="Bullet",
+        engine=label,
         sensitivity=[(0.004 * (k + 1), b) for k, b in enumerate(others)],
         native_label="porosity, native sphere rule (exact)",
-        engine_label="porosity, Bullet (caps minus lenses)",
+        engine_label=f"porosity, {label} (caps minus lenses)",
         legend_columns=2,
     )
 
