@@ -9,9 +9,10 @@ radius and the number of bodies in the world (MuJoCo: the most pool geoms in use
 
 Part 2 (``--pareto``): ``--seeds`` streams (s = 0.2, box 12, height 16) replayed with the
 default and with variants of the time step and the rest criterion; for each, the time per
-sphere, the physics steps per sphere and the mean porosity difference engine (caps minus
-lenses) - native (exact) with its standard error, and whether it is on the Pareto front of
-time against |difference| (configurations that leave spheres unsettled are not eligible).
+sphere (CPU time of the engine's replay), the physics steps per sphere and the mean
+porosity difference engine (caps minus lenses) - native (exact) with its standard error,
+and whether it is on the Pareto front of time against |difference| (configurations that
+leave spheres unsettled are not eligible).
 
 Run::
 
@@ -35,10 +36,11 @@ import numpy as np
 from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine
 from porepack.engines.mujoco_replay import MujocoConfig, MujocoEngine
+from porepack.engines.native.engine import NativeEngine
 from porepack.engines.native.invariants import overlaps
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import compare_seed
+from porepack.study.compare import compare_runs
 
 #: engine name -> (engine class, config class)
 ENGINES: dict[str, tuple[Any, Any]] = {
@@ -119,9 +121,12 @@ def pareto(seeds: int, engine_name: str = "bullet") -> list[dict[str, Any]]:
         diffs, secs, n, unsettled, worst, steps = [], 0.0, 0, 0, 0.0, 0
         for seed in range(seeds):
             stream = ParticleStream(seed, psd, Box(12.0))
-            c, _, run = compare_seed(stream, engine, height=16.0)
+            native = NativeEngine().replay(stream, height=16.0)
+            cpu = time.process_time()
+            run = engine.replay(stream, height=16.0)
+            secs += time.process_time() - cpu
+            c = compare_runs(native, run, seed=seed)
             diffs.append(c.difference)
-            secs += run.seconds
             steps += run.info["steps"]
             n += run.packing.n
             unsettled += c.unsettled

@@ -61,7 +61,7 @@ _CLOCK_EVERY = 500
 _MARGIN = 0.5
 #: Extra reach of the pool beyond ``r + r_j + _MARGIN``: the motion allowed between checks.
 _SKIN = 0.5
-#: A window's candidates are gathered once for this much horizontal travel (rbar).
+#: A window's candidates are gathered once for this much travel (rbar).
 _TRAVEL = 2.0
 #: Slots of the first model; it is recompiled with more when a window needs them.
 _FIRST_POOL = 64
@@ -189,6 +189,8 @@ class _Scene(SphereIndex):
     floor_geom: int = 0
     loaded: int = 0
     window: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    # every settled sphere by 3D cell (columns cut into cubes): the windows' source
+    layers: dict[tuple[int, int, int], list[int]] = field(default_factory=dict)
     cand_at: tuple[float, float, float] = (0.0, 0.0, 0.0)
     cand_pos: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     cand_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -231,33 +233,50 @@ class _Scene(SphereIndex):
         m.geom_aabb[g, 3:] = r
         m.body_mass[1] = mass
         m.body_inertia[1] = inertia
-        m.body_invweight0[1] = (1.0 / mass, 1.0 / inertia)
-        m.dof_invweight0[:3] = 1.0 / mass
-        m.dof_invweight0[3:] = 1.0 / inertia
         gamma = float(self.cfg.damping)
         m.dof_damping[:3] = gamma * mass
         m.dof_damping[3:] = gamma * inertia
+        # the constants MuJoCo derives from the masses at compile time: dof_M0, from which
+        # it builds the mass matrix of a free body, and the invweight0 that scale the
+        # softness of the contacts (mj_setConst would do it, but refuses the pool's
+        # collision flags changed at run time)
+        m.dof_M0[:3] = mass
+        m.dof_M0[3:] = inertia
+        m.body_invweight0[1] = (1.0 / mass, 1.0 / inertia)
+        m.dof_invweight0[:3] = 1.0 / mass
+        m.dof_invweight0[3:] = 1.0 / inertia
         self.radius = r
 
     def _gather(self, centre: np.ndarray) -> None:
         """The candidates of the next windows: settled spheres whose centre lies within
-        ``r + r_max + _MARGIN + _SKIN + _TRAVEL`` of ``centre`` (horizontally, minimum image),
-        as offsets from ``centre``."""
+        ``r + r_max + _MARGIN + _SKIN + _TRAVEL`` of ``centre`` (minimum image in x and
+        y), as positions relative to the box of ``centre``, from the 3D cells."""
         reach = self.radius + self.rmax + _MARGIN + _SKIN + _TRAVEL
-        idx = np.fromiter(self._near(centre[0], centre[1], reach), dtype=np.int64)
+        h = self.colw
+        n = self.coltop.shape[0]
+        k = math.ceil(reach / h)
+        cx, cy = self._cell(centre[0], centre[1])
+        lo, hi = math.floor((centre[2] - reach) / h), math.floor((centre[2] + reach) / h)
+        keys = {((cx + a) % n, (cy + b) % n) for a in range(-k, k + 1) for b in range(-k, k + 1)}
+        found: list[int] = []
+        layers = self.layers
+        for ax, ay in keys:
+            for c in range(lo, hi + 1):
+                found += layers.get((ax, ay, c), ())
+        idx = np.asarray(found, dtype=np.int64)
         w = self.width
         half = 0.5 * w
         d = self.pos[idx] - centre
         d[:, :2] = np.mod(d[:, :2] + half, w) - half
-        keep = d[:, 0] ** 2 + d[:, 1] ** 2 < (reach + self.rmax) ** 2
+        keep = np.einsum("ij,ij->i", d, d) < (reach + self.rmax) ** 2
         self.cand_at = (float(centre[0]), float(centre[1]), float(centre[2]))
         self.cand_pos = d[keep] + centre
         self.cand_rad = self.rad[idx[keep]]
 
     def load(self, centre: np.ndarray) -> None:
         """Fill the pool with the settled spheres within reach of ``centre`` (minimum image)."""
-        ox, oy, _ = self.cand_at
-        if (centre[0] - ox) ** 2 + (centre[1] - oy) ** 2 > _TRAVEL**2:
+        ox, oy, oz = self.cand_at
+        if (centre[0] - ox) ** 2 + (centre[1] - oy) ** 2 + (centre[2] - oz) ** 2 > _TRAVEL**2:
             self._gather(centre)
         r = self.radius
         d = self.cand_pos - centre
@@ -381,8 +400,12 @@ class _Scene(SphereIndex):
         return
 
     def add(self, i: int, centre: tuple[float, float, float], r: float) -> None:
-        """Add settled sphere ``i`` to the index and drop the spheres buried below the band."""
+        """Add settled sphere ``i`` to the 3D cells and to the column index, and drop the
+        spheres buried below the band from the column index (which gives the start
+        heights); the 3D cells keep every sphere, for a sphere that falls deep."""
         self.store(i, centre, r)
+        cx, cy = self._cell(centre[0], centre[1])
+        self.layers.setdefault((cx, cy, math.floor(centre[2] / self.colw)), []).append(i)
         heapq.heappush(self.heap, (centre[2] + r, i))
         for j in pop_buried(self.heap, self.coltop, self.cfg.band_depth, self.rmax):
             self.cells[self._cell(self.pos[j, 0], self.pos[j, 1])].discard(j)
