@@ -548,6 +548,17 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "shorter than two steps",
     ),
     (
+        "validate-mujoco-collective",
+        lambda tmp: [
+            *replace(VALIDATE3, "--engine", "mujoco"),
+            "--settle",
+            "collective",
+            "--out",
+            out_of(tmp),
+        ],
+        "no collective settling",
+    ),
+    (
         "validate-dim3-walls",
         lambda tmp: [*VALIDATE3, "--boundary", "walls", "--out", out_of(tmp)],
         "cannot be used with --dim 3",

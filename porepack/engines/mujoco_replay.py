@@ -440,7 +440,16 @@ class MujocoEngine(SphereReplayEngine):
 
     @classmethod
     def from_params(cls, **params: Any) -> MujocoEngine:
-        """An engine whose `MujocoConfig` has the given parameters (the rest default)."""
+        """An engine whose `MujocoConfig` has the given parameters (the rest default).
+
+        ``settle="frozen"`` is accepted (the only mode); collective settling is Bullet's.
+        """
+        settle = params.pop("settle", "frozen")
+        if settle != "frozen" or "freeze_depth" in params:
+            raise InputError(
+                "the mujoco engine has no collective settling (settled spheres are always "
+                "static); use --engine bullet for --settle collective"
+            )
         return cls(config_from_params(MujocoConfig, params))
 
     def _run(self, job: ReplayInput, box: Box) -> EngineRun:
