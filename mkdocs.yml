@@ -35,6 +35,7 @@ nav:
       - "Spheres: the 3D rule (design)": spheres-design.md
       - "Collective settling (design)": collective-design.md
       - "Spheres through Bullet (design)": engine3d-design.md
+      - "Spheres through MuJoCo (design)": engine3d-mujoco.md
       - "Films: paths and pores (design)": films.md
       - "Flow: permeability (design)": flow-design.md
   - Reference:

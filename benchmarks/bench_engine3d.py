@@ -12,7 +12,7 @@ default and with variants of the time step and the rest criterion; for each, the
 sphere (CPU time of the engine's replay), the physics steps per sphere and the mean
 porosity difference engine (caps minus lenses) - native (exact) with its standard error,
 and whether it is on the Pareto front of time against |difference| (configurations that
-leave spheres unsettled are not eligible).
+leave spheres unsettled or overlap by 1% of a radius or more are not eligible).
 
 Run::
 
@@ -111,6 +111,26 @@ def flatness(sizes: list[int], seed: int, engine: str = "bullet") -> dict[str, A
     return out
 
 
+def eligible(row: dict[str, Any]) -> bool:
+    """A configuration may be on the front if it leaves no sphere unsettled and overlaps
+    stay below 1% of a radius (the targets of the spheres issue)."""
+    return bool(row["unsettled"] == 0 and row["overlap_max"] < 0.01)
+
+
+def mark_front(rows: list[dict[str, Any]]) -> None:
+    """Set ``row["front"]``: eligible and no eligible row is at least as fast and as close."""
+    for r in rows:
+        r["front"] = eligible(r) and not any(
+            o is not r
+            and eligible(o)
+            and o["us_per_sphere"] <= r["us_per_sphere"]
+            and abs(o["difference"]) <= abs(r["difference"])
+            and (o["us_per_sphere"], abs(o["difference"]))
+            != (r["us_per_sphere"], abs(r["difference"]))
+            for o in rows
+        )
+
+
 def pareto(seeds: int, engine_name: str = "bullet") -> list[dict[str, Any]]:
     psd = WeightedNormalPSD(1.0, 0.2, weight_exponent=3)
     rows = []
@@ -145,16 +165,7 @@ def pareto(seeds: int, engine_name: str = "bullet") -> list[dict[str, Any]]:
                 "overlap_max": worst,
             }
         )
-    for r in rows:
-        r["front"] = r["unsettled"] == 0 and not any(
-            o is not r
-            and o["unsettled"] == 0
-            and o["us_per_sphere"] <= r["us_per_sphere"]
-            and abs(o["difference"]) <= abs(r["difference"])
-            and (o["us_per_sphere"], abs(o["difference"]))
-            != (r["us_per_sphere"], abs(r["difference"]))
-            for o in rows
-        )
+    mark_front(rows)
     print(f"\n{'variant':<22} {'us/sphere':>10} {'steps':>6} {'difference':>11} {'s.e.':>7} "
           f"{'unsettled':>9} {'overlap':>8} front")  # fmt: skip
     for r in rows:

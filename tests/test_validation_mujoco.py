@@ -3,7 +3,7 @@
 The tolerance comes from the block "test" of ``python validation/engine3d/campaign.py
 --jobs 2 --engine mujoco``: the same geometry as below (mu = 1, s = 0.1, box 10, height
 14, default MujocoConfig), 12 seeds, which gave a porosity difference MuJoCo - native of
-mean DIFF_MEAN and standard deviation DIFF_SD over seeds
+mean -0.0075 and standard deviation 0.0118 over seeds
 (validation/engine3d-mujoco/summary.json). The test guards against a change of the
 engine that moves the porosity by more than three standard errors of two seeds.
 """
@@ -29,8 +29,8 @@ PSD = WeightedNormalPSD(1.0, 0.1, weight_exponent=3)
 WIDTH, HEIGHT = 10.0, 14.0
 SEEDS = (0, 1)
 #: measured by the campaign's block "test" (see the module docstring)
-DIFF_MEAN = MEAN_PLACEHOLDER
-DIFF_SD = SD_PLACEHOLDER
+DIFF_MEAN = -0.0075
+DIFF_SD = 0.0118
 #: the mean of two seeds lies within 3 standard errors of the measured mean
 POROSITY_TOL = 3.0 * DIFF_SD / math.sqrt(len(SEEDS))
 

@@ -78,16 +78,29 @@ SENSITIVITY: tuple[tuple[str, dict[str, Any]], ...] = (
 )
 
 
+#: sensitivity blocks of the MuJoCo campaign only: its contact stiffness and friction cone
+MUJOCO_SENSITIVITY: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("step=0.025", {"substeps": 8, "contact_time": 0.05}),
+    ("cone=pyramidal", {"cone": "pyramidal"}),
+)
+
+
 def width(s: float) -> float:
     """The box side at ``s``: the smallest allowed (4 d_max, rounded up), at least 12."""
     return max(12.0, float(math.ceil(4.0 * 2.0 * MU * (1.0 + 2.0 * s))))
 
 
-def blocks(seeds: int, sensitivity_seeds: int, test_seeds: int) -> list[Block]:
+def blocks(
+    seeds: int, sensitivity_seeds: int, test_seeds: int, engine: str = "bullet"
+) -> list[Block]:
+    extra = MUJOCO_SENSITIVITY if engine == "mujoco" else ()
     return [
         ("default", GRID, seeds, {}, None, HEIGHT),
         ("test", (0.1,), test_seeds, {}, 10.0, 14.0),
-        *((name, (0.2,), sensitivity_seeds, over, None, HEIGHT) for name, over in SENSITIVITY),
+        *(
+            (name, (0.2,), sensitivity_seeds, over, None, HEIGHT)
+            for name, over in (*SENSITIVITY, *extra)
+        ),
     ]
 
 
@@ -122,15 +135,20 @@ def main() -> None:
     ap.add_argument("--no-sensitivity", action="store_true")
     ap.add_argument("--summary-only", action="store_true", help="rebuild from results.csv")
     ap.add_argument(
+        "--only", default=None, metavar="BLOCK,...",
+        help="run only these blocks and append their rows to results.csv",
+    )  # fmt: skip
+    ap.add_argument(
         "--first-seed", type=int, default=0, help="start every block at this seed and "
         "append to results.csv (to add seeds to an earlier run)",
     )  # fmt: skip
     args = ap.parse_args()
     if args.out is None:
         args.out = ENGINES[args.engine][3]
-    plan = blocks(args.seeds, args.sensitivity_seeds, args.test_seeds)
+    plan = blocks(args.seeds, args.sensitivity_seeds, args.test_seeds, args.engine)
     if args.no_sensitivity:
         plan = plan[:1]
+    only = None if args.only is None else set(args.only.split(","))
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "results.csv"
     start = time.perf_counter()
@@ -140,12 +158,13 @@ def main() -> None:
         jobs = [
             (args.engine, name, s, seed, over, width(s) if w is None else w, h)
             for name, ss, n, over, w, h in plan
+            if only is None or name in only
             for s in ss
             for seed in range(args.first_seed, args.first_seed + n)
         ]
         # small packs first, so a partial run covers every block
         jobs.sort(key=lambda j: (j[3], j[1] != "default", j[2]))
-        append = args.first_seed > 0 and path.exists()
+        append = (args.first_seed > 0 or only is not None) and path.exists()
         with open(path, "a" if append else "w", newline="") as fh:
             writer: csv.DictWriter[str] | None = None
             done = LocalExecutor(args.jobs).map_unordered(run_job, jobs)
@@ -253,8 +272,25 @@ def summarize(
             for (name, s), cs in sorted(groups.items(), key=_block_order)
         ],
     }
+    for block in summary["blocks"]:
+        if block["block"] not in ("default", "test"):
+            block["engine_minus_default"] = paired(rows, block["block"], block["s"])
     write_json(out / "summary.json", summary)
     figures(summary, rows, out, label)
+
+
+def paired(rows: list[dict[str, Any]], name: str, s: float) -> dict[str, float] | None:
+    """Engine porosity of block ``name`` minus that of the default block, seed by seed at
+    the same s: mean and standard error over the seeds both have (None for fewer than 2)."""
+    base = {r["seed"]: r["phi_engine_union"] for r in rows if r["block"] == "default"
+            and r["s"] == s}  # fmt: skip
+    d = [r["phi_engine_union"] - base[r["seed"]] for r in rows
+         if r["block"] == name and r["s"] == s and r["seed"] in base]  # fmt: skip
+    if len(d) < 2:
+        return None
+    mean = sum(d) / len(d)
+    sd = math.sqrt(sum((v - mean) ** 2 for v in d) / (len(d) - 1))
+    return {"mean": mean, "se": sd / math.sqrt(len(d)), "seeds": len(d)}
 
 
 def figures(
