@@ -21,15 +21,15 @@ STREAM = ParticleStream(seed=4, psd=WeightedNormalPSD(1.0, 0.2), domain=20.0)
 
 
 def test_registry_names_the_engines() -> None:
-    assert engine_names() == ("native", "pymunk", "bullet")
-    assert set(ENGINES) == {"native", "pymunk", "bullet"}
+    assert engine_names() == ("native", "pymunk", "bullet", "mujoco")
+    assert set(ENGINES) == {"native", "pymunk", "bullet", "mujoco"}
 
 
 def test_unknown_engine_lists_the_known_ones() -> None:
     with pytest.raises(
-        InputError, match=r"unknown engine 'mujoco'; known engines: native, pymunk, bullet"
+        InputError, match=r"unknown engine 'box2d'; known engines: native, pymunk, bullet, mujoco"
     ):
-        get_engine("mujoco")
+        get_engine("box2d")
 
 
 def test_native_engine_is_deposit_stream_bit_for_bit() -> None:
