@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from porepack.domain import Box
-from porepack.engines.mujoco_replay import _SOLIMP, MujocoConfig, MujocoEngine
+from porepack.engines.mujoco_replay import SOLIMP, MujocoConfig, MujocoEngine
 from porepack.optional import require
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
@@ -64,7 +64,7 @@ def pile_xml(
 <option timestep="{h!r}" gravity="0 0 -1" integrator="Euler" cone="{cfg.cone}"
  noslip_iterations="{noslip}"/>
 <default><geom condim="6" friction="{cfg.friction!r} {rf!r} {rf!r}"
- solref="{cfg.contact_time!r} 1" solimp="{" ".join(map(repr, _SOLIMP))}"/></default>
+ solref="{cfg.contact_time!r} 1" solimp="{" ".join(map(repr, SOLIMP))}"/></default>
 <worldbody><geom type="plane" size="0 0 1"/>
 {chr(10).join(statics)}
 {chr(10).join(bodies)}

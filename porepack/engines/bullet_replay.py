@@ -52,7 +52,6 @@ from porepack.engines.replay import (
     ReplayInput,
     ReplayTrace,
     config_from_params,
-    engine_run,
     pop_buried,
     replay_blocks,
     warn_unsettled,
@@ -62,7 +61,7 @@ from porepack.engines.sphere_replay import (
     SphereReplayConfig,
     SphereReplayEngine,
     UnsettledSphereWarning,
-    sphere_packing,
+    finish_run,
 )
 from porepack.errors import InputError
 from porepack.optional import require
@@ -544,21 +543,16 @@ class BulletEngine(SphereReplayEngine):
             stop = replay_blocks(scene, trace, job)
         finally:
             scene.close()
-        n = trace.n
-        final = scene.pos[:n] * unit
-        rest = trace.rest() * unit
-        packing = sphere_packing(box, job, trace, final, stop)
-        seconds = time.perf_counter() - start_clock
         warn_unsettled(
-            trace.unsettled, n, cfg.max_time, noun="sphere", category=UnsettledSphereWarning
-        )
-        return engine_run(
-            self.name, trace, packing, seconds, config=cfg, unit=unit, steps=scene.steps,
-            removed=scene.removed,
+            trace.unsettled, trace.n, cfg.max_time, noun="sphere",
+            category=UnsettledSphereWarning,
+        )  # fmt: skip
+        return finish_run(
+            self.name, cfg, job, box, trace, scene, stop, start_clock,
             engine_info={
                 "frozen_below_depth": scene.frozen_late,
                 "max_bodies": scene.max_bodies,
                 "pybullet_api_version": int(pb.getAPIVersion()),
             },
-            rest_centres=rest if cfg.settle == "collective" else None,
+            rest_centres=trace.rest() * unit if cfg.settle == "collective" else None,
         )  # fmt: skip

@@ -38,7 +38,6 @@ from porepack.engines.replay import (
     ReplayInput,
     ReplayTrace,
     config_from_params,
-    engine_run,
     pop_buried,
     replay_blocks,
     warn_unsettled,
@@ -48,12 +47,12 @@ from porepack.engines.sphere_replay import (
     SphereReplayConfig,
     SphereReplayEngine,
     UnsettledSphereWarning,
-    sphere_packing,
+    finish_run,
 )
 from porepack.errors import InputError
 from porepack.optional import require
 
-__all__ = ["CONES", "MujocoConfig", "MujocoEngine"]
+__all__ = ["CONES", "SOLIMP", "MujocoConfig", "MujocoEngine"]
 
 #: The run records its wall-clock time after every this many spheres (``info["clock"]``).
 _CLOCK_EVERY = 500
@@ -66,7 +65,7 @@ _TRAVEL = 2.0
 #: Slots of the first model; it is recompiled with more when a window needs them.
 _FIRST_POOL = 64
 #: ``solimp`` of every contact: impedance 0.95 rising to 0.99 over a penetration of 0.001.
-_SOLIMP = (0.95, 0.99, 0.001)
+SOLIMP = (0.95, 0.99, 0.001)
 #: MuJoCo's friction cones.
 CONES: tuple[str, ...] = ("elliptic", "pyramidal")
 #: Where unused pool slots sit (they collide with nothing anyway).
@@ -166,7 +165,7 @@ def _model_xml(cfg: MujocoConfig, slots: int) -> str:
 <option timestep="{h!r}" gravity="0 0 -1" integrator="Euler" cone="{cfg.cone}"
  noslip_iterations="{int(cfg.noslip_iterations)}"><flag midphase="disable"/></option>
 <default><geom condim="6" friction="{cfg.friction!r} {rf!r} {rf!r}"
- solref="{cfg.contact_time!r} 1" solimp="{" ".join(map(repr, _SOLIMP))}"/></default>
+ solref="{cfg.contact_time!r} 1" solimp="{" ".join(map(repr, SOLIMP))}"/></default>
 <worldbody>
 <geom name="floor" type="plane" size="0 0 1"/>
 {pool}
@@ -462,16 +461,12 @@ class MujocoEngine(SphereReplayEngine):
         scene.build()
         trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
         stop = replay_blocks(scene, trace, job)
-        n = trace.n
-        final = scene.pos[:n] * unit
-        packing = sphere_packing(box, job, trace, final, stop)
-        seconds = time.perf_counter() - start_clock
         warn_unsettled(
-            trace.unsettled, n, cfg.max_time, noun="sphere", category=UnsettledSphereWarning
-        )
-        return engine_run(
-            self.name, trace, packing, seconds, config=cfg, unit=unit, steps=scene.steps,
-            removed=scene.removed,
+            trace.unsettled, trace.n, cfg.max_time, noun="sphere",
+            category=UnsettledSphereWarning,
+        )  # fmt: skip
+        return finish_run(
+            self.name, cfg, job, box, trace, scene, stop, start_clock,
             engine_info={
                 "max_pool": scene.max_loaded,
                 "pool_slots": scene.slots,
@@ -480,5 +475,4 @@ class MujocoEngine(SphereReplayEngine):
                 "window_misses": scene.window_misses,
                 "mujoco_version": str(mj.__version__),
             },
-            rest_centres=None,
         )  # fmt: skip

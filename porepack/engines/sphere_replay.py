@@ -8,14 +8,16 @@ dataclass subclasses `SphereReplayConfig` and calls `SphereReplayConfig.check_co
 from __future__ import annotations
 
 import math
+import time
 from abc import ABC, abstractmethod
+from typing import Any
 
 import numpy as np
 
 from porepack.checks import check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.base import EngineRun
-from porepack.engines.replay import ReplayConfig, ReplayInput, ReplayTrace
+from porepack.engines.replay import ReplayConfig, ReplayInput, ReplayTrace, engine_run
 from porepack.errors import InputError
 from porepack.packing import NONE, Packing
 from porepack.stream import ParticleStream
@@ -24,6 +26,7 @@ __all__ = [
     "SphereReplayConfig",
     "SphereReplayEngine",
     "UnsettledSphereWarning",
+    "finish_run",
     "sphere_packing",
 ]
 
@@ -70,6 +73,31 @@ def sphere_packing(
         seed=job.seed,
         stop=stop,  # type: ignore[arg-type]
     )
+
+
+def finish_run(
+    name: str,
+    config: ReplayConfig,
+    job: ReplayInput,
+    box: Box,
+    trace: ReplayTrace,
+    scene: Any,
+    stop: str,
+    start_clock: float,
+    *,
+    engine_info: dict[str, Any],
+    rest_centres: np.ndarray | None = None,
+) -> EngineRun:
+    """The `EngineRun` of a finished 3D replay: the pack of ``scene.pos`` (scene units),
+    the wall-clock time since ``start_clock`` and what `engine_run` records."""
+    unit = job.unit
+    final = scene.pos[: trace.n] * unit
+    packing = sphere_packing(box, job, trace, final, stop)
+    seconds = time.perf_counter() - start_clock
+    return engine_run(
+        name, trace, packing, seconds, config=config, unit=unit, steps=scene.steps,
+        removed=scene.removed, engine_info=engine_info, rest_centres=rest_centres,
+    )  # fmt: skip
 
 
 class SphereReplayEngine(ABC):
