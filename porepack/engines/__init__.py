@@ -6,8 +6,10 @@
 - `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver, pack
   invariants), the product;
 - `porepack.engines.pymunk_replay`: the same streams through rigid-body mechanics (the
-  ``validation`` extra); `porepack.engines.bullet_replay` the same for spheres;
-  `porepack.engines.replay` what the two replays share.
+  ``validation`` extra); `porepack.engines.bullet_replay` and
+  `porepack.engines.mujoco_replay` the same for spheres (the ``engine3d`` extra);
+  `porepack.engines.replay` what the replays share, `porepack.engines.sphere_index` and
+  `porepack.engines.sphere_replay` what the two 3D replays share.
 """
 
 from __future__ import annotations

@@ -413,22 +413,20 @@ class _Scene(SphereIndex):
 
 @dataclass(frozen=True)
 class MujocoEngine(SphereReplayEngine):
-    """Replay sphere streams through MuJoCo (see the module docstring).
+    """Replay sphere streams, or given drops, through MuJoCo (see the module docstring).
 
-    Parameters
-    ----------
-    config : MujocoConfig
-        The parameters of the replay.
+    ``config`` holds the parameters (`MujocoConfig`).
 
     Examples
     --------
-    >>> from porepack.domain import Box
-    >>> from porepack.psd import WeightedNormalPSD
-    >>> from porepack.stream import ParticleStream
-    >>> stream = ParticleStream(1, WeightedNormalPSD(1.0, 0.2, weight_exponent=3), Box(12.0))
-    >>> run = MujocoEngine().replay(stream, height=2.0)
-    >>> run.packing.stop, run.packing.dim, int(run.unsettled.size)
-    ('height', 3, 0)
+    Two unit spheres dropped side by side in a box of side 12 rest on the floor:
+
+    >>> import numpy as np
+    >>> run = MujocoEngine().replay_sequence(
+    ...     np.array([3.0, 8.0]), np.array([6.0, 6.0]), np.ones(2), width=12.0, height=5.0
+    ... )
+    >>> run.packing.stop, np.round(run.packing.z, 3).tolist(), run.contacts.tolist()
+    ('stream_end', [1.0, 1.0], [1, 1])
     """
 
     config: MujocoConfig = field(default_factory=MujocoConfig)
