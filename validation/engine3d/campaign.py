@@ -139,10 +139,19 @@ def main() -> None:
         help="run only these blocks and append their rows to results.csv",
     )  # fmt: skip
     ap.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        dest="settings",
+        help="an engine parameter for every block (repeatable), e.g. --set cone=pyramidal",
+    )
+    ap.add_argument(
         "--first-seed", type=int, default=0, help="start every block at this seed and "
         "append to results.csv (to add seeds to an earlier run)",
     )  # fmt: skip
     args = ap.parse_args()
+    base = parse_settings(args.settings, ENGINES[args.engine][1])
     if args.out is None:
         args.out = ENGINES[args.engine][3]
     plan = blocks(args.seeds, args.sensitivity_seeds, args.test_seeds, args.engine)
@@ -156,7 +165,7 @@ def main() -> None:
         from tqdm import tqdm
 
         jobs = [
-            (args.engine, name, s, seed, over, width(s) if w is None else w, h)
+            (args.engine, name, s, seed, {**base, **over}, width(s) if w is None else w, h)
             for name, ss, n, over, w, h in plan
             if only is None or name in only
             for s in ss
@@ -182,8 +191,23 @@ def main() -> None:
     command = " ".join(["python validation/engine3d/campaign.py", *sys.argv[1:]])
     summarize(
         rows, plan, args.out, seconds=time.perf_counter() - start, command=command,
-        engine=args.engine,
+        engine=args.engine, settings=base,
     )  # fmt: skip
+
+
+def parse_settings(settings: list[str], config_cls: Any) -> dict[str, Any]:
+    """``NAME=VALUE`` strings as config overrides, each value typed as the field's default."""
+    base: dict[str, Any] = {}
+    defaults = config_cls().to_dict()
+    for item in settings:
+        name, sep, text = item.partition("=")
+        if not sep or name not in defaults:
+            known = ", ".join(sorted(defaults))
+            raise SystemExit(f"--set {item!r}: give NAME=VALUE with NAME one of {known}")
+        kind = type(defaults[name]) if defaults[name] is not None else float
+        base[name] = text if kind is str else kind(text)
+    config_cls(**base)  # the engine's own checks
+    return base
 
 
 def record_excluded(path: Path, row: dict[str, Any]) -> None:
@@ -242,6 +266,7 @@ def summarize(
     seconds: float,
     command: str,
     engine: str = "bullet",
+    settings: dict[str, Any] | None = None,
 ) -> None:
     _, config_cls, label, _ = ENGINES[engine]
     groups: dict[tuple[str, float], list[SeedComparison]] = {}
@@ -254,7 +279,7 @@ def summarize(
         "full_campaign": COMMAND + ("" if engine == "bullet" else f" --engine {engine}"),
         "engine": engine,
         "mu": MU,
-        "default_config": config_cls().to_dict(),
+        "default_config": config_cls(**(settings or {})).to_dict(),
         "seconds": seconds,
         "rows": len(rows),
         "excluded": read_excluded(out / "excluded.csv"),
