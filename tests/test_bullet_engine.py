@@ -82,6 +82,20 @@ def test_collective_settling_moves_a_loose_sphere() -> None:
     assert moved[1] == pytest.approx(0.0, abs=1e-9)  # the last one has not been hit since
 
 
+def test_a_held_collective_pile_reports_its_creep() -> None:
+    """Two spheres side by side on the floor, both dynamic, held with nothing dropped: the
+    hold steps them, reports how far they moved (radii), and they barely do (on a flat
+    floor nothing makes them roll; measured 0)."""
+    run = _seq([3.0, 8.0], [6.0, 6.0], [1.0, 1.0], settle="collective", hold_time=20.0)
+    assert run.info["hold_grains"] == 2
+    assert 0.0 <= run.info["hold_creep_median"] <= run.info["hold_creep_max"] < 1e-3
+    plain = _seq([3.0, 8.0], [6.0, 6.0], [1.0, 1.0], settle="collective")
+    assert "hold_creep_max" not in plain.info
+    assert plain.info["steps"] < run.info["steps"]  # the hold stepped the pile
+    with pytest.raises(InputError, match="give a finite hold time >= 0"):
+        BulletConfig(hold_time=-1.0)
+
+
 STREAM = ParticleStream(3, WeightedNormalPSD(1.0, 0.2, weight_exponent=3), Box(12.0))
 
 

@@ -64,7 +64,7 @@ def add_settle_options(group: Any, number: Any) -> None:
         type=number,
         default=None,
         metavar="T",
-        help="with --settle collective (pymunk): after the last drop, hold the pile T time "
+        help="with --settle collective: after the last drop, hold the pile T time "
         "units with nothing dropped and report how far its grains creep (default 0: no hold)",
     )
 

@@ -46,6 +46,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+import numpy as np
+
 from porepack.domain import Box
 from porepack.engines.base import EngineRun
 from porepack.engines.replay import (
@@ -133,6 +135,14 @@ class BulletConfig(SphereReplayConfig):
     freeze_depth : float
         Collective settling: dynamic spheres whose top is more than this many largest
         diameters below the lowest column top are frozen. Must be below ``band_depth``.
+    pack_rest_move : float
+        Collective settling: a drop ends once every dynamic sphere has stayed within this
+        many radii of one point for ``rest_time``.
+    hold_time : float
+        Collective settling: after the last drop the spheres still dynamic are stepped this
+        much longer with nothing dropped, and how far they move meanwhile (the creep of a
+        pile at rest, in radii) is reported in ``info`` (``hold_creep_median``,
+        ``hold_creep_max``); 0 (default) skips it. Ignored in frozen mode.
     """
 
     friction: float = 1.0
@@ -151,6 +161,7 @@ class BulletConfig(SphereReplayConfig):
     settle: Settle = "frozen"
     freeze_depth: float = 1.0
     pack_rest_move: float = 0.01
+    hold_time: float = 0.0
 
     engine = "bullet"
     inf_as_none = ("band_depth",)
@@ -162,6 +173,7 @@ class BulletConfig(SphereReplayConfig):
         check("erp", lambda v: 0 < v <= 1, "give an erp in (0, 1]")
         check("freeze_depth", lambda v: finite(v) and v > 0, "give a finite freeze depth > 0")
         check("pack_rest_move", lambda v: finite(v) and v > 0, "give a pack rest move > 0")
+        check("hold_time", lambda v: finite(v) and v >= 0, "give a finite hold time >= 0")
         self.check_counts("iterations")
         if self.settle not in SETTLE_MODES:
             raise InputError(
@@ -386,6 +398,22 @@ class _Scene(SphereIndex):
                     )
         return still
 
+    def hold(self, duration: float) -> np.ndarray:
+        """Step the dynamic spheres ``duration`` longer with nothing dropped (their ghosts
+        following them); returns how far each moved meanwhile, in radii (minimum image)."""
+        dyn = list(self.dynamic)
+        before = self.pos[dyn].copy()
+        t = 0.0
+        while t < duration:
+            for _ in range(self.cfg.substeps):
+                self.pb.stepSimulation(physicsClientId=self.cid)
+            self.steps += self.cfg.substeps
+            self._sync(dyn, {i: tuple(self.pos[i]) for i in dyn})
+            t += self.cfg.dt
+        d = self.pos[dyn] - before
+        d[:, :2] -= self.width * np.round(d[:, :2] / self.width)
+        return np.sqrt((d * d).sum(axis=1)) / self.rad[dyn]
+
     def _contacts(self, body: int) -> int:
         """Contacts of the sphere (floor included): contact points within ``contact_gap``.
 
@@ -539,8 +567,16 @@ class BulletEngine(SphereReplayEngine):
         scene = _Scene(cfg=cfg, width=box.width / unit, rmax=job.rmax / unit, pb=pb)
         scene.build()
         trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
+        hold: dict[str, Any] = {}
         try:
             stop = replay_blocks(scene, trace, job)
+            if cfg.settle == "collective" and cfg.hold_time > 0.0 and scene.dynamic:
+                creep = scene.hold(float(cfg.hold_time))
+                hold = {
+                    "hold_grains": int(creep.size),
+                    "hold_creep_median": float(np.median(creep)),
+                    "hold_creep_max": float(creep.max()),
+                }
         finally:
             scene.close()
         warn_unsettled(
@@ -553,6 +589,7 @@ class BulletEngine(SphereReplayEngine):
                 "frozen_below_depth": scene.frozen_late,
                 "max_bodies": scene.max_bodies,
                 "pybullet_api_version": int(pb.getAPIVersion()),
+                **hold,
             },
             rest_centres=trace.rest() * unit if cfg.settle == "collective" else None,
         )  # fmt: skip
