@@ -50,10 +50,10 @@ def main() -> None:
     psd = WeightedNormalPSD(args.mu, args.sigma)
     stream = ParticleStream(args.seed, psd, args.width_mu * args.mu)
     sizes = sorted(args.sizes)
-    deposit_stream(stream, height=1e15, max_disks=100)  # compile or load the kernel
+    deposit_stream(stream, height=1e15, max_grains=100)  # compile or load the kernel
 
     start = time.perf_counter()
-    run = PymunkEngine().replay(stream, height=1e15, max_disks=sizes[-1])
+    run = PymunkEngine().replay(stream, height=1e15, max_grains=sizes[-1])
     total = time.perf_counter() - start
     clock = np.asarray(run.info["clock"])
     every = int(run.info["clock_every"])
@@ -70,13 +70,13 @@ def main() -> None:
     print(f"\n{'disks':>8} {'native/s':>10} {'pymunk/s':>10} {'ratio':>7} {'diff phi':>9}")
     for n in sizes:
         t0 = time.perf_counter()
-        native = deposit_stream(stream, height=1e15, max_disks=n)
+        native = deposit_stream(stream, height=1e15, max_grains=n)
         t_native = time.perf_counter() - t0
         t_engine = clock[n // every - 1] if n >= every else total
         p = run.packing
         sub = Packing(
             x=p.x[:n], y=p.y[:n], r=p.r[:n], support=p.support[:n], width=p.width,
-            height=p.height, boundary=p.boundary, psd=p.psd, seed=p.seed, stop="max_disks",
+            height=p.height, boundary=p.boundary, psd=p.psd, seed=p.seed, stop="max_grains",
         )  # fmt: skip
         w = common_window(native, sub)
         diff = union_porosity(sub, w) - porosity(native, w)

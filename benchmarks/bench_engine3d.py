@@ -75,7 +75,7 @@ def flatness(sizes: list[int], seed: int, engine: str = "bullet") -> dict[str, A
     psd = WeightedNormalPSD(1.0, 0.2, weight_exponent=3)
     stream = ParticleStream(seed, psd, Box(14.0))
     cpu = time.process_time()
-    run = ENGINES[engine][0]().replay(stream, height=1e9, max_disks=max(sizes))
+    run = ENGINES[engine][0]().replay(stream, height=1e9, max_grains=max(sizes))
     cpu = time.process_time() - cpu
     clock = np.asarray(run.info["clock"])
     every = int(run.info["clock_every"])

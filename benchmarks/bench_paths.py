@@ -244,7 +244,7 @@ def film_seconds(n: int) -> dict[str, object]:
     psd = make_psd("weighted-normal", 30.0, 6.0)
     width = 6000.0  # a pack about as tall as wide
     stream = ParticleStream(seed=1, psd=psd, domain=Strip(width))
-    pack, paths = record_stream(stream, height=1e9, max_disks=n)
+    pack, paths = record_stream(stream, height=1e9, max_grains=n)
     window = default_window(pack)
     settings = FilmSettings()
     start = time.perf_counter()

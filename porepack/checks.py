@@ -11,7 +11,7 @@ from porepack.errors import InputError
 __all__ = [
     "NO_LIMIT",
     "check_integer",
-    "check_max_disks",
+    "check_max_grains",
     "check_number",
     "check_positive",
     "check_seed",
@@ -69,16 +69,16 @@ def check_positive(name: str, value: object) -> float:
     return v
 
 
-def check_max_disks(max_disks: object) -> int:
-    """The disk limit: ``max_disks`` as an int >= 1, or `NO_LIMIT` for None."""
-    if max_disks is None:
+def check_max_grains(max_grains: object) -> int:
+    """The disk limit: ``max_grains`` as an int >= 1, or `NO_LIMIT` for None."""
+    if max_grains is None:
         return NO_LIMIT
-    if isinstance(max_disks, bool) or not isinstance(max_disks, int | np.integer):
-        raise InputError(f"max_disks must be a positive integer or None (got {max_disks!r})")
-    max_disks = check_integer("max_disks", max_disks, low=1)
-    if max_disks > NO_LIMIT:
-        raise InputError(f"max_disks must be at most {NO_LIMIT} (got {max_disks})")
-    return int(max_disks)
+    if isinstance(max_grains, bool) or not isinstance(max_grains, int | np.integer):
+        raise InputError(f"max_grains must be a positive integer or None (got {max_grains!r})")
+    max_grains = check_integer("max_grains", max_grains, low=1)
+    if max_grains > NO_LIMIT:
+        raise InputError(f"max_grains must be at most {NO_LIMIT} (got {max_grains})")
+    return int(max_grains)
 
 
 def check_seed(seed: object) -> int:

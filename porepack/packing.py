@@ -32,8 +32,8 @@ WALL = -2
 #: Support code: no second support (a floor rest has only one).
 NONE = -3
 
-StopReason = Literal["height", "max_disks", "stream_end"]
-STOP_REASONS: tuple[str, ...] = ("height", "max_disks", "stream_end")
+StopReason = Literal["height", "max_grains", "stream_end"]
+STOP_REASONS: tuple[str, ...] = ("height", "max_grains", "stream_end")
 
 
 #: How a pack's notebook summary gets its bulk porosity and window: a function of the
@@ -85,7 +85,7 @@ class Packing:
         The size distribution the radii were drawn from (None for a given stream).
     seed : int, optional
         The stream seed (None for a given stream).
-    stop : {"height", "max_disks", "stream_end"}
+    stop : {"height", "max_grains", "stream_end"}
         Why the deposition ended.
     events : numpy.ndarray, optional
         Number of fall and roll events of each grain's descent.

@@ -133,7 +133,7 @@ def test_a_crash_between_the_renames_of_a_commit_is_detected(tmp_path: Path) -> 
     """
     crash_inside(code, None)
     assert (out / "packing.json").read_bytes() == old_json
-    new = porepack.simulate(mu=1.0, sigma=0.2, width=40.0, height=30.0, seed=2, max_disks=300)
+    new = porepack.simulate(mu=1.0, sigma=0.2, width=40.0, height=30.0, seed=2, max_grains=300)
     rows = (out / "packing.csv").read_text().splitlines()
     assert len(rows) == 301 and float(rows[1].split(",")[0]) == new.x[0]  # the new table
     with pytest.raises(InputError, match="does not match the checksum"):

@@ -181,7 +181,7 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "reaches above the pack",
     ),
     ("simulate-shallow-pack", fixed([*SIM, "--max-disks", "5"]), "--window Y0,Y1"),
-    ("simulate-max-disks-zero", fixed([*SIM, "--max-disks", "0"]), "--max-disks: must be >= 1"),
+    ("simulate-max-disks-zero", fixed([*SIM, "--max-disks", "0"]), "--max-grains/--max-disks/--max-spheres: must be >= 1"),
     ("simulate-seed-negative", fixed([*SIM, "--seed", "-1"]), "--seed: must be >= 0"),
     ("simulate-seed-fraction", fixed([*SIM, "--seed", "1.5"]), "'1.5' is not an integer"),
     ("simulate-law-unknown", fixed([*SIM, "--law", "gamma"]), "invalid choice"),
@@ -777,8 +777,8 @@ API_CASES: list[tuple[str, Callable[[], object], str]] = [
     ("api-simulate-seed-negative", sim(seed=-1), "seed must be a non-negative integer"),
     ("api-simulate-seed-bool", sim(seed=True), "seed must be a non-negative integer"),
     ("api-simulate-boundary-unknown", sim(boundary="sticky"), "unknown boundary"),
-    ("api-simulate-max-disks-zero", sim(max_disks=0), "max_disks must be at least 1"),
-    ("api-simulate-max-disks-fraction", sim(max_disks=2.5), "max_disks must be a positive"),
+    ("api-simulate-max-disks-zero", sim(max_grains=0), "max_grains must be at least 1"),
+    ("api-simulate-max-disks-fraction", sim(max_grains=2.5), "max_grains must be a positive"),
     ("api-sequence-x-nan", seq([1.0, NAN], [1.0, 1.0]), "non-finite x or r"),
     ("api-sequence-r-inf", seq([1.0], [INF]), "non-finite x or r"),
     ("api-sequence-r-zero", seq([1.0, 5.0], [1.0, 0.0]), "radii must be positive"),
@@ -970,7 +970,7 @@ FILE_CASES: list[tuple[str, Callable[[Path], None], str, bool]] = [
         lambda f: pio.write_packing_csv(
             f / pio.CSV_NAME,
             porepack.simulate(
-                mu=1.0, sigma=0.2, width=40.0, height=30.0, seed=2, max_disks=small_pack().n
+                mu=1.0, sigma=0.2, width=40.0, height=30.0, seed=2, max_grains=small_pack().n
             ),
         ),
         "does not match the checksum",

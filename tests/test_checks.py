@@ -10,7 +10,7 @@ import pytest
 from porepack.checks import (
     NO_LIMIT,
     check_integer,
-    check_max_disks,
+    check_max_grains,
     check_number,
     check_positive,
     check_seed,
@@ -25,7 +25,7 @@ def test_the_checks_return_plain_python_numbers() -> None:
         check_integer("n", np.int16(4), low=1) == 4 and type(check_integer("n", 4, low=1)) is int
     )
     assert check_seed(np.uint8(7)) == 7
-    assert check_max_disks(None) == NO_LIMIT and check_max_disks(5) == 5
+    assert check_max_grains(None) == NO_LIMIT and check_max_grains(5) == 5
 
 
 @pytest.mark.parametrize(
@@ -39,8 +39,8 @@ def test_the_checks_return_plain_python_numbers() -> None:
         (lambda: check_integer("n", 1, low=2), "n must be at least 2 (got 1)"),
         (lambda: check_seed(-1), "seed must be a non-negative integer (got -1)"),
         (lambda: check_seed(False), "seed must be a non-negative integer (got False)"),
-        (lambda: check_max_disks(0), "max_disks must be at least 1 (got 0)"),
-        (lambda: check_max_disks(NO_LIMIT + 1), f"max_disks must be at most {NO_LIMIT}"),
+        (lambda: check_max_grains(0), "max_grains must be at least 1 (got 0)"),
+        (lambda: check_max_grains(NO_LIMIT + 1), f"max_grains must be at most {NO_LIMIT}"),
     ],
 )
 def test_each_mistake_has_its_message(check, message: str) -> None:

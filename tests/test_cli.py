@@ -81,7 +81,7 @@ def test_simulate_writes_three_files(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert meta["seconds"] >= 0
     assert meta["window_source"] == "default"
     assert meta["files"] == ["packing.csv", "packing.json", "packing.png"]
-    assert meta["max_disks"] is None and meta["stream"] is None
+    assert meta["max_grains"] is None and meta["stream"] is None
     assert isinstance(meta["psd"], dict)
 
     expected = porepack.simulate(mu=1, sigma=0.2, width=40, height=30, seed=1)
@@ -173,11 +173,11 @@ def test_window(tmp_path: Path) -> None:
     assert meta["porosity"] == porosity(porepack.read_packing(out), (5.0, 20.0))
 
 
-def test_max_disks(tmp_path: Path) -> None:
+def test_max_grains(tmp_path: Path) -> None:
     out = tmp_path / "m"
-    assert cli.main(sim_args(out, "--no-plot", max_disks="10", window="0,2")) == 0
+    assert cli.main(sim_args(out, "--no-plot", max_grains="10", window="0,2")) == 0
     meta = json.loads((out / "packing.json").read_text())
-    assert (meta["n_disks"], meta["stop"], meta["max_disks"]) == (10, "max_disks", 10)
+    assert (meta["n_disks"], meta["stop"], meta["max_grains"]) == (10, "max_grains", 10)
     assert len((out / "packing.csv").read_text().splitlines()) == 11
 
 
@@ -233,12 +233,12 @@ BAD = [
     ({"window": "20,5"}, "needs Y0 < Y1"),
     ({"window": "5,nan"}, "finite"),
     ({"window": "5,40"}, "above --height"),
-    ({"max_disks": "0"}, "argument --max-disks: must be >= 1"),
+    ({"max_grains": "0"}, "argument --max-grains/--max-disks/--max-spheres: must be >= 1"),
     ({"seed": "-1"}, "argument --seed: must be >= 0"),
     ({"seed": "1.5"}, "argument --seed: '1.5' is not an integer"),
     ({"mu": None}, "--mu required (or give --stream FILE"),
     ({"width": None}, "required: --width"),
-    ({"height": "2", "max_disks": "5"}, "--window Y0,Y1"),
+    ({"height": "2", "max_grains": "5"}, "--window Y0,Y1"),
 ]
 
 
@@ -265,7 +265,7 @@ def test_bad_input_leaves_existing_folder_untouched(
     before = make_existing(out)
     extra = ["--force"] if force else []
     # one error argparse catches, one the deposition catches, one found after depositing
-    for bad in ({"sigma": "-1"}, {"width": "5"}, {"height": "2", "max_disks": "5"}):
+    for bad in ({"sigma": "-1"}, {"width": "5"}, {"height": "2", "max_grains": "5"}):
         assert cli.main(sim_args(out, *extra, **bad)) == 2
         assert "Traceback" not in capsys.readouterr().err
         assert snapshot(out) == before

@@ -93,7 +93,7 @@ def test_the_default_window_of_a_deep_enough_pack(
     assert meta["window_source"] == "default"
 
 
-def test_max_spheres_and_max_disks_are_one_option(
+def test_max_spheres_and_max_grains_are_one_option(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     for option in ("--max-spheres", "--max-disks"):
@@ -101,7 +101,7 @@ def test_max_spheres_and_max_disks_are_one_option(
         args = [*SIM3[:-2], "--window", "0,1", option, "7", "--no-plot", "--out", str(out)]
         assert cli.main(args) == 0
         meta = json.loads((out / "packing.json").read_text())
-        assert (meta["n_disks"], meta["stop"], meta["max_disks"]) == (7, "max_disks", 7)
+        assert (meta["n_disks"], meta["stop"], meta["max_grains"]) == (7, "max_grains", 7)
 
 
 def test_a_stream_file_of_spheres_is_deposited_as_given(

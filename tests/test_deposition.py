@@ -43,15 +43,15 @@ def test_the_same_seed_gives_the_same_pack_bit_for_bit():
     assert not np.array_equal(a.x[:10], c.x[:10])
 
 
-def test_max_disks_is_a_prefix_of_the_full_pack():
+def test_max_grains_is_a_prefix_of_the_full_pack():
     full = simulate(mu=1.0, sigma=0.25, width=40.0, height=30.0, seed=3)
-    part = simulate(mu=1.0, sigma=0.25, width=40.0, height=30.0, seed=3, max_disks=100)
-    assert part.n == 100 and part.stop == "max_disks"
+    part = simulate(mu=1.0, sigma=0.25, width=40.0, height=30.0, seed=3, max_grains=100)
+    assert part.n == 100 and part.stop == "max_grains"
     assert np.array_equal(full.x[:100], part.x) and np.array_equal(full.y[:100], part.y)
 
 
 def test_a_tall_target_with_few_disks_allocates_little():
-    p = simulate(mu=1.0, sigma=0.2, width=40.0, height=1e12, seed=1, max_disks=50)
+    p = simulate(mu=1.0, sigma=0.2, width=40.0, height=1e12, seed=1, max_grains=50)
     assert p.n == 50
     assert p.x.base is None or p.x.base.size <= 50
 
@@ -111,7 +111,7 @@ def test_the_kernel_really_is_compiled():
         ({"height": 0.0}, "height must be positive"),
         ({"height": float("inf")}, "height must be finite"),
         ({"boundary": "sticky"}, "unknown boundary"),
-        ({"max_disks": 0}, "max_disks"),
+        ({"max_grains": 0}, "max_grains"),
         ({"seed": -1}, "seed"),
         ({"seed": 1.5}, "seed"),
     ],

@@ -54,7 +54,7 @@ def test_engines_replay_on_the_streams_domain() -> None:
 
 def test_the_engine_interface_has_no_boundary_option() -> None:
     params = inspect.signature(Engine.replay).parameters
-    assert list(params) == ["self", "stream", "height", "max_disks"]
+    assert list(params) == ["self", "stream", "height", "max_grains"]
     with pytest.raises(TypeError):
         NativeEngine().replay(STREAM, height=8.0, boundary="walls")  # type: ignore[call-arg]
 

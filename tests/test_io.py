@@ -185,7 +185,7 @@ def test_read_packing_restores_psd(tmp_path: Path) -> None:
 def test_metadata_keys_and_values() -> None:
     p = make_packing(seed=4)
     meta = pio.packing_metadata(
-        p, window=(1.0, 2.0), porosity=0.25, seconds=1.5, extra={"max_disks": 10}
+        p, window=(1.0, 2.0), porosity=0.25, seconds=1.5, extra={"max_grains": 10}
     )
     for key in (
         "format",
@@ -203,7 +203,7 @@ def test_metadata_keys_and_values() -> None:
         "window",
         "porosity",
         "seconds",
-        "max_disks",
+        "max_grains",
     ):
         assert key in meta, key
     assert meta["n_disks"] == 5

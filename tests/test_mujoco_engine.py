@@ -142,7 +142,7 @@ def test_an_unstable_step_is_an_error_not_a_silent_reset(monkeypatch: pytest.Mon
         lambda cfg, slots: xml(cfg, slots).replace('"Euler"', '"implicitfast"'),
     )
     with pytest.raises(InputError, match="mujoco became unstable"):
-        MujocoEngine().replay(ParticleStream(1, STREAM.psd, Box(14.0)), height=1e9, max_disks=60)
+        MujocoEngine().replay(ParticleStream(1, STREAM.psd, Box(14.0)), height=1e9, max_grains=60)
 
 
 def test_registry_and_parameters() -> None:

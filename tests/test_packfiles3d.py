@@ -49,14 +49,14 @@ def test_a_sphere_pack_round_trips_exactly(tmp_path: Path) -> None:
     pack = Packing(
         x=rng.random(n) * 12.0, y=rng.random(n) * 12.0, z=rng.random(n) * 30.0 + 1.0,
         r=rng.random(n) + 0.1, support=support, width=12.0, height=30.0, psd=psd, seed=9,
-        stop="max_disks",
+        stop="max_grains",
     )  # fmt: skip
     back = pio.read_packing(write_folder(tmp_path / "p", pack))
     assert back.dim == 3
     assert back.z is not None and pack.z is not None
     for name in ("x", "y", "z", "r", "support"):
         assert np.array_equal(getattr(back, name), getattr(pack, name)), name
-    assert (back.width, back.height, back.seed, back.stop) == (12.0, 30.0, 9, "max_disks")
+    assert (back.width, back.height, back.seed, back.stop) == (12.0, 30.0, 9, "max_grains")
     assert back.psd is not None and back.psd.to_dict() == psd.to_dict()
     assert back.domain == pack.domain
 

@@ -101,9 +101,9 @@ def test_psd_streams_satisfy_the_invariants(
     p = deposit_stream(
         ParticleStream(seed=seed, psd=psd, domain=Strip(width, boundary)),
         height=height,
-        max_disks=n,
+        max_grains=n,
     )
-    assert pack_problems(p, height=height, max_disks=n) == []
+    assert pack_problems(p, height=height, max_grains=n) == []
     assert np.all((p.r >= psd.rmin) & (p.r <= psd.rmax))
     assert p.stop == ("height" if p.n < n else p.stop)
 
@@ -387,8 +387,8 @@ def test_sliding_down_a_column_of_tangent_disks_takes_few_events() -> None:
 
 def test_a_huge_finite_height_does_not_overflow() -> None:
     """width * height beyond the float range made the capacity estimate inf (OverflowError)."""
-    p = simulate(mu=1.0, sigma=0.2, width=40.0, height=1e308, max_disks=50, seed=1)
-    assert p.n == 50 and p.stop == "max_disks"
+    p = simulate(mu=1.0, sigma=0.2, width=40.0, height=1e308, max_grains=50, seed=1)
+    assert p.n == 50 and p.stop == "max_grains"
     assert check_packing(p).ok()
 
 

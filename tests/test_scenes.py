@@ -162,9 +162,9 @@ def test_stop_rule_includes_the_first_disk_above_the_target():
     assert p.y[-1] > 2.5 and p.y[:-1].max() <= 2.5
 
 
-def test_max_disks_stops_early():
-    p = deposit_sequence(np.arange(1.0, 30.0), np.ones(29), width=40.0, height=1e6, max_disks=5)
-    assert p.n == 5 and p.stop == "max_disks"
+def test_max_grains_stops_early():
+    p = deposit_sequence(np.arange(1.0, 30.0), np.ones(29), width=40.0, height=1e6, max_grains=5)
+    assert p.n == 5 and p.stop == "max_grains"
 
 
 def test_floor_row_of_equal_disks():

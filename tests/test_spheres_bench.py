@@ -31,7 +31,7 @@ def test_the_timed_deposition_is_the_streams_deposition():
     stream = _sphere_stream(0.4)
     x, y, r, theta = stream.take(0, 3000)
     _, events, xyz = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX)
-    p = deposit_sphere_stream(stream, height=1e15, max_disks=3000)
+    p = deposit_sphere_stream(stream, height=1e15, max_grains=3000)
     assert np.array_equal(xyz, np.c_[p.x, p.y, p.z])
     assert np.array_equal(events, p.events)
 

@@ -107,14 +107,14 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         help="measurement window (default: the bulk, 2 d_max up to the lowest top - d_max)",
     )
     run.add_argument(
-        "--max-disks", type=positive_int, metavar="N", help="stop after N disks at most"
-    )
-    run.add_argument(
+        "--max-grains",
+        "--max-disks",
         "--max-spheres",
-        dest="max_disks",
+        dest="max_grains",
         type=positive_int,
         metavar="N",
-        help="the same as --max-disks, for spheres",
+        help="stop after N grains at most (--max-disks and --max-spheres are aliases, "
+        "kept for one release: use --max-grains)",
     )
     run.add_argument(
         "--stream",
@@ -283,19 +283,19 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
         if inputs.sequence is not None and args.dim == 3:
             packing = deposit_sphere_sequence(
                 *inputs.sequence, width=args.width, height=args.height,
-                max_disks=args.max_disks, progress=progress,
+                max_grains=args.max_grains, progress=progress,
             )  # fmt: skip
         elif inputs.sequence is not None:
             packing = deposit_sequence(
                 *inputs.sequence, width=args.width, height=args.height,
-                boundary=args.boundary, max_disks=args.max_disks, progress=progress,
+                boundary=args.boundary, max_grains=args.max_grains, progress=progress,
             )  # fmt: skip
         else:
             assert inputs.psd is not None
             packing = simulate_psd(
                 inputs.psd, width=args.width, height=args.height,
                 seed=0 if args.seed is None else args.seed, boundary=args.boundary,
-                max_disks=args.max_disks, progress=progress, dim=args.dim,
+                max_grains=args.max_grains, progress=progress, dim=args.dim,
             )  # fmt: skip
     return packing, time.perf_counter() - start, None
 
@@ -312,12 +312,12 @@ def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
 
     if inputs.sequence is not None and args.dim == 3:
         return record_sphere_sequence(
-            *inputs.sequence, width=args.width, height=args.height, max_disks=args.max_disks
+            *inputs.sequence, width=args.width, height=args.height, max_grains=args.max_grains
         )
     if inputs.sequence is not None:
         return record_sequence(
             *inputs.sequence, width=args.width, height=args.height, boundary=args.boundary,
-            max_disks=args.max_disks,
+            max_grains=args.max_grains,
         )  # fmt: skip
     assert inputs.psd is not None
     domain = Box(args.width) if args.dim == 3 else Strip(args.width, args.boundary)
@@ -329,7 +329,7 @@ def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
             bar.update(n - bar.n)
 
         return record_stream(
-            stream, height=args.height, max_disks=args.max_disks, progress=progress
+            stream, height=args.height, max_grains=args.max_grains, progress=progress
         )
 
 
@@ -366,7 +366,7 @@ def _write_folder(
         files.append("packing.png")
     extra = {
         "window_source": "given" if args.window is not None else "default",
-        "max_disks": args.max_disks,
+        "max_grains": args.max_grains,
         "stream": inputs.stream_file,
         "psd_file": inputs.psd_file,
         "files": files,

@@ -64,7 +64,7 @@ class Engine(Protocol):
 
     An engine has a ``name`` and replays a stream on the stream's domain
     (``stream.domain``: its width and side boundary) until the first disk that comes to
-    rest above ``height`` (or ``max_disks`` disks), exactly the stop rule of the native
+    rest above ``height`` (or ``max_grains`` disks), exactly the stop rule of the native
     engine.
     """
 
@@ -78,7 +78,7 @@ class Engine(Protocol):
         stream: ParticleStream,
         *,
         height: float,
-        max_disks: int | None = None,
+        max_grains: int | None = None,
     ) -> EngineRun:
         """Deposit the particles of ``stream`` and return the run."""
         ...

@@ -680,7 +680,7 @@ class PymunkEngine:
         stream: ParticleStream,
         *,
         height: float,
-        max_disks: int | None = None,
+        max_grains: int | None = None,
     ) -> EngineRun:
         """Replay ``stream`` on its domain until a disk rests above ``height``."""
         strip = stream.domain
@@ -690,7 +690,7 @@ class PymunkEngine:
                 f"{strip.kind}; use a 3D engine for spheres"
             )
         strip.check_width(2.0 * stream.psd.rmax)
-        return self._run(ReplayInput.of_stream(stream, height=height, max_disks=max_disks), strip)
+        return self._run(ReplayInput.of_stream(stream, height=height, max_grains=max_grains), strip)
 
     def replay_sequence(
         self,
@@ -700,13 +700,13 @@ class PymunkEngine:
         width: float,
         height: float,
         boundary: str = "periodic",
-        max_disks: int | None = None,
+        max_grains: int | None = None,
     ) -> EngineRun:
         """Replay a given sequence of drop positions and radii (unit: the mean radius)."""
         strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
         xs, rs, ties = check_sequence(x, r, width=strip.width)
         strip.check_width(2.0 * float(rs.max()))
-        job = ReplayInput.of_sequence(xs, rs, ties, height=height, max_disks=max_disks)
+        job = ReplayInput.of_sequence(xs, rs, ties, height=height, max_grains=max_grains)
         return self._run(job, strip)
 
     def _run(self, job: ReplayInput, strip: Strip) -> EngineRun:

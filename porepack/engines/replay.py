@@ -17,7 +17,7 @@ from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
-from porepack.checks import check_integer, check_max_disks, check_number, check_positive
+from porepack.checks import check_integer, check_max_grains, check_number, check_positive
 from porepack.engines.base import EngineRun
 from porepack.errors import InputError
 from porepack.packing import Packing
@@ -122,7 +122,7 @@ class ReplayInput:
 
     @classmethod
     def of_stream(
-        cls, stream: ParticleStream, *, height: float, max_disks: int | None
+        cls, stream: ParticleStream, *, height: float, max_grains: int | None
     ) -> ReplayInput:
         """The particles of ``stream``, in units of its PSD's mean radius."""
         psd = stream.psd
@@ -130,7 +130,7 @@ class ReplayInput:
             source=stream.take,
             length=None,
             height=check_positive("height", height),
-            max_grains=check_max_disks(max_disks),
+            max_grains=check_max_grains(max_grains),
             unit=float(psd.mean()),
             rmax=float(psd.rmax),
             psd=psd,
@@ -139,7 +139,7 @@ class ReplayInput:
 
     @classmethod
     def of_sequence(
-        cls, *columns: np.ndarray, height: float, max_disks: int | None
+        cls, *columns: np.ndarray, height: float, max_grains: int | None
     ) -> ReplayInput:
         """A checked sequence: the coordinate columns, the radii, the tie-breaks.
 
@@ -155,7 +155,7 @@ class ReplayInput:
             source=source,
             length=columns[0].size,
             height=check_positive("height", height),
-            max_grains=check_max_disks(max_disks),
+            max_grains=check_max_grains(max_grains),
             unit=float(rs.mean()),
             rmax=float(rs.max()),
         )
@@ -230,7 +230,7 @@ def replay_blocks(scene: ReplayScene, trace: ReplayTrace, job: ReplayInput) -> s
         count = BLOCK_SIZE if length is None else min(BLOCK_SIZE, length - taken)
         count = min(count, max_grains - trace.n)
         if count <= 0:
-            return "stream_end" if length is not None and taken == length else "max_disks"
+            return "stream_end" if length is not None and taken == length else "max_grains"
         *coords, rs, _ = source(taken, count)
         taken += count
         scaled = [(c / unit).tolist() for c in coords]

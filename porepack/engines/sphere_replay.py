@@ -117,7 +117,7 @@ class SphereReplayEngine(ABC):
         stream: ParticleStream,
         *,
         height: float,
-        max_disks: int | None = None,
+        max_grains: int | None = None,
     ) -> EngineRun:
         """Replay ``stream`` in its box until a sphere comes to rest above ``height``."""
         box = stream.domain
@@ -127,7 +127,7 @@ class SphereReplayEngine(ABC):
                 f"{box.kind}; use --engine pymunk for disks"
             )
         box.check_width(2.0 * stream.psd.rmax)
-        return self._run(ReplayInput.of_stream(stream, height=height, max_disks=max_disks), box)
+        return self._run(ReplayInput.of_stream(stream, height=height, max_grains=max_grains), box)
 
     def replay_sequence(
         self,
@@ -137,11 +137,11 @@ class SphereReplayEngine(ABC):
         *,
         width: float,
         height: float,
-        max_disks: int | None = None,
+        max_grains: int | None = None,
     ) -> EngineRun:
         """Replay given drop points ``(x, y)`` and radii (unit: the mean radius)."""
         box = Box(check_positive("width", width))
         xs, ys, rs, ths = check_sphere_sequence(x, y, r, width=box.width)
         box.check_width(2.0 * float(rs.max()))
-        job = ReplayInput.of_sequence(xs, ys, rs, ths, height=height, max_disks=max_disks)
+        job = ReplayInput.of_sequence(xs, ys, rs, ths, height=height, max_grains=max_grains)
         return self._run(job, box)

@@ -144,7 +144,7 @@ def packing_metadata(
     seconds : float
         Run time of the deposition, in seconds.
     extra : mapping, optional
-        Further JSON-serialisable entries (e.g. ``max_disks``, the stream file); they may
+        Further JSON-serialisable entries (e.g. ``max_grains``, the stream file); they may
         not replace the standard keys.
 
     Returns

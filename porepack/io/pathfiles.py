@@ -85,7 +85,7 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
         domain = Box(packing.width) if packing.dim == 3 else packing.strip
         stream = ParticleStream(seed=packing.seed, psd=packing.psd, domain=domain)
         replayed, paths = record_stream(
-            stream, height=packing.height, max_disks=max(1, packing.n), progress=progress
+            stream, height=packing.height, max_grains=max(1, packing.n), progress=progress
         )
     else:
         given = meta.get("stream")
@@ -108,13 +108,13 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
         if packing.dim == 3:
             x, y, r, theta = read_sphere_stream_csv(source)
             replayed, paths = record_sphere_sequence(
-                x, y, r, theta, width=packing.width, height=packing.height, max_disks=n
+                x, y, r, theta, width=packing.width, height=packing.height, max_grains=n
             )
         else:
             x, r, tie = read_stream_csv(source)
             replayed, paths = record_sequence(
                 x, r, tie, width=packing.width, height=packing.height,
-                boundary=packing.boundary, max_disks=n,
+                boundary=packing.boundary, max_grains=n,
             )  # fmt: skip
     if not _same(replayed, packing):
         raise InputError(

@@ -223,7 +223,8 @@ def packing_from_record(
             boundary=record["boundary"],
             psd=psd,
             seed=seed,
-            stop=record["stop"],
+            # packs written before the rename of the limit say "max_disks"
+            stop="max_grains" if record["stop"] == "max_disks" else record["stop"],
             events=events,
             z=z,
         )

@@ -151,7 +151,7 @@ def working_bytes(stream: Any, n: int) -> float:
     from porepack.engines.native.deposit import deposit_stream
 
     tracemalloc.start()
-    p = deposit_stream(stream, height=1e15, max_disks=n)
+    p = deposit_stream(stream, height=1e15, max_grains=n)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     arrays = (p.x, p.y, p.z, p.r, p.support, p.events)

@@ -108,7 +108,7 @@ class StressConfig:
     streams : int
         Number of streams.
     disks : int
-        Disks per stream (the deposition's ``max_disks``, or the sequence length); a
+        Disks per stream (the deposition's ``max_grains``, or the sequence length); a
         stream may stop earlier at its target height.
     seed : int
         Campaign seed; stream ``i`` depends only on ``(seed, i)``.
@@ -205,13 +205,13 @@ class Scenario:
         """Deposit the stream."""
         if self.dim == 3:
             if self.stream is not None:
-                return deposit_sphere_stream(self.stream, height=self.height, max_disks=self.disks)
+                return deposit_sphere_stream(self.stream, height=self.height, max_grains=self.disks)
             assert self.x is not None and self.y is not None and self.r is not None
             return deposit_sphere_sequence(
                 self.x, self.y, self.r, self.theta, width=self.width, height=self.height
             )
         if self.stream is not None:
-            return deposit_stream(self.stream, height=self.height, max_disks=self.disks)
+            return deposit_stream(self.stream, height=self.height, max_grains=self.disks)
         assert self.x is not None and self.r is not None
         return deposit_sequence(
             self.x, self.r, self.tie, width=self.width, height=self.height, boundary=self.boundary
@@ -589,7 +589,7 @@ def pack_problems(
     packing: Packing,
     *,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     length: int | None = None,
     tol: float = 1e-9,
 ) -> list[str]:
@@ -598,8 +598,8 @@ def pack_problems(
     Checks: no overlap beyond ``tol`` of the smaller radius, every support contact closes
     to ``tol`` and two disk supports straddle the disk (spheres: the rule of
     `check_packing`), finite numbers, x in ``[0, L)`` (spheres: x and y, and ``z >= r``),
-    the stop rule (``"height"``: only the last grain is above ``height``; ``"max_disks"``:
-    exactly ``max_disks`` grains, none above; ``"stream_end"``: the whole sequence of
+    the stop rule (``"height"``: only the last grain is above ``height``; ``"max_grains"``:
+    exactly ``max_grains`` grains, none above; ``"stream_end"``: the whole sequence of
     ``length`` grains, none above) and at most `EVENT_BOUND` events per grain. The
     messages say "disks" or "spheres".
 
@@ -609,7 +609,7 @@ def pack_problems(
         The pack.
     height : float
         Target height of the deposition.
-    max_disks : int, optional
+    max_grains : int, optional
         The deposition's disk limit.
     length : int, optional
         Length of the given sequence (None for an endless stream).
@@ -640,9 +640,9 @@ def pack_problems(
     if p.stop == "height":
         if not (n and top[-1] > height and below):
             out.append(f"stop rule: 'height' but the last {last} is not the only one above")
-    elif p.stop == "max_disks":
-        if n != max_disks or not (below and top[-1] <= height):
-            out.append(f"stop rule: 'max_disks' with {n} {grains} (limit {max_disks})")
+    elif p.stop == "max_grains":
+        if n != max_grains or not (below and top[-1] <= height):
+            out.append(f"stop rule: 'max_grains' with {n} {grains} (limit {max_grains})")
     elif n != length or not (below and top[-1] <= height):
         out.append(f"stop rule: 'stream_end' with {n} of {length} {grains}")
     if p.events is not None and n and not 1 <= p.events.min() <= p.events.max() <= EVENT_BOUND:
@@ -685,7 +685,7 @@ def run_scenario(scenario: Scenario, *, tol: float = 1e-9) -> _Result:
         n = p.n
         length = None if scenario.stream is not None else scenario.disks
         problems = pack_problems(
-            p, height=scenario.height, max_disks=scenario.disks, length=length, tol=tol
+            p, height=scenario.height, max_grains=scenario.disks, length=length, tol=tol
         )
         check = check_packing(p)
         worst_overlap, worst_support = check.worst_overlap, check.worst_support

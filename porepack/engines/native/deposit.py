@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from porepack.checks import check_max_disks, check_positive, check_seed, check_sequence
+from porepack.checks import check_max_grains, check_positive, check_seed, check_sequence
 from porepack.domain import Box, Strip
 from porepack.engines.native import kernel as kernel
 from porepack.engines.native.driver import (
@@ -98,7 +98,7 @@ def _run(
     mean_area: float,
     strip: Strip,
     height: float,
-    max_disks: int,
+    max_grains: int,
     cell_width: float | None,
     progress: Progress | None = None,
     record: bool = False,
@@ -113,7 +113,7 @@ def _run(
     # a dense pack (porosity ~0.1) of the target height bounds the likely disk count; in
     # floats, since a huge (finite) height makes the estimate overflow to inf
     estimate = 1.15 * width * (height + 2.0 * rmax) / mean_area + 16.0
-    limit = max_disks if length is None else min(max_disks, length)
+    limit = max_grains if length is None else min(max_grains, length)
     capacity = max(16, int(min(float(limit), estimate)))
     rows = (height + 2.0 * rmax) / cw + 1.0
     nrows = max(1, int(min(rows, float(capacity // ncols + 2))))
@@ -126,7 +126,7 @@ def _run(
         n, status, consumed, rows, state.nrec = kernel.deposit_chunk(
             xs, rs, ties, state.X, state.Y, state.R, state.support, state.events,
             state.link, state.head, state.coltop, n, width, periodic, cw, rmax, height,
-            max_disks, state.rec, state.nrec,
+            max_grains, state.rec, state.nrec,
         )  # fmt: skip
         return n, status, consumed, rows
 
@@ -148,7 +148,7 @@ def _run(
 
     n, stop = run_chunks(
         source, state, kernel, deposit, grow_grid, failure,
-        length=length, limit=limit, max_grains=max_disks, progress=progress,
+        length=length, limit=limit, max_grains=max_grains, progress=progress,
     )  # fmt: skip
     return n, stop, state
 
@@ -181,7 +181,7 @@ def deposit_stream(
     stream: ParticleStream,
     *,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     cell_width: float | None = None,
     progress: Progress | None = None,
 ) -> Packing:
@@ -194,7 +194,7 @@ def deposit_stream(
         boundary) or a box (spheres, `porepack.engines.native.spheres`).
     height : float
         Target height: the first disk whose centre ends above it is the last one.
-    max_disks : int, optional
+    max_grains : int, optional
         Stop after this many disks.
     cell_width : float, optional
         Neighbour-grid cell width (at least the largest diameter, which is the default);
@@ -205,10 +205,10 @@ def deposit_stream(
     strip = stream.domain
     if not isinstance(strip, Strip):
         return deposit_sphere_stream(
-            stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
+            stream, height=height, max_grains=max_grains, cell_width=cell_width, progress=progress
         )
     return _disk_stream(
-        stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
+        stream, height=height, max_grains=max_grains, cell_width=cell_width, progress=progress
     )[0]
 
 
@@ -216,7 +216,7 @@ def record_stream(
     stream: ParticleStream,
     *,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     progress: Progress | None = None,
 ) -> tuple[Packing, Paths]:
     """Deposit a stream as `deposit_stream` does and record the path of every grain.
@@ -235,9 +235,9 @@ def record_stream(
     (True, True)
     """
     if not isinstance(stream.domain, Strip):
-        return record_sphere_stream(stream, height=height, max_disks=max_disks, progress=progress)
+        return record_sphere_stream(stream, height=height, max_grains=max_grains, progress=progress)
     packing, state = _disk_stream(
-        stream, height=height, max_disks=max_disks, cell_width=None, progress=progress,
+        stream, height=height, max_grains=max_grains, cell_width=None, progress=progress,
         record=True,
     )  # fmt: skip
     return packing, _disk_paths(packing, state)
@@ -254,7 +254,7 @@ def _disk_stream(
     stream: ParticleStream,
     *,
     height: float,
-    max_disks: int | None,
+    max_grains: int | None,
     cell_width: float | None,
     progress: Progress | None,
     record: bool = False,
@@ -262,7 +262,7 @@ def _disk_stream(
     strip = stream.domain
     assert isinstance(strip, Strip)
     height = check_positive("height", height)
-    limit = check_max_disks(max_disks)
+    limit = check_max_grains(max_grains)
     psd = stream.psd
     strip.check_width(2.0 * psd.rmax)
     # E[r^2] from 256 quantiles: only sizes the first allocation, needs no quadrature
@@ -274,7 +274,7 @@ def _disk_stream(
         mean_area=mean_area,
         strip=strip,
         height=height,
-        max_disks=limit,
+        max_grains=limit,
         cell_width=cell_width,
         progress=progress,
         record=record,
@@ -290,7 +290,7 @@ def simulate(
     height: float,
     seed: int = 0,
     boundary: str = "periodic",
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     law: str = "weighted-normal",
     dim: int = 2,
 ) -> Packing:
@@ -316,7 +316,7 @@ def simulate(
         height=height,
         seed=seed,
         boundary=boundary,
-        max_disks=max_disks,
+        max_grains=max_grains,
         dim=dim,
     )
 
@@ -334,7 +334,7 @@ def simulate_psd(
     height: float,
     seed: int = 0,
     boundary: str = "periodic",
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     progress: Progress | None = None,
     dim: int = 2,
 ) -> Packing:
@@ -364,7 +364,7 @@ def simulate_psd(
     else:
         domain = Strip(width, boundary)  # type: ignore[arg-type]
     stream = ParticleStream(seed=check_seed(seed), psd=psd, domain=domain)
-    return deposit_stream(stream, height=height, max_disks=max_disks, progress=progress)
+    return deposit_stream(stream, height=height, max_grains=max_grains, progress=progress)
 
 
 def deposit_sequence(
@@ -375,13 +375,13 @@ def deposit_sequence(
     width: float,
     height: float,
     boundary: str = "periodic",
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     cell_width: float | None = None,
     progress: Progress | None = None,
 ) -> Packing:
     """Deposit a given sequence of drop positions ``x`` and radii ``r``.
 
-    Deposition ends at the first disk above ``height``, after ``max_disks`` disks, or when
+    Deposition ends at the first disk above ``height``, after ``max_grains`` disks, or when
     the sequence runs out (``stop == "stream_end"``). ``tie`` (+1 or -1 per disk, +1 by
     default) is the roll direction of a disk that lands exactly on top of another.
 
@@ -393,7 +393,7 @@ def deposit_sequence(
     ('stream_end', [1.0, 1.0])
     """
     return _disk_sequence(
-        x, r, tie, width=width, height=height, boundary=boundary, max_disks=max_disks,
+        x, r, tie, width=width, height=height, boundary=boundary, max_grains=max_grains,
         cell_width=cell_width, progress=progress,
     )[0]  # fmt: skip
 
@@ -406,7 +406,7 @@ def record_sequence(
     width: float,
     height: float,
     boundary: str = "periodic",
-    max_disks: int | None = None,
+    max_grains: int | None = None,
 ) -> tuple[Packing, Paths]:
     """Deposit a given sequence as `deposit_sequence` does and record every grain's path.
 
@@ -418,7 +418,7 @@ def record_sequence(
     ([0, 0, 1], True)
     """
     packing, state = _disk_sequence(
-        x, r, tie, width=width, height=height, boundary=boundary, max_disks=max_disks,
+        x, r, tie, width=width, height=height, boundary=boundary, max_grains=max_grains,
         cell_width=None, progress=None, record=True,
     )  # fmt: skip
     return packing, _disk_paths(packing, state)
@@ -432,14 +432,14 @@ def _disk_sequence(
     width: float,
     height: float,
     boundary: str,
-    max_disks: int | None,
+    max_grains: int | None,
     cell_width: float | None,
     progress: Progress | None,
     record: bool = False,
 ) -> tuple[Packing, _State]:
     strip = Strip(check_positive("width", width), boundary)  # type: ignore[arg-type]
     height = check_positive("height", height)
-    limit = check_max_disks(max_disks)
+    limit = check_max_grains(max_grains)
     xs, rs, ties = check_sequence(x, r, tie, width=strip.width)
     rmax = float(rs.max())
     strip.check_width(2.0 * rmax)
@@ -454,7 +454,7 @@ def _disk_sequence(
         mean_area=math.pi * float(np.mean(rs * rs)),
         strip=strip,
         height=height,
-        max_disks=limit,
+        max_grains=limit,
         cell_width=cell_width,
         progress=progress,
         record=record,

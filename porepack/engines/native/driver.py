@@ -108,7 +108,7 @@ def run_chunks(
         count = CHUNK if length is None else min(CHUNK, length - taken)
         count = min(count, max_grains - n)
         if count <= 0:
-            return n, ("stream_end" if taken == length else "max_disks")
+            return n, ("stream_end" if taken == length else "max_grains")
         chunk = source(taken, count)
         if n + count > state.capacity:
             state.reserve(n, min(limit, max(2 * state.capacity, n + count)))
@@ -124,7 +124,7 @@ def run_chunks(
             progress(n)
         if status == kernel.STATUS_HEIGHT:
             return n, "height"
-        if status == kernel.STATUS_MAX_DISKS:
-            return n, "max_disks"
+        if status == kernel.STATUS_MAX_GRAINS:
+            return n, "max_grains"
         if status < 0:
             raise failure(status, taken - 1, chunk, consumed - 1)

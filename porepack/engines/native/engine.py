@@ -25,10 +25,10 @@ class NativeEngine:
         stream: ParticleStream,
         *,
         height: float,
-        max_disks: int | None = None,
+        max_grains: int | None = None,
     ) -> EngineRun:
         """Deposit ``stream`` on its domain (see `Engine.replay`)."""
         start = time.perf_counter()
-        packing = deposit_stream(stream, height=height, max_disks=max_disks)
+        packing = deposit_stream(stream, height=height, max_grains=max_grains)
         seconds = time.perf_counter() - start
         return EngineRun(engine=self.name, packing=packing, seconds=seconds)

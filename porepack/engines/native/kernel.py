@@ -33,7 +33,7 @@ __all__ = [
     "STATUS_EVENTS",
     "STATUS_GRID",
     "STATUS_HEIGHT",
-    "STATUS_MAX_DISKS",
+    "STATUS_MAX_GRAINS",
     "STATUS_NAN",
     "STATUS_PATHS",
     "deposit_chunk",
@@ -66,7 +66,7 @@ EV_WALL = 3
 
 STATUS_CONTINUE = 0
 STATUS_HEIGHT = 1
-STATUS_MAX_DISKS = 2
+STATUS_MAX_GRAINS = 2
 STATUS_GRID = 3
 STATUS_PATHS = 4
 STATUS_EVENTS = -1
@@ -363,7 +363,7 @@ def deposit_chunk(
     cw: float,
     rmax: float,
     height: float,
-    max_disks: int,
+    max_grains: int,
     rec: np.ndarray,
     nrec: int,
 ) -> tuple[int, int, int, int, int]:
@@ -372,7 +372,7 @@ def deposit_chunk(
     The state arrays ``X, Y, R, support, events, link`` must have room for
     ``n + len(xs)`` disks. Returns ``(n, status, consumed, rows, nrec)``: the new disk
     count, why it returned (`STATUS_CONTINUE` when the chunk is used up, `STATUS_HEIGHT`,
-    `STATUS_MAX_DISKS`, `STATUS_GRID` when particle ``consumed`` comes to rest above the
+    `STATUS_MAX_GRAINS`, `STATUS_GRID` when particle ``consumed`` comes to rest above the
     grid, which must then grow to at least ``rows`` rows before the call is repeated from
     that particle, `STATUS_PATHS` when the record buffer is full at particle ``consumed``,
     which must then grow before the call is repeated from it, or an error
@@ -492,6 +492,6 @@ def deposit_chunk(
         n += 1
         if py > height:
             return n, STATUS_HEIGHT, p + 1, 0, nrec
-        if n >= max_disks:
-            return n, STATUS_MAX_DISKS, p + 1, 0, nrec
+        if n >= max_grains:
+            return n, STATUS_MAX_GRAINS, p + 1, 0, nrec
     return n, STATUS_CONTINUE, xs.shape[0], 0, nrec

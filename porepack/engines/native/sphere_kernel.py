@@ -38,7 +38,7 @@ __all__ = [
     "STATUS_EVENTS",
     "STATUS_GRID",
     "STATUS_HEIGHT",
-    "STATUS_MAX_DISKS",
+    "STATUS_MAX_GRAINS",
     "STATUS_NAN",
     "STATUS_PATHS",
     "deposit_spheres_chunk",
@@ -89,7 +89,7 @@ _EPS = 2.220446049250313e-16
 
 STATUS_CONTINUE = 0
 STATUS_HEIGHT = 1
-STATUS_MAX_DISKS = 2
+STATUS_MAX_GRAINS = 2
 STATUS_GRID = 3
 STATUS_PATHS = 4
 STATUS_EVENTS = -1
@@ -1119,7 +1119,7 @@ def deposit_spheres_chunk(
     class requires; with one size class the second grid stays empty.
 
     Returns ``(n, status, consumed, layers, nrec)`` as the disk kernel does: the new count,
-    why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_DISKS`, `STATUS_GRID`
+    why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_GRAINS`, `STATUS_GRID`
     when particle ``consumed`` rests above the grid of its class, which must grow to
     ``layers`` layers before the call is repeated from that particle, `STATUS_PATHS` when
     the record buffer is full at particle ``consumed``, or an error `STATUS_EVENTS` /
@@ -1380,5 +1380,5 @@ def deposit_spheres_chunk(
         if pz > height:
             return n, STATUS_HEIGHT, p + 1, 0, nrec
         if n >= max_spheres:
-            return n, STATUS_MAX_DISKS, p + 1, 0, nrec
+            return n, STATUS_MAX_GRAINS, p + 1, 0, nrec
     return n, STATUS_CONTINUE, xs.shape[0], 0, nrec

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from porepack.checks import check_max_disks, check_positive, check_sphere_sequence
+from porepack.checks import check_max_grains, check_positive, check_sphere_sequence
 from porepack.domain import Box
 from porepack.engines.native import sphere_kernel as kernel
 from porepack.engines.native.driver import (
@@ -195,7 +195,7 @@ def deposit_sphere_stream(
     stream: ParticleStream,
     *,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     cell_width: float | None = None,
     progress: Progress | None = None,
 ) -> Packing:
@@ -207,7 +207,7 @@ def deposit_sphere_stream(
         The particles over a `porepack.domain.Box`, with a PSD weighted for spheres.
     height : float
         Target height: the first sphere whose centre ends above it is the last one.
-    max_disks : int, optional
+    max_grains : int, optional
         Stop after this many spheres (the name is shared with the disk engine).
     cell_width : float, optional
         Neighbour-grid cell width (at least the largest diameter, the default); it
@@ -216,7 +216,7 @@ def deposit_sphere_stream(
         Called with the number of spheres deposited so far after every block of 4096.
     """
     return _sphere_stream(
-        stream, height=height, max_disks=max_disks, cell_width=cell_width, progress=progress
+        stream, height=height, max_grains=max_grains, cell_width=cell_width, progress=progress
     )[0]
 
 
@@ -224,7 +224,7 @@ def record_sphere_stream(
     stream: ParticleStream,
     *,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     progress: Progress | None = None,
 ) -> tuple[Packing, Paths]:
     """Deposit a stream of spheres as `deposit_sphere_stream` does and record every path.
@@ -233,7 +233,7 @@ def record_sphere_stream(
     each sphere (`porepack.engines.native.paths`).
     """
     packing, state = _sphere_stream(
-        stream, height=height, max_disks=max_disks, cell_width=None, progress=progress,
+        stream, height=height, max_grains=max_grains, cell_width=None, progress=progress,
         record=True,
     )  # fmt: skip
     return packing, _sphere_paths(packing, state)
@@ -250,7 +250,7 @@ def _sphere_stream(
     stream: ParticleStream,
     *,
     height: float,
-    max_disks: int | None,
+    max_grains: int | None,
     cell_width: float | None,
     progress: Progress | None,
     record: bool = False,
@@ -259,7 +259,7 @@ def _sphere_stream(
     if not isinstance(box, Box):
         raise InputError(f"the sphere rule deposits in a box, not on a {box.kind}")
     height = check_positive("height", height)
-    limit = check_max_disks(max_disks)
+    limit = check_max_grains(max_grains)
     psd = stream.psd
     box.check_width(2.0 * psd.rmax)
     # E[r^3] from 256 quantiles: only sizes the first allocation
@@ -288,13 +288,13 @@ def deposit_sphere_sequence(
     *,
     width: float,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
     cell_width: float | None = None,
     progress: Progress | None = None,
 ) -> Packing:
     """Deposit a given sequence of drop points ``(x, y)`` and radii ``r`` in a box.
 
-    Deposition ends at the first sphere above ``height``, after ``max_disks`` spheres, or
+    Deposition ends at the first sphere above ``height``, after ``max_grains`` spheres, or
     when the sequence runs out (``stop == "stream_end"``). ``theta`` (radians, 0 by
     default) is the direction in which a sphere that lands exactly on top of another, or
     on the top of a groove, leaves that balance.
@@ -308,7 +308,7 @@ def deposit_sphere_sequence(
     ('stream_end', [1.0], [[-1, -3, -3]])
     """
     return _sphere_sequence(
-        x, y, r, theta, width=width, height=height, max_disks=max_disks,
+        x, y, r, theta, width=width, height=height, max_grains=max_grains,
         cell_width=cell_width, progress=progress,
     )[0]  # fmt: skip
 
@@ -321,11 +321,11 @@ def record_sphere_sequence(
     *,
     width: float,
     height: float,
-    max_disks: int | None = None,
+    max_grains: int | None = None,
 ) -> tuple[Packing, Paths]:
     """Deposit a given sequence as `deposit_sphere_sequence` does and record every path."""
     packing, state = _sphere_sequence(
-        x, y, r, theta, width=width, height=height, max_disks=max_disks, cell_width=None,
+        x, y, r, theta, width=width, height=height, max_grains=max_grains, cell_width=None,
         progress=None, record=True,
     )  # fmt: skip
     return packing, _sphere_paths(packing, state)
@@ -339,14 +339,14 @@ def _sphere_sequence(
     *,
     width: float,
     height: float,
-    max_disks: int | None,
+    max_grains: int | None,
     cell_width: float | None,
     progress: Progress | None,
     record: bool = False,
 ) -> tuple[Packing, _State]:
     box = Box(check_positive("width", width))
     height = check_positive("height", height)
-    limit = check_max_disks(max_disks)
+    limit = check_max_grains(max_grains)
     xs, ys, rs, ths = check_sphere_sequence(x, y, r, theta, width=box.width)
     rmax = float(rs.max())
     box.check_width(2.0 * rmax)
