@@ -74,16 +74,22 @@ def _dimension_branch(node: ast.AST) -> bool:
             return any(_is_z(s) for s in sides) and any(
                 isinstance(s, ast.Constant) and s.value is None for s in sides
             )
-        if all(isinstance(op, ast.Eq | ast.NotEq | ast.Lt | ast.Gt | ast.LtE | ast.GtE)
-               for op in node.ops):
+        if all(
+            isinstance(op, ast.Eq | ast.NotEq | ast.Lt | ast.Gt | ast.LtE | ast.GtE)
+            for op in node.ops
+        ):
             return any(
                 (isinstance(s, ast.Name) and s.id == "dim")
                 or (isinstance(s, ast.Attribute) and s.attr == "dim")
                 for s in sides
             )
-    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
-        if node.func.id == "isinstance" and len(node.args) == 2:
-            return bool(_names(node.args[1]) & {"Strip", "Box"})
+    if (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Name)
+        and node.func.id == "isinstance"
+        and len(node.args) == 2
+    ):
+        return bool(_names(node.args[1]) & {"Strip", "Box"})
     return False
 
 
@@ -170,8 +176,10 @@ def main(argv: list[str] | None = None) -> int:
     branches, outside, wraps = c["branches"], c["outside"], c["wraps"]
     assert isinstance(branches, list) and isinstance(outside, list) and isinstance(wraps, list)
     per_module = Counter(rel for rel, _ in branches)
-    print(f"dimension branches: {len(branches)} in {len(per_module)} modules "
-          f"({len(outside)} outside the allowed places)")
+    print(
+        f"dimension branches: {len(branches)} in {len(per_module)} modules "
+        f"({len(outside)} outside the allowed places)"
+    )
     wrap_modules = sorted({rel for rel, _ in wraps})
     print(f"wrap / minimum-image arithmetic: {len(wraps)} sites in {wrap_modules}")
     print(f"pair-search modules: {c['searches']}")

@@ -181,7 +181,11 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "reaches above the pack",
     ),
     ("simulate-shallow-pack", fixed([*SIM, "--max-disks", "5"]), "--window Y0,Y1"),
-    ("simulate-max-disks-zero", fixed([*SIM, "--max-disks", "0"]), "--max-grains/--max-disks/--max-spheres: must be >= 1"),
+    (
+        "simulate-max-disks-zero",
+        fixed([*SIM, "--max-disks", "0"]),
+        "--max-grains/--max-disks/--max-spheres: must be >= 1",
+    ),
     ("simulate-seed-negative", fixed([*SIM, "--seed", "-1"]), "--seed: must be >= 0"),
     ("simulate-seed-fraction", fixed([*SIM, "--seed", "1.5"]), "'1.5' is not an integer"),
     ("simulate-law-unknown", fixed([*SIM, "--law", "gamma"]), "invalid choice"),

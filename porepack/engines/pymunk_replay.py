@@ -690,7 +690,8 @@ class PymunkEngine:
                 f"{strip.kind}; use a 3D engine for spheres"
             )
         strip.check_width(2.0 * stream.psd.rmax)
-        return self._run(ReplayInput.of_stream(stream, height=height, max_grains=max_grains), strip)
+        replay = ReplayInput.of_stream(stream, height=height, max_grains=max_grains)
+        return self._run(replay, strip)
 
     def replay_sequence(
         self,

@@ -235,7 +235,9 @@ def record_stream(
     (True, True)
     """
     if not isinstance(stream.domain, Strip):
-        return record_sphere_stream(stream, height=height, max_grains=max_grains, progress=progress)
+        return record_sphere_stream(
+            stream, height=height, max_grains=max_grains, progress=progress
+        )
     packing, state = _disk_stream(
         stream, height=height, max_grains=max_grains, cell_width=None, progress=progress,
         record=True,
