@@ -110,6 +110,12 @@ class Strip:
     #: Dimension of the space the disks live in.
     dim: ClassVar[int] = 2
 
+    #: Names of the coordinate axes, the height last.
+    axes: ClassVar[tuple[str, ...]] = ("x", "y")
+    #: The grain the domain holds, singular and plural.
+    grain: ClassVar[str] = "disk"
+    grains: ClassVar[str] = "disks"
+
     width: float
     boundary: Boundary = "periodic"
 
@@ -221,6 +227,12 @@ class Box:
     kind: ClassVar[str] = "box"
     #: Dimension of the space the spheres live in.
     dim: ClassVar[int] = 3
+
+    #: Names of the coordinate axes, the height last.
+    axes: ClassVar[tuple[str, ...]] = ("x", "y", "z")
+    #: The grain the domain holds, singular and plural.
+    grain: ClassVar[str] = "sphere"
+    grains: ClassVar[str] = "spheres"
 
     width: float
     boundary: Boundary = "periodic"

@@ -149,6 +149,11 @@ class Packing:
         return 2 if self.z is None else 3
 
     @property
+    def centres(self) -> np.ndarray:
+        """Centres as an ``(n, dim)`` array, the height in the last column."""
+        return np.column_stack([self.x, self.y] if self.z is None else [self.x, self.y, self.z])
+
+    @property
     def heights(self) -> np.ndarray:
         """Centre heights above the floor: ``y`` for disks, ``z`` for spheres."""
         return self.y if self.z is None else self.z
