@@ -54,22 +54,30 @@ def test_analyze_reports_permeability_in_the_packs_length_unit() -> None:
     permeability (the image is the same, only the voxel size differs).
 
     Guards against: ``FlowAnalysis.permeability`` returning the direct solve's voxel-unit
-    ``k`` (``* self.voxels.voxel_size**2`` dropped, porepack/flow/analysis.py) -- k/a^2 comes
-    out 64 times Zick & Homsy's; and ``analyze`` passing voxel size 1 to
-    ``network_permeability`` -- the ratio comes out 1, not 9.
+    ``k`` (porepack/flow/analysis.py:165, ``res.permeability * self.voxels.voxel_size**2``
+    -> ``res.permeability``): "assert 2.7737354676483155 == 0.04207001291549396 +- 0.004207"
+    (64 times); and ``analyze`` giving the network voxel size 1 (analysis.py:288,
+    ``network_permeability(image, h, axes)`` -> ``(image, 1.0, axes)``): "assert 1.0 ==
+    9.0 +- 9.0e-09".
     """
     pytest.importorskip("lbmpy")
     pytest.importorskip("porespy")
     pytest.importorskip("openpnm")
     from porepack.flow.analysis import AnalysisConfig, analyze
     from porepack.flow.cubic import zick_homsy_permeability
+    from porepack.flow.lbm import LBMSettings
 
     small, a = simple_cubic_slab(2.0)
-    cfg = AnalysisConfig(voxel_size=2.0 / 16, window=(1.0, 2.0), directions="x", structure=False)
+    # a loose stop (400 steps, not 800) moves k by 1e-5 of itself
+    lbm = LBMSettings(tol=1e-3, check_every=100)
+    cfg = AnalysisConfig(
+        voxel_size=2.0 / 16, window=(1.0, 2.0), directions="x", structure=False, lbm=lbm
+    )
     an = analyze(small, cfg)
     assert an.voxels.voxel_size == 0.125 and an.voxels.image.shape == (16, 16, 8)
     row = an.rows()[0]
-    # 16 voxels a period: within 10% (test_flow.py, docs/benchmarks.md: 3% here)
+    assert row["lbm_converged"]
+    # 16 voxels a period: within 10% (as in test_flow.py; 3% off, measured)
     assert row["k_lbm"] / a**2 == pytest.approx(zick_homsy_permeability(0.343), rel=0.10)
     assert row["k_lbm_over_r2"] == pytest.approx(row["k_lbm"] / a**2, rel=1e-12)
     large, _ = simple_cubic_slab(6.0)
@@ -88,7 +96,9 @@ def test_analyze_reports_permeability_in_the_packs_length_unit() -> None:
 # ---------------------------------------------- 2. the network along x and y, not cubic
 
 
-def porous_image(shape: tuple[int, int, int], seed: int, n: int = 20, r: float = 3.0):
+def porous_image(
+    shape: tuple[int, int, int], seed: int, n: int = 20, r: float = 3.0
+) -> np.ndarray:
     """Pore space among ``n`` overlapping balls of radius ``r`` voxels at seeded random
     centres, with solid layers at both z faces."""
     rng = np.random.default_rng(seed)
@@ -104,14 +114,17 @@ def porous_image(shape: tuple[int, int, int], seed: int, n: int = 20, r: float =
 def test_network_permeability_along_x_and_y_of_an_image_that_is_not_cubic() -> None:
     """A 32 x 16 x 10 image: ``k_x`` of the image is ``k_y`` of its x/y transpose and the
     other way round, and two copies stacked in z (separated by their solid faces, so the
-    network is two disjoint copies) have the same ``k_x`` and ``k_y``. (For this image the
-    segmentation is the same under the transpose, to rounding; other images differ by a
-    few percent where the watershed breaks ties in raster order.)
+    network is two disjoint copies) have the same ``k_x`` and ``k_y``. (For this image,
+    seed 2, the segmentation is the same under the transpose, to rounding; of seeds 0-5,
+    three are exact and three differ by up to 3%, where the watershed breaks ties in
+    raster order.)
 
-    Guards against: the flow length taken along x for every axis (``length =
-    pore.shape[axis] * voxel_size`` -> ``pore.shape[0] * ...``, porepack/flow/network.py)
-    -- the transposed ``k_y`` comes out half; and the cross-section taken normal to z
-    (``if i != axis`` -> ``if i != 2``) -- the stacked image's ``k`` comes out doubled.
+    Guards against: the flow length taken along x for every axis
+    (porepack/flow/network.py:168, ``pore.shape[axis] * voxel_size`` -> ``pore.shape[0] *
+    voxel_size``): "assert 0.002783458665135749 == 0.005566917330271498 +- 5.6e-12" (the
+    transposed ``k_y`` half); and the cross-section taken normal to z for every axis
+    (network.py:169, ``if i != axis`` -> ``if i != 2``): "assert 0.003479323331419687 ==
+    0.0017396616657098431 +- 1.7e-12" (the stacked image's ``k`` doubled).
     """
     pytest.importorskip("porespy")
     pytest.importorskip("openpnm")
@@ -138,15 +151,17 @@ def test_a_tie_between_two_spheres_goes_to_the_lower_index(c: float) -> None:
     ``C`` and ``D`` touching both at ``y = c +- sqrt(3)``. Dropped at ``(c, c)`` a unit
     sphere meets A and B at exactly the same height, ``1 + sqrt(3)``, at the top of their
     groove (a balance), with ``theta = 0`` along the groove's axis, so neither side is
-    preferred. The tie goes to the lower index (docs/method.md): the groove runs from the
-    lower-indexed of A and B to the other, and the balance is left to the left of that
+    preferred. An exact tie in a fall goes to the lower index (the kernel's rule, as
+    docs/method.md states it for arcs): the groove runs from the lower-indexed of A and B
+    to the other, and the balance is left to the left of that
     axis (``e2 = e_z x u``). With A first that is towards C: the sphere rests in the
     tetrahedral pocket of A, B, C at ``(c, c + 1/sqrt(3), 1 + 2 sqrt(2/3))``; with B first
     it rests on A, B, D, mirrored.
 
-    Guards against: the fall keeping the higher index on an exact tie (``j < bj`` -> ``j
-    > bj`` in ``fall``, porepack/engines/native/sphere_kernel.py) -- the supports come out
-    [0, 1, 3] and [0, 1, 2], the pockets swapped.
+    Guards against: the fall keeping the higher index on an exact tie
+    (porepack/engines/native/sphere_kernel.py:391 in ``fall``, ``zc == best and j < bj``
+    -> ``j > bj``; also ``(zc > best or ...)`` -> ``zc >= best``): "assert [0, 1, 3] ==
+    [0, 1, 2]" (the pockets swapped).
     """
     L, s3 = 20.0, math.sqrt(3.0)
     y = [c, c, c + s3, c - s3, c]
@@ -173,8 +188,9 @@ def test_the_start_height_of_a_replay_is_the_first_contact_and_never_below_the_f
     1)``; across the seam the same.
 
     Guards against: ``SphereIndex.start_height`` returning the highest sphere contact
-    without ``max(r, ...)`` (porepack/engines/sphere_index.py) -- the start comes out 1.33,
-    the large sphere sunk 1.67 into the floor.
+    even below the floor (porepack/engines/sphere_index.py:105, ``return max(r,
+    float(np.max(...)))`` -> ``return float(np.max(...))``): "assert 1.330662386291806 ==
+    3.0" (the large sphere released 1.67 into the floor).
     """
     index = SphereIndex(width=10.0, rmax=3.0)
     index.setup_columns()
@@ -202,12 +218,14 @@ def test_bullet_uses_the_rest_threshold_of_its_settle_mode() -> None:
     one more ``dt``); a threshold of 0.01 radii lets it land on the floor (``z = 1``).
 
     Guards against: the collective mode judging the new sphere by the frozen threshold
-    (``limit = (cfg.rest_move if cfg.settle == "frozen" else cfg.pack_rest_move) * r`` ->
-    ``limit = cfg.rest_move * r``, porepack/engines/bullet_replay.py) -- the collective
-    runs come out at the frozen ones' heights.
+    (porepack/engines/bullet_replay.py:312, ``limit = (cfg.rest_move if cfg.settle ==
+    "frozen" else cfg.pack_rest_move) * r`` -> ``limit = cfg.rest_move * r``): "assert
+    0.9999899999999999 > 4.4" for ``rest_height('collective', 0.01, 100.0)``; and the
+    frozen mode judged by the collective one (-> ``limit = cfg.pack_rest_move * r``):
+    "assert 4.4 <= 0.9999899999999999" for ``rest_height('frozen', 100.0, 0.01)``.
     """
     pytest.importorskip("pybullet")
-    from porepack.engines.bullet_replay import BulletConfig, BulletEngine
+    from porepack.engines.bullet_replay import BulletConfig, BulletEngine, UnsettledSphereWarning
 
     def rest_height(settle: str, rest_move: float, pack_rest_move: float) -> float:
         cfg = BulletConfig(
@@ -217,7 +235,7 @@ def test_bullet_uses_the_rest_threshold_of_its_settle_mode() -> None:
             start_gap=4.0,
         )
         with warnings.catch_warnings():
-            warnings.simplefilter("error")  # the sphere must settle, not time out
+            warnings.simplefilter("error", UnsettledSphereWarning)  # settled, not timed out
             run = BulletEngine(cfg).replay_sequence(
                 np.array([6.0]), np.array([6.0]), np.array([1.0]), width=12.0, height=20.0
             )
@@ -242,9 +260,11 @@ def test_mu_dependence_interval_against_the_student_t_formula_by_hand() -> None:
     so the two-sided quantile of level ``q`` is ``q sqrt(2 / (1 - q^2))`` and the p-value
     of ``t`` is ``1 - |t| / sqrt(2 + t^2)``.
 
-    Guards against: the t quantile taken with ``n - 1`` degrees of freedom instead of
-    ``n - 2`` (``mu.size - 2`` -> ``mu.size - 1`` in ``mu_dependence``,
-    porepack/study/fit.py) -- the 95% half-width comes out 0.79 instead of 1.14.
+    Guards against: the t quantile taken with ``n - 1`` degrees of freedom
+    (porepack/study/fit.py:220, ``mu.size - 2`` -> ``mu.size - 1``): "[0.0580038515...,
+    1.7419961484597026] == approx([-0.2383749100790279, 2.038374910079028])" (half-width
+    0.84, not 1.14); and the one-sided quantile (``0.5 + level / 2.0`` -> ``level``):
+    "[0.12744443224894408, 1.672555567751056] == approx(...)".
     """
     mu = np.array([1.0, 2.0, 3.0, 4.0])
     res = np.array([0.0, 1.0, 1.0, 3.0])
@@ -270,9 +290,11 @@ def test_a_recorded_fall_longer_than_half_the_box_is_its_drop_in_z() -> None:
     the box side, straight down, so its path is one fall of that length, whose points lie
     on the vertical below the drop point.
 
-    Guards against: ``Paths`` taking the minimum image in z as well (``: self.dim - 1`` ->
-    ``: self.dim`` in ``Paths._delta``, porepack/engines/native/paths.py) -- the fall
-    comes out ``8 - 4.63 = 3.37`` long, going up.
+    Guards against: ``Paths._delta`` taking the minimum image in z as well
+    (porepack/engines/native/paths.py:104, ``d[..., : self.dim - 1] = axes - self.width *
+    np.round(axes / self.width)`` -> ``d = d - self.width * np.round(d / self.width)``):
+    "assert 3.3670068381445475 == 4.6329931618554525 +- 4.6e-12" (the fall wrapped to
+    ``8 - 4.63``, going up).
     """
     L = 8.0
     rad = 2.0 / math.sqrt(3.0)
@@ -308,9 +330,9 @@ def test_a_disk_film_draws_the_grain_in_flight_at_its_path_position() -> None:
     ``i = floor(t)`` in flight, ``(t - i)`` of its path's length along it. The centroid of
     the pixels painted fully in the flight colour is that path position, to half a pixel.
 
-    Guards against: frame ``k`` drawn at ``t = k / fps`` (``t = (k + 1) / settings.fps``
-    -> ``t = k / settings.fps`` in ``porepack/viz/film.py``) -- every frame's grain is
-    drawn one fifth of a path back.
+    Guards against: frame ``k`` drawn at ``t = k / fps`` (porepack/viz/film.py:281, ``t =
+    (k + 1) / settings.fps`` -> ``t = k / settings.fps``): "AssertionError: (0, array([5.,
+    2.]), array([5. , 1.8]))" (frame 0 shows grain 0 at its drop point, not 0.2 down).
     """
     pytest.importorskip("matplotlib")
     from porepack.engines.native.deposit import record_sequence
@@ -337,13 +359,14 @@ def test_a_disk_film_draws_the_grain_in_flight_at_its_path_position() -> None:
 
 
 def test_a_sphere_film_draws_the_sphere_in_flight_at_its_path_position(monkeypatch) -> None:
-    """Three unit spheres (two on the floor, the third lands on one and rolls off into
-    their groove) at 1 grain per second and 4 fps: the sphere added in flight in frame
+    """Three unit spheres (two touching on the floor, the third lands on the first and
+    rolls) at 1 grain per second and 4 fps: the sphere added in flight in frame
     ``k`` is centred at its path position at ``t = (k + 1) / 4``.
 
-    Guards against: the in-flight sphere placed at ``t = k / fps`` (``u = (k + 1) /
-    settings.fps * settings.speed - rest`` -> ``u = k / settings.fps * ...`` in
-    porepack/viz/film3d.py) -- it is drawn a quarter of a path back.
+    Guards against: the in-flight sphere placed at ``t = k / fps``
+    (porepack/viz/film3d.py:102, ``u = (k + 1) / settings.fps * settings.speed - rest`` ->
+    ``u = k / settings.fps * settings.speed - rest``): "AssertionError: 0 / assert
+    array([4., 5., 2.]) == approx([4.0, 5.0, 1.75])" (frame 0 at the drop point).
     """
     pv = pytest.importorskip("pyvista")
     from porepack.viz.film import FilmSettings
@@ -356,7 +379,7 @@ def test_a_sphere_film_draws_the_sphere_in_flight_at_its_path_position(monkeypat
     drawn: list[np.ndarray] = []
     sphere = pv.Sphere
 
-    def spy(*args, **kwargs):
+    def spy(*args: object, **kwargs: object) -> object:
         if "center" in kwargs:
             drawn.append(np.array(kwargs["center"], dtype=float))
         return sphere(*args, **kwargs)
