@@ -9,7 +9,7 @@ other processes only ever add time).
 
 ``--phases`` also times the pieces of the command, each the best of ``--repeat`` fresh
 processes: the interpreter alone, the imports of the command line, loading the compiled
-kernel from numba's cache (the sweep's warm-up, ``porepack.cli.study._warm_up``), and the
+kernel from numba's cache (the sweep's warm-up, ``porepack.cli.sweep.warm_up``), and the
 235 scenes on one core, with the kernel alone (the same particles through
 `porepack.deposit_sequence`) and the PSD set-up (what a second pass over the same scenes
 saves: the inverse-CDF tables are cached).
@@ -50,13 +50,13 @@ from porepack.study.bench import paper_sweep_seconds, simulate_seconds
 #: Python code run in a fresh process; prints "name seconds" lines for the scene phases.
 _SCENES = """
 import time
-from porepack.cli.study import _warm_up
+from porepack.cli.sweep import warm_up
 from porepack.engines.native.deposit import deposit_sequence
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.sweep import PAPER, run_scene
 
-_warm_up()
+warm_up()
 scenes = PAPER.scenes()
 start = time.process_time()
 results = [run_scene(scene) for scene in scenes]
@@ -79,14 +79,14 @@ print("kernel", time.process_time() - start)
 #: The scene phases of the paper study of spheres, as `_SCENES` for disks.
 _SCENES_3D = """
 import time
-from porepack.cli.study import _warm_up
+from porepack.cli.sweep import warm_up
 from porepack.engines.native.deposit import deposit_stream
 from porepack.measure import default_window, porosity
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.sweep import PAPER_3D, run_scene
 
-_warm_up(3)
+warm_up(3)
 scenes = PAPER_3D.scenes()
 start = time.process_time()
 results = [run_scene(scene) for scene in scenes]
@@ -109,8 +109,8 @@ print("window", time.process_time() - start)
 """
 
 _WARM_UP = (
-    "import time; t = time.perf_counter(); import porepack.cli.study as s; "
-    "t1 = time.perf_counter(); s._warm_up(); print(time.perf_counter() - t1)"
+    "import time; t = time.perf_counter(); import porepack.cli.sweep as s; "
+    "t1 = time.perf_counter(); s.warm_up(); print(time.perf_counter() - t1)"
 )
 
 
@@ -130,7 +130,7 @@ def phases(repeat: int, dim: int = 2) -> list[tuple[str, float]]:
     """Best-of-``repeat`` seconds of the pieces of the paper sweep (see the module doc)."""
     start = min(_wall(["-c", "pass"]) for _ in range(repeat))
     imports = min(_wall(["-c", "import porepack.cli.app"]) for _ in range(repeat)) - start
-    warm_up = _WARM_UP.replace("s._warm_up()", f"s._warm_up({dim})")
+    warm_up = _WARM_UP.replace("s.warm_up()", f"s._warm_up({dim})")
     warm = min(float(_output(warm_up)) for _ in range(repeat))
     best: dict[str, float] = {}
     for _ in range(repeat):

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from porepack.cli.study import _fit_table
+from porepack.cli.fit import fit_table
 from porepack.study.fit import (
     NOTE_COEFFICIENTS,
     compare_with_note,
@@ -175,7 +175,7 @@ def test_fit_study_record_and_table():
     assert (fit["a"], fit["b"], fit["c"]) == pytest.approx((A, B, C), abs=1e-4)
     assert result["scenes"] == 25 and result["combinations"] == 25
     # the table's coefficient rows print the fit's a, b, c and the note's, in that order
-    table = _fit_table(result).translate(str.maketrans("[],", "   ")).splitlines()
+    table = fit_table(result).translate(str.maketrans("[],", "   ")).splitlines()
     lines = {line.split()[0]: line.split() for line in table if line}
     for name, ours, note in zip("abc", (A, B, C), NOTE_COEFFICIENTS, strict=True):
         assert float(lines[name][1]) == pytest.approx(ours, abs=1e-5), name

@@ -30,9 +30,11 @@ from porepack.cli.common import (
     add_common_options,
 )
 from porepack.cli.export import add_export
+from porepack.cli.fit import add_fit
+from porepack.cli.plot import add_plot
 from porepack.cli.simulate import add_simulate
 from porepack.cli.stress import add_stress
-from porepack.cli.study import add_fit, add_plot, add_sweep
+from porepack.cli.sweep import add_sweep
 from porepack.cli.validate import add_validate
 from porepack.errors import InputError
 
