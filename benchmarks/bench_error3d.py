@@ -1,6 +1,6 @@
 """The statistical error of bulk porosity against the box size, for spheres.
 
-Runs `porepack.study.error3d.error` (30 seeds per box, s = 0, 0.2, 0.4, sides 8 to 24 and
+Runs `benchmarks.error3d.error` (30 seeds per box, s = 0, 0.2, 0.4, sides 8 to 24 and
 heights 16 to 32 mean diameters) and writes ``error3d.csv``, ``error3d.json`` (with the
 command, the machine and the versions) and ``error3d.png`` (the standard deviation against
 the window volume with the fitted power laws) into ``--out``, then prints the tables of
@@ -21,11 +21,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from porepack.cli.bench import markdown_table
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.error3d import error
+from benchmarks.harness import machine, markdown_table
 from porepack.io.jsonfiles import write_json
 from porepack.io.tables import write_csv
-from porepack.study.bench import machine
-from porepack.study.error3d import error
 
 
 def draw(rows: list[dict[str, Any]], fits: dict[str, Any], path: Path) -> Path:

@@ -16,9 +16,13 @@ Run::
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from porepack.flow.cubic import cubic_cell, zick_homsy_permeability
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.cubic import cubic_cell, zick_homsy_permeability
 from porepack.flow.lbm import LBMSettings, periodic_permeability
 from porepack.io.tables import write_csv
 

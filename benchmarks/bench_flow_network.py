@@ -13,10 +13,15 @@ Run::
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 import numpy as np
 
-from porepack.flow.cubic import cubic_cell, zick_homsy_permeability
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.cubic import cubic_cell, zick_homsy_permeability
 from porepack.flow.network import network_permeability
 
 

@@ -18,13 +18,18 @@ import argparse
 import json
 import os
 import platform
+import sys
+from pathlib import Path
 
 import numpy as np
 
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
 import porepack
+from benchmarks.harness import kernel_seconds, machine, working_bytes
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
-from porepack.study.bench import kernel_seconds, machine, working_bytes
 
 
 def main() -> None:

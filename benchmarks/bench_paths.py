@@ -38,13 +38,16 @@ from types import ModuleType
 
 import numpy as np
 
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
 import porepack
+from benchmarks.harness import machine
 from porepack.domain import Box, Strip
 from porepack.engines.native import kernel, sphere_kernel, spheres
 from porepack.engines.native.deposit import _State, deposit_stream, record_stream
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
-from porepack.study.bench import machine
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The last commit before the kernels recorded paths.

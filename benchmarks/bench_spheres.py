@@ -1,11 +1,11 @@
 """Spheres per second and working memory of the sphere deposition kernel.
 
 Reports, for each sigma/mu and number of spheres, in the periodic box of
-``porepack.study.bench.SPHERE_BOX`` (mu = 1, weighted-normal radii with the 3D weight):
+``benchmarks.harness.SPHERE_BOX`` (mu = 1, weighted-normal radii with the 3D weight):
 the kernel's throughput (compilation excluded by a warm-up call), the time per sphere
 relative to the smallest size, events per sphere and the peak working memory of a whole
-deposition beyond its output arrays (tracemalloc). ``porepack bench native3d`` measures
-the same as part of the benchmark study.
+deposition beyond its output arrays (tracemalloc). ``python benchmarks/bench_study.py
+native3d`` measures the same as part of the benchmark study.
 
 Run::
 
@@ -17,12 +17,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+from pathlib import Path
 
-from porepack.study.bench import (
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.harness import (
     SPHERE_BOX,
-    _sphere_stream,
     machine,
     sphere_kernel_seconds,
+    sphere_stream,
     working_bytes,
 )
 
@@ -46,7 +51,7 @@ def main() -> None:
     print("|---:|---:|---:|---:|---:|---:|---:|---:|")
     rows = []
     for s in args.s:
-        stream = _sphere_stream(s)
+        stream = sphere_stream(s)
         x, y, r, theta = stream.take(0, max(args.sizes))
         sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX)
         base = None

@@ -15,9 +15,10 @@ kernel from numba's cache (the sweep's warm-up, ``porepack.cli.sweep.warm_up``),
 saves: the inverse-CDF tables are cached).
 
 ``--first-run`` also times the first ``porepack simulate`` after a fresh install (an
-empty numba cache) and the next one, as ``porepack bench first-run`` does. ``--pythonpath
-DIR`` runs the timed commands on another source tree (for example ``git archive`` of an
-older commit unpacked into DIR), for before-and-after figures in the same minutes.
+empty numba cache) and the next one, as ``python benchmarks/bench_study.py first-run``
+does. ``--pythonpath DIR`` runs the timed commands on another source tree (for example
+``git archive`` of an older commit unpacked into DIR), for before-and-after figures in the
+same minutes.
 
 ``--dim 3`` times the paper study of spheres instead (``porepack sweep --preset paper
 --dim 3``, 235 boxes); its ``--phases`` split the scenes into the deposition (the stream
@@ -45,7 +46,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from porepack.study.bench import paper_sweep_seconds, simulate_seconds
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.harness import paper_sweep_seconds, simulate_seconds
 
 #: Python code run in a fresh process; prints "name seconds" lines for the scene phases.
 _SCENES = """

@@ -456,17 +456,6 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         with_file("results.csv", CSV4, lambda tmp: ["plot", str(tmp), "--profile-s", "a,b"]),
         "cannot read --profile-s values",
     ),
-    # bench
-    (
-        "bench-unknown-part",
-        lambda tmp: ["bench", "gpu", "--out", out_of(tmp)],
-        "invalid choice: 'gpu'",
-    ),
-    (
-        "bench-size-unknown",
-        lambda tmp: ["bench", "native", "--size", "huge", "--out", out_of(tmp)],
-        "invalid choice: 'huge'",
-    ),
     # validate
     (
         "validate-engine-unknown",

@@ -1,11 +1,12 @@
-"""The speed parts of ``porepack bench``: the first run after a fresh install."""
+"""The speed parts of the benchmark study: the first run after a fresh install."""
 
 from __future__ import annotations
 
 import pytest
 
-from porepack.study.bench import FIRST_RUN_ARGS, PARTS, run_part
-from porepack.viz.bench import plot_result
+from benchmarks.figures import plot_result
+from benchmarks.harness import FIRST_RUN_ARGS
+from benchmarks.parts import PARTS, run_part
 
 #: What the first simulate must compile, each exactly once: the kernel and its helpers
 #: (the scalar ones inline; the grid grows outside the kernel) and the envelope of the

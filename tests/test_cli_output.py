@@ -78,7 +78,6 @@ COMMANDS: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         ],
         "kozeny_carman",
     ),
-    "bench": (lambda t: ["bench", "polygon", "--out", str(t / "b")], "polygon"),
     "animate": (
         lambda t: [
             "animate",
@@ -124,7 +123,7 @@ def test_every_command_is_covered():
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_json_prints_one_json_document(name, tmp_path, capsys):
-    if name in ("bench", "validate"):
+    if name == "validate":
         pytest.importorskip("shapely")
     if name == "analyze":
         pytest.importorskip("porespy")

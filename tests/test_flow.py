@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 
+from benchmarks.cubic import ZICK_HOMSY, cubic_cell, zick_homsy_permeability
 from porepack.errors import InputError
 from porepack.flow.connectivity import check_open, is_open
-from porepack.flow.cubic import ZICK_HOMSY, cubic_cell, zick_homsy_permeability
 from porepack.flow.geometry import (
     kozeny_carman,
     packing_specific_surface,

@@ -1,4 +1,4 @@
-"""The sphere parts of ``porepack bench``: native3d, cells3d, first-run3d (at quick size)."""
+"""The sphere parts of the benchmark study: native3d, cells3d, first-run3d (quick size)."""
 
 from __future__ import annotations
 
@@ -7,18 +7,11 @@ import json
 import numpy as np
 import pytest
 
-from porepack.cli.app import main
+from benchmarks.bench_study import main
+from benchmarks.figures import plot_result
+from benchmarks.harness import SPHERE_BOX, sphere_kernel_seconds, sphere_stream, working_bytes
+from benchmarks.parts import CELL_FACTORS, PARTS, run_part
 from porepack.engines.native.spheres import deposit_sphere_stream
-from porepack.study.bench import (
-    CELL_FACTORS,
-    PARTS,
-    SPHERE_BOX,
-    _sphere_stream,
-    run_part,
-    sphere_kernel_seconds,
-    working_bytes,
-)
-from porepack.viz.bench import plot_result
 
 
 def test_the_sphere_parts_are_parts():
@@ -28,7 +21,7 @@ def test_the_sphere_parts_are_parts():
 def test_the_timed_deposition_is_the_streams_deposition():
     # the benchmark times the deposition of the stream's particles as a sequence (no
     # sampling); it must be the stream's deposition
-    stream = _sphere_stream(0.4)
+    stream = sphere_stream(0.4)
     x, y, r, theta = stream.take(0, 3000)
     _, events, xyz = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX)
     p = deposit_sphere_stream(stream, height=1e15, max_grains=3000)
@@ -40,12 +33,12 @@ def test_working_bytes_counts_the_sphere_outputs():
     # x, y, z, r (float64), support (3 x int32), events (int32): 48 bytes a sphere are
     # outputs; the kernel's state (the same arrays plus link, and the grid) is working
     # memory, so it is at least the 52 bytes of its per-sphere arrays
-    extra = working_bytes(_sphere_stream(0.0), 20_000)
+    extra = working_bytes(sphere_stream(0.0), 20_000)
     assert 52 <= extra < 200
 
 
 def test_bench_native3d_writes_its_table(tmp_path, capsys):
-    assert main(["bench", "native3d", "--size", "quick", "--out", str(tmp_path),
+    assert main(["native3d", "--size", "quick", "--out", str(tmp_path),
                  "--no-progress"]) == 0  # fmt: skip
     out = capsys.readouterr().out
     assert "## native3d (quick)" in out and "| s | spheres |" in out

@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 import porepack
+from benchmarks.error3d import fit_power_laws, needed_domain
 from porepack.cli import app as cli
 from porepack.measure import default_window, porosity
-from porepack.study.error3d import fit_power_laws, needed_domain
 from porepack.study.fit import EQUAL_SPHERES_FRACTION, fit_study, sphere_summary
 from porepack.study.store import STORE_NAME, ResultStore
 from porepack.study.sweep import PAPER, PAPER_3D, SweepConfig, preset, run_scene
@@ -251,7 +251,7 @@ def test_fit_reads_the_dim_of_a_results_csv(study: Path, tmp_path: Path) -> None
 def test_the_error_study_is_dimension_aware() -> None:
     """The same function measures disks on strips and spheres in boxes: each row's window
     size is thickness x side^(dim-1), and the particles are those of `simulate`."""
-    from porepack.study.error3d import spread_against_size
+    from benchmarks.error3d import spread_against_size
 
     for dim, side in ((2, 25.0), (3, 8.0)):
         (row,) = spread_against_size(

@@ -1,10 +1,10 @@
-"""The figures of an engine cross-check campaign (`porepack.viz.campaign`)."""
+"""The figures of an engine cross-check campaign (`benchmarks.campaign_figures`)."""
 
 from __future__ import annotations
 
 import pytest
 
-from porepack.viz.campaign import plot_campaign
+from benchmarks.campaign_figures import plot_campaign
 
 
 def _block(name: str, s: float, mean: float, ci: float | None) -> dict[str, object]:

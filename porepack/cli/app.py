@@ -20,7 +20,6 @@ from collections.abc import Callable, Sequence
 
 from porepack.cli.analyze import add_analyze
 from porepack.cli.animate import add_animate
-from porepack.cli.bench import add_bench
 from porepack.cli.common import (
     EXIT_ERROR,
     EXIT_INPUT,
@@ -49,7 +48,6 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[Parser]], None], ...] = 
     add_sweep,
     add_fit,
     add_plot,
-    add_bench,
     add_stress,
     add_validate,
     add_export,

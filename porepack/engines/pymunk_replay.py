@@ -107,8 +107,8 @@ class PymunkConfig(ReplayConfig):
     dt : float
         Time between two rest checks; it is split into ``substeps`` pymunk steps. The
         default 0.2 is on the Pareto front of time per disk against porosity difference to
-        the rule (``porepack bench engine --size full``: dt 0.1 took 911 us a disk for a
-        mean difference of -0.00145, dt 0.2 took 417 us for -0.00115).
+        the rule (``python benchmarks/bench_study.py engine --size full``: dt 0.1 took
+        911 us a disk for a mean difference of -0.00145, dt 0.2 took 417 us for -0.00115).
     substeps : int or None
         pymunk steps per ``dt``; None (default) takes the settle mode's value of
         `SOLVER_DEFAULTS` (2 frozen, 8 collective).

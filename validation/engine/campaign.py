@@ -19,17 +19,20 @@ from __future__ import annotations
 
 import argparse
 import csv
+import sys
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository root: benchmarks
+
 from tqdm import tqdm
 
+from benchmarks.campaign_figures import plot_campaign
 from porepack.engines.pymunk_replay import PymunkConfig, PymunkEngine
 from porepack.io.packfiles import write_json
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 from porepack.study.compare import aggregate, compare_seed
-from porepack.viz.campaign import plot_campaign
 
 HERE = Path(__file__).resolve().parent
 MU = 30.0

@@ -42,6 +42,9 @@ import time
 from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository root: benchmarks
+
+from benchmarks.campaign_figures import plot_campaign
 from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine
 from porepack.engines.mujoco_replay import MujocoConfig, MujocoEngine
@@ -51,7 +54,6 @@ from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 from porepack.study.compare import SeedComparison, aggregate, compare_seed
 from porepack.study.executors import LocalExecutor
-from porepack.viz.campaign import plot_campaign
 
 HERE = Path(__file__).resolve().parent
 #: engine name -> (engine class, config class, its label in figures, default output folder)

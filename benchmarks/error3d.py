@@ -9,7 +9,7 @@ diameters (an area in 2D, a volume in 3D; slope -1/2 when parts of the window a 
 diameters apart are independent), and `needed_domain` inverts the fit: the domain that
 reaches a target error at a given height, with its cost.
 
-`error` is the benchmark part for spheres (``porepack.study.bench.BenchResult``, sizes
+`error` is the benchmark part for spheres (`benchmarks.harness.BenchResult`, sizes
 ``"quick"`` and ``"full"``); ``benchmarks/bench_error3d.py`` runs it and writes the table
 of ``docs/benchmarks.md``, section "Spheres (3D)".
 """
@@ -23,10 +23,10 @@ from typing import Any
 
 import numpy as np
 
+from benchmarks.harness import BenchResult
 from porepack.checks import check_integer
 from porepack.errors import InputError
 from porepack.measure import default_window, porosity
-from porepack.study.bench import BenchResult
 
 __all__ = [
     "S_VALUES_3D",
@@ -73,7 +73,7 @@ def spread_against_size(
         One row per (s, side, height): the porosity's mean and std, the window's
         thickness (in d) and size (d^2 or d^3), the particles and seconds per pack.
     """
-    from porepack.engines.native.deposit import simulate
+    from porepack import simulate
 
     seeds = check_integer("seeds", seeds, low=2)
     d = 2.0 * mu

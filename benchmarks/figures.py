@@ -1,4 +1,5 @@
-"""Figures of the benchmark study: run time against error, log-log, Pareto fronts marked."""
+"""Figures of the benchmark study (`benchmarks.parts`): run time against error, log-log,
+Pareto fronts marked."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from porepack.study.bench import BenchResult
+from benchmarks.harness import BenchResult
 from porepack.viz.pack import new_figure, save_figure
 
 __all__ = ["plot_result"]

@@ -1,26 +1,46 @@
-"""``porepack bench``: rerun a part of the benchmark study, print, write CSV/JSON/plots."""
+"""Rerun a part of the benchmark study: print its table, write CSV, JSON and a figure.
+
+The parts are `benchmarks.parts.PARTS` (native kernel, domain size, window, engine,
+polygons, sweep, first run; the sphere kernel: native3d, cells3d, first-run3d). ``quick``
+takes about a minute a part, ``full`` gives the numbers in ``docs/benchmarks.md``. Writes
+``PART.csv``, ``PART.json`` (with the command, the machine and the versions) and
+``PART.png`` into ``--out``. This was ``porepack bench`` before the harness left the
+installed package.
+
+Run from the repository root::
+
+    python benchmarks/bench_study.py native --out /tmp/bench
+    python benchmarks/bench_study.py all --size full --out docs/benchmarks
+"""
 
 from __future__ import annotations
 
 import argparse
 import shlex
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import porepack.cli.common as common
+from benchmarks.figures import plot_result
+from benchmarks.harness import SIZES, machine, markdown_table
+from benchmarks.parts import PARTS, run_part
+from porepack.io.jsonfiles import dumps, write_json
+from porepack.io.tables import write_csv
 
-__all__ = ["add_bench", "cmd_bench", "markdown_table"]
+__all__ = ["build_parser", "main"]
+
+#: How the command is named in the records it writes.
+COMMAND = "python benchmarks/bench_study.py"
 
 
-def add_bench(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    """Declare ``porepack bench``."""
-    from porepack.study.bench import PARTS, SIZES
-
-    p = subparsers.add_parser(
-        "bench",
-        help="measure run time against error (native kernel, domain size, window, engine, "
-        "polygons, sweep, first run; the sphere kernel: native3d, cells3d, first-run3d)",
+def build_parser() -> argparse.ArgumentParser:
+    """The command's options."""
+    p = argparse.ArgumentParser(
+        prog=COMMAND,
         description=(
             "Rerun a part of the benchmark study at a chosen size (quick: about a minute, "
             "full: the numbers in docs/benchmarks.md), print its table and write "
@@ -33,46 +53,19 @@ def add_bench(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[t
     p.add_argument("part", choices=(*PARTS, "all"), help="which part ('all' runs every part)")
     p.add_argument("--size", choices=SIZES, default="quick", help="quick (default) or full")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
-    common.add_common_options(p)
-    p.set_defaults(func=cmd_bench)
+    common.add_common_options(p, default=False)
+    return p
 
 
-def markdown_table(rows: list[dict[str, Any]]) -> str:
-    """Rows as a markdown table, numbers to four significant figures.
-
-    Examples
-    --------
-    >>> print(markdown_table([{"a": 1, "b": 0.123456}]))
-    | a | b |
-    |---|---|
-    | 1 | 0.1235 |
-    """
-    if not rows:
-        return "(no rows)"
-    keys = list(dict.fromkeys(key for row in rows for key in row))
-
-    def fmt(v: Any) -> str:
-        if isinstance(v, float):
-            return f"{v:.4g}"
-        return "" if v is None else str(v)
-
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    lines += ["| " + " | ".join(fmt(row.get(k)) for k in keys) + " |" for row in rows]
-    return "\n".join(lines)
-
-
-def cmd_bench(args: argparse.Namespace) -> int:
-    """Run ``porepack bench``."""
-    from porepack.io.jsonfiles import dumps, write_json
-    from porepack.io.tables import write_csv
-    from porepack.study.bench import PARTS, machine, run_part
-    from porepack.viz.bench import plot_result
-
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the parts asked for; exit code 0 (bad options: 2, from argparse)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(argv)
     parts = list(PARTS) if args.part == "all" else [args.part]
     args.out.mkdir(parents=True, exist_ok=True)
     info = machine()
-    command = "porepack " + shlex.join(getattr(args, "argv", None) or sys.argv[1:])
-    text = not (getattr(args, "quiet", False) or getattr(args, "json", False))
+    command = f"{COMMAND} {shlex.join(argv)}"
+    text = not (args.quiet or args.json)
     if text:
         print(
             f"machine: {info['cores']} cores, {info['cpu']}; python {info['python']}, "
@@ -97,6 +90,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
                 print(markdown_table(table))
             print(f"\nsummary: {dumps(res.summary, indent=None)}")
             print(f"-> {args.out / part}.csv, .json, .png")
-    if getattr(args, "json", False):
+    if args.json:
         common.emit(args, "", records)
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

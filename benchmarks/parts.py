@@ -20,143 +20,50 @@ to a minute) or ``"full"`` (the numbers in ``docs/benchmarks.md``, minutes):
   number of spheres (equal and sigma/mu = 0.4) with its working memory, against the
   neighbour grid's cell width, and its first run after a fresh install.
 
-Figures are drawn by `porepack.viz.bench`; the command is ``porepack bench``.
+The timers are in `benchmarks.harness`, the figures in `benchmarks.figures`; the command is
+``python benchmarks/bench_study.py PART --out DIR``.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import platform
-import subprocess
-import sys
 import tempfile
 import time
-import tracemalloc
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from benchmarks.harness import (
+    COMPILE_PROBE,
+    COMPILE_PROBE_3D,
+    FIRST_RUN_3D_CODE,
+    FIRST_RUN_ARGS,
+    SIZES,
+    SPHERE_BOX,
+    BenchResult,
+    compiled_functions,
+    kernel_seconds,
+    paper_sweep_seconds,
+    pick,
+    python_seconds,
+    simulate_seconds,
+    sphere_kernel_seconds,
+    sphere_stream,
+    working_bytes,
+)
 from porepack.errors import InputError
 from porepack.measure import default_window, porosity
 
 __all__ = [
     "CELL_FACTORS",
-    "FIRST_RUN_3D_CODE",
-    "FIRST_RUN_ARGS",
+    "ENGINE_VARIANTS",
     "PARTS",
-    "SIZES",
-    "SPHERE_BOX",
-    "BenchResult",
-    "kernel_seconds",
-    "machine",
-    "paper_sweep_seconds",
-    "python_seconds",
+    "TIMING_NOISE",
+    "pareto_front",
     "run_part",
-    "simulate_seconds",
-    "sphere_kernel_seconds",
-    "working_bytes",
 ]
-
-SIZES: tuple[str, ...] = ("quick", "full")
-
-
-@dataclass(frozen=True)
-class BenchResult:
-    """Rows of one benchmark part, with what it found and how it was run."""
-
-    part: str
-    size: str
-    rows: list[dict[str, Any]]
-    summary: dict[str, Any] = field(default_factory=dict)
-    tables: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
-
-
-def machine() -> dict[str, Any]:
-    """Cores, CPU model and package versions of this machine."""
-    import numba
-    import scipy
-
-    from porepack.io.record import porepack_version
-
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    info: dict[str, Any] = {
-        "cores": os.cpu_count(),
-        "cpu": cpu,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "scipy": scipy.__version__,
-        "numba": numba.__version__,
-        "porepack": porepack_version(),
-    }
-    from importlib.metadata import PackageNotFoundError, version
-
-    for name in ("pymunk", "shapely"):
-        try:
-            info[name] = version(name)
-        except PackageNotFoundError:
-            info[name] = None
-    return info
-
-
-def _pick(size: str, quick: Any, full: Any) -> Any:
-    return quick if size == "quick" else full
-
-
-# ---------------------------------------------------------------------------- native
-
-
-def kernel_seconds(
-    x: np.ndarray, r: np.ndarray, t: np.ndarray, width: float, rmax: float
-) -> tuple[float, np.ndarray]:
-    """Seconds and per-disk events of one kernel call depositing ``x, r, t`` on an empty
-    periodic strip (the compiled kernel alone: no stream, no Packing)."""
-    from porepack.engines.native import kernel as kernel
-    from porepack.engines.native.deposit import _State
-
-    n = x.size
-    ncols = int(width // (2.0 * rmax))
-    state = _State.empty(n, ncols, 64)
-    start = time.perf_counter()
-    count = taken = 0
-    while taken < n:  # the grid grows (rarely) between calls
-        count, status, consumed, rows, _ = kernel.deposit_chunk(
-            x[taken:], r[taken:], t[taken:], state.X, state.Y, state.R, state.support,
-            state.events, state.link, state.head, state.coltop, count, width, True,
-            width / ncols, rmax, np.inf, n + 1, state.rec, 0,
-        )  # fmt: skip
-        taken += consumed
-        if status == kernel.STATUS_GRID:
-            state.grow_rows(rows)
-    seconds = time.perf_counter() - start
-    assert count == n, f"the kernel deposited {count} of {n} disks"
-    return seconds, state.events[:count].copy()
-
-
-def working_bytes(stream: Any, n: int) -> float:
-    """Peak bytes per grain of depositing ``n`` grains of ``stream`` beyond the output
-    arrays (tracemalloc, which sees numpy's allocations); disks on a strip, spheres in a
-    box (the outputs then include z)."""
-    from porepack.engines.native.deposit import deposit_stream
-
-    tracemalloc.start()
-    p = deposit_stream(stream, height=1e15, max_grains=n)
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    arrays = (p.x, p.y, p.z, p.r, p.support, p.events)
-    out = sum(a.nbytes for a in arrays if a is not None)
-    return (peak - out) / n
 
 
 def native(size: str) -> BenchResult:
@@ -166,8 +73,8 @@ def native(size: str) -> BenchResult:
     from porepack.stream import ParticleStream
 
     mu, width = 30.0, 20_000.0
-    sizes = _pick(size, [1_000, 10_000, 100_000], [1_000, 10_000, 100_000, 1_000_000])
-    repeat = _pick(size, 2, 5)
+    sizes = pick(size, [1_000, 10_000, 100_000], [1_000, 10_000, 100_000, 1_000_000])
+    repeat = pick(size, 2, 5)
     rows = []
     psd = make_psd("weighted-normal", mu, 6.0)
     stream = ParticleStream(seed=1, psd=psd, domain=Strip(width))
@@ -182,7 +89,7 @@ def native(size: str) -> BenchResult:
                      "disks_per_second": n / best, "us_per_disk": 1e6 * best / n,
                      "events_mean": float(events.mean()), "events_max": int(events.max()),
                      "peak_working_bytes_per_disk": working_bytes(stream, n)})  # fmt: skip
-    n_s = _pick(size, 20_000, 100_000)
+    n_s = pick(size, 20_000, 100_000)
     for s in np.round(np.arange(0.0, 0.351, 0.05), 2):
         psd_s = make_psd("weighted-normal", mu, float(s) * mu)
         xs, rs, ts = ParticleStream(seed=2, psd=psd_s, domain=Strip(width)).take(0, n_s)
@@ -210,12 +117,12 @@ def native(size: str) -> BenchResult:
 
 def error(size: str) -> BenchResult:
     """Standard deviation of bulk porosity over seeds against the domain size."""
-    from porepack.engines.native.deposit import simulate
+    from porepack import simulate
 
     mu = 30.0
     d = 2.0 * mu
-    seeds = _pick(size, 10, 30)
-    sides = _pick(size, [25, 50, 100], [25, 50, 100, 200])
+    seeds = pick(size, 10, 30)
+    sides = pick(size, [25, 50, 100], [25, 50, 100, 200])
     porosity(simulate(mu=mu, sigma=0.2 * mu, width=25 * d, height=25 * d))  # load kernels
     rows = []
     for s in (0.0, 0.1, 0.2, 0.3):
@@ -280,11 +187,11 @@ def error(size: str) -> BenchResult:
 
 def window(size: str) -> BenchResult:
     """Mean porosity against the window's floor offset and top offset."""
-    from porepack.engines.native.deposit import simulate
+    from porepack import simulate
 
     mu, s = 30.0, 0.2
     d = 2.0 * mu
-    seeds = _pick(size, 8, 30)
+    seeds = pick(size, 8, 30)
     packs = [
         simulate(mu=mu, sigma=s * mu, width=100 * d, height=150 * d, seed=seed)
         for seed in range(seeds)
@@ -357,8 +264,8 @@ def engine(size: str) -> BenchResult:
     from porepack.study.compare import aggregate, compare_seed
 
     mu, s = 30.0, 0.2
-    seeds = _pick(size, 3, 10)
-    width, height = _pick(size, (40 * mu, 30 * mu), (100 * mu, 60 * mu))
+    seeds = pick(size, 3, 10)
+    width, height = pick(size, (40 * mu, 30 * mu), (100 * mu, 60 * mu))
     psd = make_psd("weighted-normal", mu, s * mu)
     base = PymunkConfig()
     configs: list[tuple[str, Any, PymunkConfig]] = [("default", None, base)]
@@ -461,7 +368,7 @@ def pareto_front(
 
 def polygon(size: str) -> BenchResult:
     """shapely union porosity against the exact porosity, by polygon resolution."""
-    from porepack.engines.native.deposit import simulate
+    from porepack import simulate
     from porepack.measure.union import (
         DEFAULT_AREA_TOL,
         area_factor,
@@ -469,7 +376,7 @@ def polygon(size: str) -> BenchResult:
         union_solid_area,
     )
 
-    width, height = _pick(size, (2000.0, 1500.0), (4000.0, 3000.0))
+    width, height = pick(size, (2000.0, 1500.0), (4000.0, 3000.0))
     p = simulate(mu=30.0, sigma=6.0, width=width, height=height, seed=1)
     w = default_window(p)
     exact = porosity(p, w)
@@ -498,7 +405,7 @@ def sweep(size: str) -> BenchResult:
     from porepack.study.executors import LocalExecutor
     from porepack.study.sweep import PAPER, run_scene, with_overrides
 
-    runs = _pick(size, 1, 3)
+    runs = pick(size, 1, 3)
     rows: list[dict[str, Any]] = []
     with tempfile.TemporaryDirectory() as tmp:
         paper_sweep_seconds(Path(tmp) / "warm", 2)
@@ -508,7 +415,7 @@ def sweep(size: str) -> BenchResult:
             ]
             rows.append({"kind": "wall", "workers": workers, "best_seconds": min(times),
                          "median_seconds": float(np.median(times))})  # fmt: skip
-    repeats = _pick(size, 4, 8)
+    repeats = pick(size, 4, 8)
     config = with_overrides(PAPER, repeats=repeats)
     results = list(LocalExecutor().map_unordered(run_scene, config.scenes()))
     mu = np.array([r.scene.mu for r in results])
@@ -537,42 +444,6 @@ def sweep(size: str) -> BenchResult:
     return BenchResult("sweep", size, rows, {"repeats": repeats})
 
 
-def paper_sweep_seconds(out: Path, workers: int) -> float:
-    """Wall seconds of one ``porepack sweep --preset paper`` process writing to ``out``."""
-    cmd = [sys.executable, "-m", "porepack", "sweep", "--preset", "paper", "--no-progress",
-           "--workers", str(workers), "--out", str(out)]  # fmt: skip
-    start = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    return time.perf_counter() - start
-
-
-# ------------------------------------------------------------------------- first run
-
-#: The command whose first run after a fresh install the ``first-run`` part times.
-FIRST_RUN_ARGS: tuple[str, ...] = (
-    "simulate", "--mu", "30", "--sigma", "6", "--width", "4000", "--height", "600",
-    "--no-plot", "--no-progress", "--quiet",
-)  # fmt: skip
-
-#: Run in a fresh process: deposit and measure once, print what numba compiled and for
-#: how long (seconds including the functions each one calls), one "name seconds" a line.
-_COMPILE_PROBE = """
-from numba.core import event
-from porepack.engines.native.deposit import simulate
-from porepack.measure import porosity
-with event.install_recorder("numba:compile") as recorder:
-    porosity(simulate(mu=30.0, sigma=6.0, width=4000.0, height=600.0, seed=0))
-starts = {}
-for stamp, ev in recorder.buffer:
-    func = ev.data["dispatcher"].py_func
-    name = func.__module__ + "." + func.__qualname__
-    if ev.is_start:
-        starts[name] = stamp
-    elif name.startswith("porepack."):
-        print(name, stamp - starts[name])
-"""
-
-
 def first_run(size: str) -> BenchResult:
     """Seconds of the first ``porepack simulate`` after a fresh install, and of the next.
 
@@ -580,7 +451,7 @@ def first_run(size: str) -> BenchResult:
     (cold: numba compiles the kernel and the porosity functions and fills the cache), then
     the same command again on that cache (warm); the difference is the compilation.
     """
-    runs = _pick(size, 1, 3)
+    runs = pick(size, 1, 3)
     rows: list[dict[str, Any]] = []
     for k in range(runs):
         with tempfile.TemporaryDirectory() as tmp:
@@ -591,73 +462,12 @@ def first_run(size: str) -> BenchResult:
                      "compile_seconds": cold - warm})  # fmt: skip
     best_cold = min(r["cold_seconds"] for r in rows)
     best_warm = min(r["warm_seconds"] for r in rows)
-    with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, NUMBA_CACHE_DIR=tmp)
-        env.pop("NUMBA_DISABLE_JIT", None)
-        out = subprocess.run([sys.executable, "-c", _COMPILE_PROBE], env=env, check=True,
-                             capture_output=True, text=True).stdout  # fmt: skip
-    compiled = [
-        {"function": name, "seconds_with_callees": float(sec)}
-        for name, sec in (line.split() for line in out.splitlines() if line.strip())
-    ]
+    compiled = compiled_functions(COMPILE_PROBE)
     summary = {"command": "porepack " + " ".join(FIRST_RUN_ARGS) + " --out DIR",
                "best_cold_seconds": best_cold, "best_warm_seconds": best_warm,
                "compile_seconds": best_cold - best_warm, "runs": runs,
                "compiled_functions": len(compiled)}  # fmt: skip
     return BenchResult("first-run", size, rows, summary, {"compile": compiled})
-
-
-def simulate_seconds(out: Path, numba_cache: Path) -> float:
-    """Wall seconds of one `FIRST_RUN_ARGS` process writing to ``out`` with the given
-    numba cache folder (an empty one: the first run after a fresh install)."""
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(numba_cache))
-    env.pop("NUMBA_DISABLE_JIT", None)
-    cmd = [sys.executable, "-m", "porepack", *FIRST_RUN_ARGS, "--out", str(out)]
-    start = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
-    return time.perf_counter() - start
-
-
-# --------------------------------------------------------------------------- spheres
-
-#: Box side of the sphere benchmarks (mu = 1): 20 diameters of equal spheres, 11 largest
-#: diameters at sigma/mu = 0.4; about 400 equal spheres a layer, so that 10^4 spheres are
-#: already a bulk pack of some 25 layers, not a floor layer.
-SPHERE_BOX = 40.0
-
-
-def sphere_kernel_seconds(
-    x: np.ndarray,
-    y: np.ndarray,
-    r: np.ndarray,
-    theta: np.ndarray,
-    width: float,
-    *,
-    cell_width: float | None = None,
-) -> tuple[float, np.ndarray, np.ndarray]:
-    """Seconds, per-sphere events and the positions ``(n, 3)`` of depositing the sphere
-    sequence ``x, y, r, theta`` in an empty box of side ``width``.
-
-    Times `deposit_sphere_sequence` (the compiled kernel fed the given particles: no
-    stream sampling; the input check and the output copies are a few nanoseconds a
-    sphere), so the timing follows whatever grid set-up the engine uses.
-    """
-    from porepack.engines.native.spheres import deposit_sphere_sequence
-
-    start = time.perf_counter()
-    p = deposit_sphere_sequence(x, y, r, theta, width=width, height=1e300, cell_width=cell_width)
-    seconds = time.perf_counter() - start
-    assert p.n == x.size and p.z is not None and p.events is not None
-    return seconds, p.events, np.c_[p.x, p.y, p.z]
-
-
-def _sphere_stream(s: float, seed: int = 1) -> Any:
-    from porepack.domain import Box
-    from porepack.psd import make_psd
-    from porepack.stream import ParticleStream
-
-    psd = make_psd("weighted-normal", 1.0, s, weight_exponent=3)
-    return ParticleStream(seed=seed, psd=psd, domain=Box(SPHERE_BOX))
 
 
 def native3d(size: str) -> BenchResult:
@@ -667,11 +477,11 @@ def native3d(size: str) -> BenchResult:
     sphere, and the peak working memory of a whole deposition beyond its outputs; the
     summary has the flatness (time per sphere at the largest size over that at 10^4).
     """
-    sizes = _pick(size, [2_000, 10_000], [10_000, 100_000, 1_000_000])
-    repeat = _pick(size, 1, 3)
+    sizes = pick(size, [2_000, 10_000], [10_000, 100_000, 1_000_000])
+    repeat = pick(size, 1, 3)
     rows = []
     for s in (0.0, 0.4):
-        stream = _sphere_stream(s)
+        stream = sphere_stream(s)
         x, y, r, theta = stream.take(0, max(sizes))
         sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX)
         for n in sizes:
@@ -714,11 +524,11 @@ def cells3d(size: str) -> BenchResult:
     The pack must not depend on the cell width: each row says whether its positions are
     the default cell width's bit for bit.
     """
-    n = _pick(size, 5_000, 100_000)
-    repeat = _pick(size, 1, 3)
+    n = pick(size, 5_000, 100_000)
+    repeat = pick(size, 1, 3)
     rows = []
     for s in (0.0, 0.4):
-        stream = _sphere_stream(s, seed=2)
+        stream = sphere_stream(s, seed=2)
         rmax = stream.psd.rmax
         x, y, r, theta = stream.take(0, n)
         sphere_kernel_seconds(x[:500], y[:500], r[:500], theta[:500], SPHERE_BOX)
@@ -741,45 +551,13 @@ def cells3d(size: str) -> BenchResult:
     return BenchResult("cells3d", size, rows, summary)
 
 
-#: Run in a fresh process: the first sphere deposition after a fresh install.
-FIRST_RUN_3D_CODE = (
-    "import porepack; porepack.simulate(mu=1.0, sigma=0.2, width=20.0, height=10.0, seed=0, dim=3)"
-)
-
-#: As `_COMPILE_PROBE`, for the sphere kernel.
-_COMPILE_PROBE_3D = """
-from numba.core import event
-import porepack
-with event.install_recorder("numba:compile") as recorder:
-    porepack.simulate(mu=1.0, sigma=0.2, width=20.0, height=10.0, seed=0, dim=3)
-starts = {}
-for stamp, ev in recorder.buffer:
-    func = ev.data["dispatcher"].py_func
-    name = func.__module__ + "." + func.__qualname__
-    if ev.is_start:
-        starts[name] = stamp
-    elif name.startswith("porepack."):
-        print(name, stamp - starts[name])
-"""
-
-
-def python_seconds(code: str, numba_cache: Path) -> float:
-    """Wall seconds of ``python -c code`` in a fresh process with the given numba cache
-    folder (an empty one: the first run after a fresh install)."""
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(numba_cache))
-    env.pop("NUMBA_DISABLE_JIT", None)
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], check=True, stdout=subprocess.DEVNULL, env=env)
-    return time.perf_counter() - start
-
-
 def first_run3d(size: str) -> BenchResult:
     """Seconds of the first sphere deposition after a fresh install, and of the next.
 
     As `first_run`, with `FIRST_RUN_3D_CODE` (``porepack.simulate(..., dim=3)`` of about
     a thousand spheres) in place of the command: cold on an empty numba cache, then warm.
     """
-    runs = _pick(size, 1, 3)
+    runs = pick(size, 1, 3)
     rows: list[dict[str, Any]] = []
     for k in range(runs):
         with tempfile.TemporaryDirectory() as tmp:
@@ -788,15 +566,7 @@ def first_run3d(size: str) -> BenchResult:
             warm = python_seconds(FIRST_RUN_3D_CODE, cache)
         rows.append({"run": k, "cold_seconds": cold, "warm_seconds": warm,
                      "compile_seconds": cold - warm})  # fmt: skip
-    with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, NUMBA_CACHE_DIR=tmp)
-        env.pop("NUMBA_DISABLE_JIT", None)
-        out = subprocess.run([sys.executable, "-c", _COMPILE_PROBE_3D], env=env, check=True,
-                             capture_output=True, text=True).stdout  # fmt: skip
-    compiled = [
-        {"function": name, "seconds_with_callees": float(sec)}
-        for name, sec in (line.split() for line in out.splitlines() if line.strip())
-    ]
+    compiled = compiled_functions(COMPILE_PROBE_3D)
     best_cold = min(r["cold_seconds"] for r in rows)
     best_warm = min(r["warm_seconds"] for r in rows)
     summary = {"command": f"python -c {FIRST_RUN_3D_CODE!r}",
