@@ -27,13 +27,8 @@ from porepack.errors import DepositionError
 from porepack.packing import FLOOR, NONE, WALL, Packing
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
-from porepack.study.stress import (
-    EVENT_BOUND,
-    StressConfig,
-    make_scenario,
-    pack_problems,
-    run_campaign,
-)
+from porepack.study.stress import EVENT_BOUND, StressConfig, pack_problems, run_campaign
+from porepack.study.stress_scenarios import make_scenario
 
 SETTINGS = settings(
     max_examples=50,
@@ -396,16 +391,16 @@ def test_the_stress_command_reports_a_failure_and_how_to_rerun_it(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from porepack.cli import app as cli
-    from porepack.study import stress as stress
+    from porepack.study.stress_scenarios import Scenario
 
-    real = stress.Scenario.deposit
+    real = Scenario.deposit
 
-    def deposit(self: stress.Scenario) -> Packing:
+    def deposit(self: Scenario) -> Packing:
         if self.index == 1:
             raise DepositionError("particle 7 took more than 10000 events")
         return real(self)
 
-    monkeypatch.setattr(stress.Scenario, "deposit", deposit)
+    monkeypatch.setattr(Scenario, "deposit", deposit)
     assert cli.main(["stress", "--streams", "3", "--disks", "50", "--seed", "4"]) == 1
     out = capsys.readouterr().out
     assert "failures        1" in out

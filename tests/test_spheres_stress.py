@@ -19,16 +19,13 @@ from porepack.engines.native.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError, InputError
 from porepack.packing import FLOOR, NONE, Packing
-from porepack.study.stress import (
-    EVENT_BOUND,
+from porepack.study.stress import EVENT_BOUND, StressConfig, pack_problems, run_campaign
+from porepack.study.stress_scenarios import (
     FAMILIES,
     FAMILIES_3D,
-    StressConfig,
-    _floor_sites,
     families,
+    floor_sites,
     make_scenario,
-    pack_problems,
-    run_campaign,
 )
 
 
@@ -64,7 +61,7 @@ def test_sphere_streams_are_reproducible_and_differ_from_the_disk_streams():
 @pytest.mark.parametrize("family", ["floor-square", "floor-hex"])
 @pytest.mark.parametrize("m", [4, 7])
 def test_the_floor_layers_touch_exactly_and_their_sites_sit_on_features(family, m):
-    fx, fy, sites, L = _floor_sites(family, m)
+    fx, fy, sites, L = floor_sites(family, m)
     assert 2.0 * m == L and fx.size >= m * 2
     p = deposit_sphere_sequence(fx, fy, np.ones(fx.size), width=L, height=1e9)
     assert p.support.tolist() == [[FLOOR, NONE, NONE]] * fx.size  # nothing rolled

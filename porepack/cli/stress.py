@@ -1,7 +1,7 @@
 """``porepack stress``: run a randomized stress campaign of the native engine and print it.
 
-``--dim 3`` runs the sphere families (`porepack.study.stress.FAMILIES_3D`); the summary
-then counts spheres.
+``--dim 3`` runs the sphere families (`porepack.study.stress_scenarios.FAMILIES_3D`); the
+summary then counts spheres.
 
 The campaign itself is `porepack.study.stress`; this module parses the options, prints the
 summary (and optionally writes it as JSON, atomically) and sets the exit code: 0 when no
@@ -92,7 +92,7 @@ def format_report(report: object) -> str:
     c = report.config
     wo = report.worst_overlap_stream
     ws = report.worst_support_stream
-    grains, grain = ("spheres", "sphere") if c.dim == 3 else ("disks", "disk")
+    grains, grain = c.grains, c.grain
     lines = [
         f"streams         {report.streams}  (seed {c.seed}, streams {c.start} to "
         f"{c.start + c.streams - 1}, up to {c.disks} {grains} each)",
