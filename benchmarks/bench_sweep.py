@@ -51,10 +51,16 @@ if __package__ in (None, ""):  # run by path: the repository root holds `benchma
 
 from benchmarks.harness import paper_sweep_seconds, simulate_seconds
 
+#: How the probes import the sweep's warm-up, in this tree or (``--pythonpath``) an older one.
+_IMPORT_WARM_UP = """try:
+    from porepack.cli.sweep import warm_up
+except ImportError:  # a tree from before porepack.cli.study was split (its name then)
+    from porepack.cli.study import _warm_up as warm_up"""
+
 #: Python code run in a fresh process; prints "name seconds" lines for the scene phases.
 _SCENES = """
 import time
-from porepack.cli.sweep import warm_up
+{import_warm_up}
 from porepack.engines.native.deposit import deposit_sequence
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
@@ -83,7 +89,7 @@ print("kernel", time.process_time() - start)
 #: The scene phases of the paper study of spheres, as `_SCENES` for disks.
 _SCENES_3D = """
 import time
-from porepack.cli.sweep import warm_up
+{import_warm_up}
 from porepack.engines.native.deposit import deposit_stream
 from porepack.measure import default_window, porosity
 from porepack.psd import make_psd
@@ -112,10 +118,13 @@ for p in packs:
 print("window", time.process_time() - start)
 """
 
-_WARM_UP = (
-    "import time; t = time.perf_counter(); import porepack.cli.sweep as s; "
-    "t1 = time.perf_counter(); s.warm_up(); print(time.perf_counter() - t1)"
-)
+_WARM_UP = """
+import time
+{import_warm_up}
+start = time.perf_counter()
+warm_up({dim})
+print(time.perf_counter() - start)
+"""
 
 
 def _wall(args: list[str]) -> float:
@@ -134,11 +143,12 @@ def phases(repeat: int, dim: int = 2) -> list[tuple[str, float]]:
     """Best-of-``repeat`` seconds of the pieces of the paper sweep (see the module doc)."""
     start = min(_wall(["-c", "pass"]) for _ in range(repeat))
     imports = min(_wall(["-c", "import porepack.cli.app"]) for _ in range(repeat)) - start
-    warm_up = _WARM_UP.replace("s.warm_up()", f"s._warm_up({dim})")
+    warm_up = _WARM_UP.format(import_warm_up=_IMPORT_WARM_UP, dim=dim)
     warm = min(float(_output(warm_up)) for _ in range(repeat))
     best: dict[str, float] = {}
     for _ in range(repeat):
-        for line in _output(_SCENES_3D if dim == 3 else _SCENES).splitlines():
+        scenes = (_SCENES_3D if dim == 3 else _SCENES).replace("{import_warm_up}", _IMPORT_WARM_UP)
+        for line in _output(scenes).splitlines():
             name, value = line.split()
             best[name] = min(best.get(name, float("inf")), float(value))
     out = [
