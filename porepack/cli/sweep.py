@@ -163,11 +163,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     with ResultStore(args.out / STORE_NAME, config) as store:
         todo = store.missing()
-        total = len(config.scenes())
+        scenes = config.scenes()
+        total = len(scenes)
         if todo and args.executor == "local":
             warm_up(config.dim)  # forked workers inherit the loaded kernel
         disks = 0
-        unit = "spheres" if config.dim == 3 else "disks"
+        unit = scenes[0].domain.grains  # every scene of a sweep has the same kind
         with _progress(args, len(todo), total) as bar:
             for result in executor.map_unordered(run_scene, todo):
                 store.add(result)
