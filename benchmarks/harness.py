@@ -123,8 +123,10 @@ def kernel_seconds(
     """Seconds and per-disk events of depositing the sequence ``x, r, t`` on an empty
     periodic strip, with the grid of cells ``2 rmax`` wide or more.
 
-    Times `deposit_sequence` (the compiled kernel fed the given disks: no stream sampling;
-    the input check and the output copies are a few nanoseconds a disk).
+    Times `porepack.deposit_sequence` (the compiled kernel fed the given disks: no stream
+    sampling). Its input check, state set-up and output copies add about 0.15 ms a call on
+    the development machine: 0.15 us a disk at 10^3 disks, within the noise from 10^4 (the
+    kernel was timed alone before the harness moved out of the package).
     """
     from porepack import deposit_sequence
 
