@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "COMPILE_PROBE",
+    "COMPILE_PROBE_3D",
     "FIRST_RUN_3D_CODE",
     "FIRST_RUN_ARGS",
     "SIZES",
