@@ -9,15 +9,16 @@ other processes only ever add time).
 
 ``--phases`` also times the pieces of the command, each the best of ``--repeat`` fresh
 processes: the interpreter alone, the imports of the command line, loading the compiled
-kernel from numba's cache (the sweep's warm-up, ``porepack.cli.study._warm_up``), and the
+kernel from numba's cache (the sweep's warm-up, ``porepack.cli.sweep.warm_up``), and the
 235 scenes on one core, with the kernel alone (the same particles through
 `porepack.deposit_sequence`) and the PSD set-up (what a second pass over the same scenes
 saves: the inverse-CDF tables are cached).
 
 ``--first-run`` also times the first ``porepack simulate`` after a fresh install (an
-empty numba cache) and the next one, as ``porepack bench first-run`` does. ``--pythonpath
-DIR`` runs the timed commands on another source tree (for example ``git archive`` of an
-older commit unpacked into DIR), for before-and-after figures in the same minutes.
+empty numba cache) and the next one, as ``python benchmarks/bench_study.py first-run``
+does. ``--pythonpath DIR`` runs the timed commands on another source tree (for example
+``git archive`` of an older commit unpacked into DIR), for before-and-after figures in the
+same minutes.
 
 ``--dim 3`` times the paper study of spheres instead (``porepack sweep --preset paper
 --dim 3``, 235 boxes); its ``--phases`` split the scenes into the deposition (the stream
@@ -45,18 +46,27 @@ import tempfile
 import time
 from pathlib import Path
 
-from porepack.study.bench import paper_sweep_seconds, simulate_seconds
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.harness import paper_sweep_seconds, simulate_seconds
+
+#: How the probes import the sweep's warm-up, in this tree or (``--pythonpath``) an older one.
+_IMPORT_WARM_UP = """try:
+    from porepack.cli.sweep import warm_up
+except ImportError:  # a tree from before porepack.cli.study was split (its name then)
+    from porepack.cli.study import _warm_up as warm_up"""
 
 #: Python code run in a fresh process; prints "name seconds" lines for the scene phases.
 _SCENES = """
 import time
-from porepack.cli.study import _warm_up
+{import_warm_up}
 from porepack.engines.native.deposit import deposit_sequence
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.sweep import PAPER, run_scene
 
-_warm_up()
+warm_up()
 scenes = PAPER.scenes()
 start = time.process_time()
 results = [run_scene(scene) for scene in scenes]
@@ -79,14 +89,14 @@ print("kernel", time.process_time() - start)
 #: The scene phases of the paper study of spheres, as `_SCENES` for disks.
 _SCENES_3D = """
 import time
-from porepack.cli.study import _warm_up
+{import_warm_up}
 from porepack.engines.native.deposit import deposit_stream
 from porepack.measure import default_window, porosity
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.sweep import PAPER_3D, run_scene
 
-_warm_up(3)
+warm_up(3)
 scenes = PAPER_3D.scenes()
 start = time.process_time()
 results = [run_scene(scene) for scene in scenes]
@@ -108,10 +118,13 @@ for p in packs:
 print("window", time.process_time() - start)
 """
 
-_WARM_UP = (
-    "import time; t = time.perf_counter(); import porepack.cli.study as s; "
-    "t1 = time.perf_counter(); s._warm_up(); print(time.perf_counter() - t1)"
-)
+_WARM_UP = """
+import time
+{import_warm_up}
+start = time.perf_counter()
+warm_up({dim})
+print(time.perf_counter() - start)
+"""
 
 
 def _wall(args: list[str]) -> float:
@@ -130,11 +143,12 @@ def phases(repeat: int, dim: int = 2) -> list[tuple[str, float]]:
     """Best-of-``repeat`` seconds of the pieces of the paper sweep (see the module doc)."""
     start = min(_wall(["-c", "pass"]) for _ in range(repeat))
     imports = min(_wall(["-c", "import porepack.cli.app"]) for _ in range(repeat)) - start
-    warm_up = _WARM_UP.replace("s._warm_up()", f"s._warm_up({dim})")
+    warm_up = _WARM_UP.format(import_warm_up=_IMPORT_WARM_UP, dim=dim)
     warm = min(float(_output(warm_up)) for _ in range(repeat))
     best: dict[str, float] = {}
     for _ in range(repeat):
-        for line in _output(_SCENES_3D if dim == 3 else _SCENES).splitlines():
+        scenes = (_SCENES_3D if dim == 3 else _SCENES).replace("{import_warm_up}", _IMPORT_WARM_UP)
+        for line in _output(scenes).splitlines():
             name, value = line.split()
             best[name] = min(best.get(name, float("inf")), float(value))
     out = [

@@ -20,7 +20,6 @@ from collections.abc import Callable, Sequence
 
 from porepack.cli.analyze import add_analyze
 from porepack.cli.animate import add_animate
-from porepack.cli.bench import add_bench
 from porepack.cli.common import (
     EXIT_ERROR,
     EXIT_INPUT,
@@ -30,9 +29,11 @@ from porepack.cli.common import (
     add_common_options,
 )
 from porepack.cli.export import add_export
+from porepack.cli.fit import add_fit
+from porepack.cli.plot import add_plot
 from porepack.cli.simulate import add_simulate
 from porepack.cli.stress import add_stress
-from porepack.cli.study import add_fit, add_plot, add_sweep
+from porepack.cli.sweep import add_sweep
 from porepack.cli.validate import add_validate
 from porepack.errors import InputError
 
@@ -47,7 +48,6 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[Parser]], None], ...] = 
     add_sweep,
     add_fit,
     add_plot,
-    add_bench,
     add_stress,
     add_validate,
     add_export,
