@@ -64,7 +64,7 @@ def test_analyze_reports_permeability_in_the_packs_length_unit() -> None:
     pytest.importorskip("porespy")
     pytest.importorskip("openpnm")
     from porepack.flow.analysis import AnalysisConfig, analyze
-    from porepack.flow.cubic import zick_homsy_permeability
+    from benchmarks.cubic import zick_homsy_permeability
     from porepack.flow.lbm import LBMSettings
 
     small, a = simple_cubic_slab(2.0)
