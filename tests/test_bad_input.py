@@ -180,7 +180,6 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         lambda tmp: [*stream_file("x,r\n10,5\n30,5\n")(tmp), "--window", "0,45"],
         "reaches above the pack",
     ),
-    ("simulate-shallow-pack", fixed([*SIM, "--max-disks", "5"]), "--window Y0,Y1"),
     (
         "simulate-max-disks-zero",
         fixed([*SIM, "--max-disks", "0"]),
@@ -232,7 +231,6 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         fixed([*SIM3, "--max-spheres", "0"]),
         "--max-spheres: must be >= 1",
     ),
-    ("simulate3d-shallow-pack", fixed([*SIM3, "--max-spheres", "5"]), "--window Z0,Z1"),
     (
         "stream3d-disk-header",
         sphere_stream_file("x,r\n5,1\n"),

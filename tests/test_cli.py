@@ -238,7 +238,7 @@ BAD = [
     ({"seed": "1.5"}, "argument --seed: '1.5' is not an integer"),
     ({"mu": None}, "--mu required (or give --stream FILE"),
     ({"width": None}, "required: --width"),
-    ({"height": "2", "max_grains": "5"}, "--window Y0,Y1"),
+    ({"max_grains": "5", "window": "0,20"}, "reaches above the pack"),
 ]
 
 
@@ -265,7 +265,7 @@ def test_bad_input_leaves_existing_folder_untouched(
     before = make_existing(out)
     extra = ["--force"] if force else []
     # one error argparse catches, one the deposition catches, one found after depositing
-    for bad in ({"sigma": "-1"}, {"width": "5"}, {"height": "2", "max_grains": "5"}):
+    for bad in ({"sigma": "-1"}, {"width": "5"}, {"max_grains": "5", "window": "0,20"}):
         assert cli.main(sim_args(out, *extra, **bad)) == 2
         assert "Traceback" not in capsys.readouterr().err
         assert snapshot(out) == before
@@ -337,12 +337,49 @@ def test_stream_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert cli.main([*base, "--mu", "1", *out]) == 2
     assert_one_line_error(capsys.readouterr().err, "--mu cannot be used with --stream")
 
-    assert cli.main([*base, *out]) == 2  # a two-disk pack has no bulk window
-    assert_one_line_error(capsys.readouterr().err, "--window Y0,Y1")
+    assert cli.main([*base, "--window", "0,45", *out]) == 2  # above the two-disk pack
+    assert_one_line_error(capsys.readouterr().err, "reaches above the pack")
 
     assert cli.main(["simulate", "--stream", str(tmp_path / "no.csv"), *base[3:], *out]) == 2
     assert_one_line_error(capsys.readouterr().err, "does not exist")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]
+
+
+@pytest.mark.parametrize("extra", [[], ["--record-paths"]])
+def test_a_pack_without_a_bulk_window_is_written_with_porosity_undefined(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str]
+) -> None:
+    """Five disks have no default bulk window: the pack and its picture are written all the
+    same, the porosity is null with the reason beside it, a warning names the fix."""
+    out = tmp_path / "out"
+    assert cli.main(sim_args(out, *extra, max_grains="5")) == 0
+    captured = capsys.readouterr()
+    warning = "porepack: warning: porosity undefined: the pack is too shallow for the default"
+    assert captured.err.startswith(warning)
+    assert captured.err.rstrip().endswith("(--window Y0,Y1)")
+    assert "porosity undefined  window none  stop max_grains" in captured.out
+    meta = json.loads((out / "packing.json").read_text())
+    assert meta["porosity"] is None and meta["window"] is None
+    assert meta["porosity_undefined"] in captured.err
+    assert meta["n_disks"] == 5 and meta["stop"] == "max_grains"
+    expected = porepack.simulate(mu=1, sigma=0.2, width=40, height=30, seed=0, max_grains=5)
+    got = porepack.read_packing(out)
+    assert np.array_equal(got.x, expected.x) and np.array_equal(got.y, expected.y)
+    assert (out / "packing.png").read_bytes().startswith(PNG_MAGIC)
+    assert ("paths.npz" in meta["files"]) == bool(extra)
+    with pytest.raises(InputError, match="too shallow"):
+        default_window(got)
+
+
+def test_a_given_window_on_a_shallow_pack_defines_the_porosity(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert cli.main(sim_args(out, max_grains="5", window="0,1")) == 0
+    assert capsys.readouterr().err == ""
+    meta = json.loads((out / "packing.json").read_text())
+    assert meta["window"] == [0.0, 1.0] and "porosity_undefined" not in meta
+    assert meta["porosity"] == porosity(porepack.read_packing(out), (0.0, 1.0))
 
 
 @pytest.mark.parametrize("where", ["before", "after"])

@@ -93,6 +93,22 @@ def test_the_default_window_of_a_deep_enough_pack(
     assert meta["window_source"] == "default"
 
 
+def test_a_pack_of_spheres_without_a_bulk_window_is_kept(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Five spheres have no bulk window: written with porosity null, a warning, exit 0."""
+    out = tmp_path / "out"
+    assert cli.main([*SIM3[:-2], "--max-spheres", "5", "--no-plot", "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert captured.err.startswith("porepack: warning: porosity undefined: the pack is too ")
+    assert captured.err.rstrip().endswith("(--window Z0,Z1)")
+    assert captured.out.startswith("spheres 5  porosity undefined  window none")
+    meta = json.loads((out / "packing.json").read_text())
+    assert (meta["porosity"], meta["window"], meta["n_disks"]) == (None, None, 5)
+    assert "too shallow for the default bulk window" in meta["porosity_undefined"]
+    assert porepack.read_packing(out).n == 5
+
+
 def test_max_spheres_and_max_grains_are_one_option(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -35,6 +35,7 @@ __all__ = [
     "positive_float",
     "positive_int",
     "progress_bar",
+    "warn",
     "window_type",
 ]
 
@@ -157,6 +158,11 @@ def emit(args: argparse.Namespace, text: str, data: Any) -> None:
         print(dumps(data))
     elif not getattr(args, "quiet", False):
         print(text)
+
+
+def warn(text: str) -> None:
+    """Print ``porepack: warning: text`` on stderr (a result that needs the user's eye)."""
+    print(f"{PROG}: warning: {text}", file=sys.stderr)
 
 
 def _progress_disabled(args: argparse.Namespace) -> bool | None:

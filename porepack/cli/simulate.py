@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -22,6 +23,7 @@ from porepack.cli.common import (
     positive_float,
     positive_int,
     progress_bar,
+    warn,
     window_type,
 )
 from porepack.errors import InputError
@@ -29,6 +31,7 @@ from porepack.errors import InputError
 if TYPE_CHECKING:
     import numpy as np
 
+    from porepack.domain import Box, Strip
     from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
     from porepack.psd import PSD
@@ -179,22 +182,29 @@ def _check_simulate_args(args: argparse.Namespace) -> None:
         )
 
 
-def _require_renderer() -> None:
-    """Refuse a 3D run with pictures before depositing when pyvista is missing."""
+def _require_renderer(name: str) -> None:
+    """Refuse a run with pictures before depositing when their renderer ``name`` is
+    missing."""
     from porepack.optional import require
 
     try:
-        require("pyvista")
+        require(name)
     except InputError as exc:
         raise InputError(f"{exc}; or pass --no-plot (no pictures)") from None
 
 
-def _default_window(packing: Packing) -> tuple[float, float]:
+def _window(
+    args: argparse.Namespace, packing: Packing
+) -> tuple[tuple[float, float] | None, str | None]:
+    """The measurement window (--window, else the pack's default bulk window) and None; or,
+    for a pack with no bulk window, None and the reason with its fix (--window)."""
+    if args.window is not None:
+        return args.window, None
     try:
-        return measure.default_window(packing)
+        return measure.default_window(packing), None
     except InputError as exc:
-        axis = "Z" if packing.dim == 3 else "Y"
-        raise InputError(f"{exc} (--window {axis}0,{axis}1)") from None
+        axis = packing.domain.axes[-1].upper()
+        return None, f"{exc} (--window {axis}0,{axis}1)"
 
 
 def _check_stream_inside(
@@ -227,21 +237,16 @@ class _Inputs:
 
 def _read_inputs(args: argparse.Namespace) -> _Inputs:
     """The PSD of --psd-file or --mu/--sigma/--law, or the sequence of --stream."""
-    if args.stream is not None and args.dim == 3:
-        from porepack.io.packfiles import read_sphere_stream_csv
-
-        spheres = read_sphere_stream_csv(args.stream)
-        for name, values in zip(("x", "y"), spheres[:2], strict=True):
-            _check_stream_inside(args.stream, values, args.width, name=name, domain="box")
-        record = _file_record(args.stream, rows=int(spheres[0].shape[0]))
-        return _Inputs(sequence=spheres, stream_file=record)
     if args.stream is not None:
-        from porepack.io.packfiles import read_stream_csv
+        from porepack.io import packfiles
 
-        x, r, tie = read_stream_csv(args.stream)
-        _check_stream_inside(args.stream, x, args.width)
-        record = _file_record(args.stream, rows=int(x.shape[0]))
-        return _Inputs(sequence=(x, r, tie), stream_file=record)
+        grains = _GRAINS[args.dim]
+        sequence = getattr(packfiles, grains.read_stream)(args.stream)
+        domain = grains.domain(args)
+        for name, values in zip(domain.axes[:-1], sequence, strict=False):
+            _check_stream_inside(args.stream, values, args.width, name=name, domain=domain.kind)
+        record = _file_record(args.stream, rows=int(sequence[0].shape[0]))
+        return _Inputs(sequence=sequence, stream_file=record)
     if args.psd_file is not None:
         from porepack.io.sieve import read_sieve_csv
 
@@ -252,19 +257,13 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
     from porepack.psd import make_psd
 
     law = args.law or "weighted-normal"
-    if args.dim == 3:
-        return _Inputs(psd=make_psd(law, args.mu, args.sigma, weight_exponent=3))
-    return _Inputs(psd=make_psd(law, args.mu, args.sigma))
+    return _Inputs(psd=make_psd(law, args.mu, args.sigma, weight_exponent=args.dim))
 
 
 def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float, Paths | None]:
     """Deposit the pack (a progress bar on a terminal); returns it, the run time and, with
     --record-paths, the paths."""
-    from porepack.engines.native.deposit import (
-        deposit_sequence,
-        deposit_sphere_sequence,
-        simulate_psd,
-    )
+    from porepack.engines.native import deposit as native
 
     if getattr(args, "record_paths", False):
         start = time.perf_counter()
@@ -274,25 +273,21 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
     if inputs.psd is not None:
         inputs.psd.ppf(0.5)  # set the sampler up (PINV imports scipy.stats) before the clock
     start = time.perf_counter()
-    unit = " spheres" if args.dim == 3 else " disks"
+    grains = _GRAINS[args.dim]
+    unit = " " + grains.domain(args).grains
     with progress_bar(args, desc="deposit", unit=unit, unit_scale=True) as bar:
 
         def progress(n: int) -> None:
             bar.update(n - bar.n)
 
-        if inputs.sequence is not None and args.dim == 3:
-            packing = deposit_sphere_sequence(
+        if inputs.sequence is not None:
+            packing = getattr(native, grains.deposit_sequence)(
                 *inputs.sequence, width=args.width, height=args.height,
-                max_grains=args.max_grains, progress=progress,
-            )  # fmt: skip
-        elif inputs.sequence is not None:
-            packing = deposit_sequence(
-                *inputs.sequence, width=args.width, height=args.height,
-                boundary=args.boundary, max_grains=args.max_grains, progress=progress,
+                max_grains=args.max_grains, progress=progress, **grains.options(args),
             )  # fmt: skip
         else:
             assert inputs.psd is not None
-            packing = simulate_psd(
+            packing = native.simulate_psd(
                 inputs.psd, width=args.width, height=args.height,
                 seed=0 if args.seed is None else args.seed, boundary=args.boundary,
                 max_grains=args.max_grains, progress=progress, dim=args.dim,
@@ -302,33 +297,24 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
 
 def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
     """Deposit the pack with every grain's path recorded."""
-    from porepack.domain import Box, Strip
-    from porepack.engines.native.deposit import (
-        record_sequence,
-        record_sphere_sequence,
-        record_stream,
-    )
+    from porepack.engines.native import deposit as native
     from porepack.stream import ParticleStream
 
-    if inputs.sequence is not None and args.dim == 3:
-        return record_sphere_sequence(
-            *inputs.sequence, width=args.width, height=args.height, max_grains=args.max_grains
-        )
+    grains = _GRAINS[args.dim]
     if inputs.sequence is not None:
-        return record_sequence(
-            *inputs.sequence, width=args.width, height=args.height, boundary=args.boundary,
-            max_grains=args.max_grains,
+        return getattr(native, grains.record_sequence)(  # type: ignore[no-any-return]
+            *inputs.sequence, width=args.width, height=args.height,
+            max_grains=args.max_grains, **grains.options(args),
         )  # fmt: skip
     assert inputs.psd is not None
-    domain = Box(args.width) if args.dim == 3 else Strip(args.width, args.boundary)
     seed = 0 if args.seed is None else args.seed
-    stream = ParticleStream(seed=seed, psd=inputs.psd, domain=domain)
+    stream = ParticleStream(seed=seed, psd=inputs.psd, domain=grains.domain(args))
     with progress_bar(args, desc="deposit", unit=" grains", unit_scale=True) as bar:
 
         def progress(n: int) -> None:
             bar.update(n - bar.n)
 
-        return record_stream(
+        return native.record_stream(
             stream, height=args.height, max_grains=args.max_grains, progress=progress
         )
 
@@ -339,13 +325,15 @@ def _write_folder(
     inputs: _Inputs,
     packing: Packing,
     *,
-    window: tuple[float, float],
-    porosity: float,
+    window: tuple[float, float] | None,
+    porosity: float | None,
     seconds: float,
     paths: Paths | None = None,
+    undefined: str | None = None,
 ) -> dict[str, Any]:
-    """Write packing.csv, packing.png (unless --no-plot), paths.npz (with --record-paths)
-    and packing.json; return the JSON."""
+    """Write packing.csv, the pictures (unless --no-plot), paths.npz (with --record-paths)
+    and packing.json; return the JSON. ``undefined`` is why the porosity is not defined
+    (no window; ``window`` and ``porosity`` are None then)."""
     from porepack.io import packfiles as pio
 
     files = [pio.CSV_NAME, pio.JSON_NAME]
@@ -355,15 +343,8 @@ def _write_folder(
 
         write_paths(stage / PATHS_NAME, paths)
         files.append(PATHS_NAME)
-    if not args.no_plot and packing.dim == 3:
-        from porepack.viz.spheres import plot_sphere_pictures
-
-        files += plot_sphere_pictures(packing, stage, window=window, porosity=porosity)
-    elif not args.no_plot:
-        from porepack.viz.pack import plot_packing
-
-        plot_packing(packing, stage / "packing.png", window=window, porosity=porosity)
-        files.append("packing.png")
+    if not args.no_plot:
+        files += _GRAINS[packing.dim].pictures(packing, stage, window=window, porosity=porosity)
     extra = {
         "window_source": "given" if args.window is not None else "default",
         "max_grains": args.max_grains,
@@ -373,6 +354,8 @@ def _write_folder(
         "csv_sha256": csv_sha256,
         "argv": getattr(args, "argv", None),
     }
+    if undefined is not None:
+        extra["porosity_undefined"] = undefined
     meta = pio.packing_metadata(
         packing, window=window, porosity=porosity, seconds=seconds, extra=extra
     )
@@ -385,8 +368,8 @@ def _summary(
     inputs: _Inputs,
     packing: Packing,
     *,
-    window: tuple[float, float],
-    porosity: float,
+    window: tuple[float, float] | None,
+    porosity: float | None,
     seconds: float,
 ) -> str:
     """The one line ``simulate`` prints."""
@@ -397,29 +380,119 @@ def _summary(
             f"  mean radius {stats['mean_radius']:.4g} {stats['unit']}  "
             f"sigma/mu {stats['sorting']:.4f}"
         )
-    grains = "spheres" if packing.dim == 3 else "disks"
+    phi, where = "undefined", "none"
+    if window is not None and porosity is not None:
+        phi, where = f"{porosity:.5f}", f"[{window[0]:.4g}, {window[1]:.4g}]"
     return (
-        f"{grains} {packing.n}  porosity {porosity:.5f}{measured}  window [{window[0]:.4g}, "
-        f"{window[1]:.4g}]  stop {packing.stop}  time {seconds:.2f} s  -> {args.out}"
+        f"{packing.domain.grains} {packing.n}  porosity {phi}{measured}  window {where}  "
+        f"stop {packing.stop}  time {seconds:.2f} s  -> {args.out}"
     )
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    """Run ``porepack simulate``: deposit, measure, write the output folder, summarise."""
+    """Run ``porepack simulate``: deposit, measure, write the output folder, summarise.
+
+    A pack without a default bulk window (too shallow) is written all the same, with its
+    porosity undefined (null in packing.json, the reason beside it) and a warning naming
+    the fix (--window).
+    """
     from porepack.io.atomic import OutputFolder
 
     _check_simulate_args(args)
-    if args.dim == 3 and not args.no_plot:
-        _require_renderer()
+    renderer = _GRAINS[args.dim].renderer
+    if renderer is not None and not args.no_plot:
+        _require_renderer(renderer)
     inputs = _read_inputs(args)
     with OutputFolder(args.out, force=args.force, managed=_MANAGED) as stage:
         packing, seconds, paths = _deposit(args, inputs)
-        window = args.window if args.window is not None else _default_window(packing)
-        porosity = measure.porosity(packing, window)
+        window, undefined = _window(args, packing)
+        porosity = None if window is None else measure.porosity(packing, window)
         meta = _write_folder(
             stage, args, inputs, packing, window=window, porosity=porosity, seconds=seconds,
-            paths=paths,
+            paths=paths, undefined=undefined,
         )  # fmt: skip
+    if undefined is not None:
+        warn(f"porosity undefined: {undefined}")
     text = _summary(args, inputs, packing, window=window, porosity=porosity, seconds=seconds)
     emit(args, text, {**meta, "out": str(args.out)})
     return EXIT_OK
+
+
+def _plot_disk_pictures(
+    packing: Packing,
+    folder: Path,
+    *,
+    window: tuple[float, float] | None,
+    porosity: float | None,
+) -> list[str]:
+    """Write packing.png, the picture of a pack of disks; return its name."""
+    from porepack.viz.pack import plot_packing
+
+    plot_packing(packing, folder / "packing.png", window=window, porosity=porosity)
+    return ["packing.png"]
+
+
+def _plot_sphere_pictures(
+    packing: Packing,
+    folder: Path,
+    *,
+    window: tuple[float, float] | None,
+    porosity: float | None,
+) -> list[str]:
+    """Write the four pictures of a pack of spheres; return their names."""
+    from porepack.viz.spheres import plot_sphere_pictures
+
+    return plot_sphere_pictures(packing, folder, window=window, porosity=porosity)
+
+
+@dataclass(frozen=True)
+class _Grains:
+    """What ``simulate`` does differently for disks and spheres (`_GRAINS`, by ``--dim``)."""
+
+    #: The domain of the options (--width, and --boundary for disks).
+    domain: Callable[[argparse.Namespace], Strip | Box]
+    #: Options of a given sequence's deposition beyond width, height and --max-grains.
+    options: Callable[[argparse.Namespace], dict[str, Any]]
+    #: Names in `porepack.io.packfiles` and `porepack.engines.native.deposit`.
+    read_stream: str
+    deposit_sequence: str
+    record_sequence: str
+    #: Writes the pictures into a folder and returns their names.
+    pictures: Callable[..., list[str]]
+    #: The optional library the pictures need (checked before depositing).
+    renderer: str | None
+
+
+def _strip(args: argparse.Namespace) -> Strip | Box:
+    from porepack.domain import Strip
+
+    return Strip(args.width, args.boundary)
+
+
+def _box(args: argparse.Namespace) -> Strip | Box:
+    from porepack.domain import Box
+
+    return Box(args.width)
+
+
+#: The one table of what differs between ``--dim 2`` and ``--dim 3``.
+_GRAINS: dict[int, _Grains] = {
+    2: _Grains(
+        domain=_strip,
+        options=lambda args: {"boundary": args.boundary},
+        read_stream="read_stream_csv",
+        deposit_sequence="deposit_sequence",
+        record_sequence="record_sequence",
+        pictures=_plot_disk_pictures,
+        renderer=None,
+    ),
+    3: _Grains(
+        domain=_box,
+        options=lambda args: {},
+        read_stream="read_sphere_stream_csv",
+        deposit_sequence="deposit_sphere_sequence",
+        record_sequence="record_sphere_sequence",
+        pictures=_plot_sphere_pictures,
+        renderer="pyvista",
+    ),
+}

@@ -125,8 +125,8 @@ def write_packing_csv(path: PathLike, packing: Packing) -> str:
 def packing_metadata(
     packing: Packing,
     *,
-    window: tuple[float, float],
-    porosity: float,
+    window: tuple[float, float] | None,
+    porosity: float | None,
     seconds: float,
     extra: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
@@ -136,11 +136,11 @@ def packing_metadata(
     ----------
     packing : Packing
         The pack.
-    window : tuple of float
+    window : tuple of float or None
         The measurement window ``(y0, y1)`` the porosity was measured in (heights ``(z0,
-        z1)`` for spheres).
-    porosity : float
-        The porosity of that window.
+        z1)`` for spheres); None for a pack without one (written as null).
+    porosity : float or None
+        The porosity of that window; None when it is undefined (no window).
     seconds : float
         Run time of the deposition, in seconds.
     extra : mapping, optional
@@ -165,15 +165,14 @@ def packing_metadata(
         If ``extra`` repeats a standard key.
     """
     psd = packing.psd
-    y0, y1 = (float(v) for v in window)
     meta: dict[str, Any] = {
         **pack_record(packing, format=FORMAT, format_version=FORMAT_VERSION),
         "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "law": None if psd is None else str(psd.law),
         "mu": None if psd is None else float(psd.mu),
         "sigma": None if psd is None else float(psd.sigma),
-        "window": [y0, y1],
-        "porosity": float(porosity),
+        "window": None if window is None else [float(v) for v in window],
+        "porosity": None if porosity is None else float(porosity),
         "seconds": float(seconds),
         "stream_version": None if psd is None else STREAM_VERSION,
         "sampler": None if psd is None else SAMPLER,
