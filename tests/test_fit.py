@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from porepack.cli.study import _fit_table
+from porepack.errors import InputError
 from porepack.study.fit import (
     NOTE_COEFFICIENTS,
     compare_with_note,
@@ -180,6 +181,17 @@ def test_fit_study_record_and_table():
     for name, ours, note in zip("abc", (A, B, C), NOTE_COEFFICIENTS, strict=True):
         assert float(lines[name][1]) == pytest.approx(ours, abs=1e-5), name
         assert float(lines[name][5]) == pytest.approx(note, abs=1e-5), name
+
+
+def test_fit_study_skips_scenes_without_a_bulk_window_and_counts_them():
+    rows = _rows(1, 0.0)
+    shallow = [dict(r, porosity=None, sigma=r["sigma"] + 1e-3) for r in rows[:3]]
+    result = fit_study([*rows, *shallow], "periodic")
+    assert result["scenes"] == 25 and result["scenes_without_window"] == 3
+    assert result["fit"] == fit_study(rows, "periodic")["fit"]
+    assert "scenes_without_window" not in fit_study(rows, "periodic")
+    with pytest.raises(InputError, match="none of the 3 scenes has a bulk window"):
+        fit_study(shallow, "periodic")
 
 
 def test_fit_study_spreads_over_repeats():

@@ -172,6 +172,38 @@ def test_export_csv_round_trip(tmp_path):
     assert config == cfg and from_dir == rows
 
 
+def test_a_scene_without_a_bulk_window_is_stored_with_porosity_undefined(tmp_path):
+    """Packs 3 high have no bulk window: each scene is kept (its grains, stop, seed) with
+    porosity and window None and the reason; the CSV reads back the same; resuming finds
+    nothing to do."""
+    cfg = SweepConfig.from_mapping(SMALL | {"height": 3.0})
+    results = [run_scene(scene) for scene in cfg.scenes()]
+    for result in results:
+        assert (result.porosity, result.y0, result.y1) == (None, None, None)
+        assert "too shallow for the default bulk window" in result.undefined
+        assert "height" in result.undefined
+        expected = simulate(
+            mu=result.scene.mu, sigma=result.scene.sigma, width=40.0, height=3.0,
+            seed=result.scene.seed,
+        )  # fmt: skip
+        assert (result.disks, result.stop) == (expected.n, expected.stop)
+    with ResultStore(tmp_path / "results.sqlite", cfg) as store:
+        for result in results:
+            store.add(result)
+        assert store.missing() == []
+        assert store.export_csv(tmp_path / "results.csv") == 4
+        rows = store.rows()
+    assert [r["porosity"] for r in rows] == [None] * 4
+    assert [r["window_y0"] for r in rows] == [None] * 4
+    assert [r["porosity_undefined"] for r in rows] == [r.undefined for r in results]
+    header = (tmp_path / "results.csv").read_text().splitlines()[0]
+    assert header == ",".join([*CSV_COLUMNS, "porosity_undefined"])
+    _, from_csv = read_results(tmp_path / "results.csv")
+    assert from_csv == rows
+    with ResultStore(tmp_path / "results.sqlite", cfg) as store:
+        assert store.missing() == []
+
+
 def test_executors_give_the_same_results():
     cfg = SweepConfig.from_mapping(SMALL)
     scenes = cfg.scenes()

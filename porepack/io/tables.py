@@ -137,9 +137,10 @@ def read_records(
     required: Sequence[str] = (),
     texts: Collection[str] = (),
     ints: Collection[str] = (),
+    optional: Collection[str] = (),
 ) -> list[dict[str, Any]]:
     """Rows of a CSV with a header as dicts: ``texts`` columns as str, ``ints`` as int,
-    every other column as float.
+    every other column as float; an empty field of an ``optional`` column reads as None.
 
     Raises
     ------
@@ -169,6 +170,9 @@ def read_records(
             raise InputError(f"{path}:{line}: the row has a wrong number of fields")
         row: dict[str, Any] = {}
         for key, value in zip(names, fields, strict=True):
+            if key in optional and not value.strip():
+                row[key] = None
+                continue
             try:
                 row[key] = value if key in texts else int(value) if key in ints else float(value)
             except ValueError:

@@ -313,7 +313,9 @@ def fit_study(
     """The content of ``fit.json`` for the sweep rows of one boundary with s >= s_min.
 
     A 2D study (``dim=2``) is compared with the method note's parabola; a 3D study
-    (spheres) with the literature instead (`sphere_summary`, key ``"spheres"``).
+    (spheres) with the literature instead (`sphere_summary`, key ``"spheres"``). Scenes
+    without a bulk window (porosity None) are skipped and counted under
+    ``"scenes_without_window"`` (present only when there are some).
     """
     rows = [r for r in rows if r.get("boundary", "periodic") == boundary]
     if not rows:
@@ -321,6 +323,13 @@ def fit_study(
     rows = [r for r in rows if r["sigma"] / r["mu"] >= s_min]
     if not rows:
         raise InputError(f"no scene has sigma/mu >= {s_min:g}; lower --s-min")
+    without_window = sum(r.get("porosity") is None for r in rows)
+    rows = [r for r in rows if r.get("porosity") is not None]
+    if not rows:
+        raise InputError(
+            f"none of the {without_window} scenes has a bulk window (porosity undefined: "
+            "the packs are too shallow); rerun the sweep with a larger height"
+        )
     mu = np.array([r["mu"] for r in rows], dtype=float)
     sigma = np.array([r["sigma"] for r in rows], dtype=float)
     phi = np.array([r["porosity"] for r in rows], dtype=float)
@@ -330,6 +339,7 @@ def fit_study(
         "boundary": boundary,
         "s_min": s_min,
         "scenes": len(rows),
+        **({"scenes_without_window": without_window} if without_window else {}),
         "combinations": int(np.unique(np.column_stack([mu, sigma]), axis=0).shape[0]),
         "fit": scenes.to_dict(),
         **({"comparison": compare_with_note(scenes)} if dim == 2 else {"dim": dim}),

@@ -10,11 +10,12 @@ porepack version, the stream version and sampler tag (`porepack.stream.stream_ve
 and the numpy, scipy and numba versions; every ``scenes`` row names its engine and its
 domain (a JSON record with ``kind``: ``"strip"`` for disks, ``"box"`` for spheres, with
 ``width`` and ``boundary``), so another engine or domain needs no new column; a sweep of
-spheres records ``dim: 3`` in its configuration. A store written with another stream
-version, or in the other dimension, is refused when a sweep would resume it (its scenes
-came from other particles);
-stores without version columns (schema 1) are stream version 0 and can still be read, to
-fit or plot their results.
+spheres records ``dim: 3`` in its configuration. A scene whose pack has no bulk window (too
+shallow) is a row of the ``scenes_without_window`` table instead, with the reason; read
+back, it has porosity and window None and the reason in ``porosity_undefined``. A store
+written with another stream version, or in the other dimension, is refused when a sweep
+would resume it (its scenes came from other particles); stores without version columns
+(schema 1) are stream version 0 and can still be read, to fit or plot their results.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ __all__ = [
     "SCHEMA_VERSION",
     "STORE_NAME",
     "SWEEP_ENGINE",
+    "UNDEFINED_COLUMN",
     "ResultStore",
     "csv_columns",
     "read_results",
@@ -73,7 +75,19 @@ CREATE TABLE IF NOT EXISTS scenes (
     engine TEXT NOT NULL, domain TEXT NOT NULL,
     PRIMARY KEY (mu, sigma, repeat, boundary)
 );
+CREATE TABLE IF NOT EXISTS scenes_without_window (
+    mu REAL NOT NULL, sigma REAL NOT NULL, repeat INTEGER NOT NULL, boundary TEXT NOT NULL,
+    seed INTEGER NOT NULL, width REAL NOT NULL, height REAL NOT NULL, law TEXT NOT NULL,
+    reason TEXT NOT NULL, disks INTEGER NOT NULL, seconds REAL NOT NULL, stop TEXT NOT NULL,
+    engine TEXT NOT NULL, domain TEXT NOT NULL,
+    PRIMARY KEY (mu, sigma, repeat, boundary)
+);
 """
+#: Column of ``results.csv`` (after `csv_columns`) that holds why a scene's porosity is
+#: undefined; written only when a scene has no bulk window.
+UNDEFINED_COLUMN = "porosity_undefined"
+_KEY = "mu, sigma, repeat, boundary"
+_COMMON = "seed, width, height, law"
 
 
 def scene_domain(scene: Scene) -> dict[str, Any]:
@@ -82,13 +96,16 @@ def scene_domain(scene: Scene) -> dict[str, Any]:
     return scene.domain.to_dict()
 
 
+#: Per dimension: the columns a sweep's ``results.csv`` adds to `CSV_COLUMNS` and the
+#: grains it counts.
+_EXTRA_COLUMNS: dict[int, tuple[str, ...]] = {2: (), 3: ("dim",)}
+_KINDS = {2: "disks", 3: "spheres"}
+
+
 def csv_columns(dim: int) -> tuple[str, ...]:
     """Columns of a sweep's ``results.csv``: `CSV_COLUMNS`, and ``dim`` for spheres (whose
     ``window_y0, window_y1`` are heights z and whose ``disks`` counts spheres)."""
-    return CSV_COLUMNS if dim == 2 else (*CSV_COLUMNS, "dim")
-
-
-_KINDS = {2: "disks", 3: "spheres"}
+    return (*CSV_COLUMNS, *_EXTRA_COLUMNS[dim])
 
 
 def _canonical(config: SweepConfig) -> str:
@@ -184,7 +201,9 @@ class ResultStore:
 
     def done(self) -> set[tuple[float, float, int, str]]:
         """Keys ``(mu, sigma, repeat, boundary)`` of the scenes already stored."""
-        rows = self._db.execute("SELECT mu, sigma, repeat, boundary FROM scenes")
+        rows = self._db.execute(
+            f"SELECT {_KEY} FROM scenes UNION ALL SELECT {_KEY} FROM scenes_without_window"
+        )
         return {(float(m), float(s), int(k), str(b)) for m, s, k, b in rows}
 
     def missing(self) -> list[Scene]:
@@ -193,8 +212,20 @@ class ResultStore:
         return [scene for scene in self.config.scenes() if scene.key not in done]
 
     def add(self, result: SceneResult) -> None:
-        """Insert one scene's result and commit it at once."""
+        """Insert one scene's result and commit it at once (a scene without a bulk window
+        into ``scenes_without_window``)."""
         sc = result.scene
+        if result.undefined is not None:
+            self._db.execute(
+                "INSERT INTO scenes_without_window VALUES "
+                "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (
+                    sc.mu, sc.sigma, sc.repeat, sc.boundary, sc.seed, sc.width, sc.height,
+                    sc.law, result.undefined, result.disks, result.seconds, result.stop,
+                    SWEEP_ENGINE, json.dumps(scene_domain(sc), sort_keys=True),
+                ),
+            )  # fmt: skip
+            return
         self._db.execute(
             "INSERT INTO scenes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
             (
@@ -216,15 +247,22 @@ class ResultStore:
         """The distinct ``(engine, domain record)`` pairs of the stored scenes."""
         if self.schema_version < 2:
             return []
-        rows = self._db.execute("SELECT DISTINCT engine, domain FROM scenes ORDER BY 1, 2")
+        rows = self._db.execute(
+            "SELECT engine, domain FROM scenes UNION "
+            "SELECT engine, domain FROM scenes_without_window ORDER BY 1, 2"
+        )
         return [(str(e), json.loads(d)) for e, d in rows]
 
     def rows(self) -> list[dict[str, Any]]:
-        """Every stored scene as a dict with the columns of `csv_columns`, in grid order."""
+        """Every stored scene as a dict with the columns of `csv_columns`, in grid order; a
+        scene without a bulk window has porosity and window None and the reason under
+        `UNDEFINED_COLUMN`."""
         order = {scene.key: i for i, scene in enumerate(self.config.scenes())}
         cur = self._db.execute(
-            "SELECT mu, sigma, repeat, boundary, seed, width, height, law, porosity, "
-            "window_y0, window_y1, disks, seconds, stop FROM scenes"
+            f"SELECT {_KEY}, {_COMMON}, porosity, window_y0, window_y1, disks, seconds, stop, "
+            f"NULL AS {UNDEFINED_COLUMN} FROM scenes UNION ALL "
+            f"SELECT {_KEY}, {_COMMON}, NULL, NULL, NULL, disks, seconds, stop, reason "
+            "FROM scenes_without_window"
         )
         names = [d[0] for d in cur.description]
         columns = csv_columns(self.config.dim)
@@ -233,13 +271,21 @@ class ResultStore:
             row = dict(zip(names, values, strict=True))
             row["s"] = row["sigma"] / row["mu"]
             row["dim"] = self.config.dim
-            out.append({key: row[key] for key in columns})
+            record = {key: row[key] for key in columns}
+            if row[UNDEFINED_COLUMN] is not None:
+                record[UNDEFINED_COLUMN] = row[UNDEFINED_COLUMN]
+            out.append(record)
         out.sort(key=lambda r: order.get((r["mu"], r["sigma"], r["repeat"], r["boundary"]), -1))
         return out
 
     def export_csv(self, path: Path) -> int:
-        """Write ``results.csv`` (atomically) and return the number of rows."""
-        return write_csv(path, self.rows(), columns=csv_columns(self.config.dim))
+        """Write ``results.csv`` (atomically) and return the number of rows; the column
+        `UNDEFINED_COLUMN` is added when a scene has no bulk window."""
+        rows = self.rows()
+        columns = csv_columns(self.config.dim)
+        if any(UNDEFINED_COLUMN in row for row in rows):
+            columns = (*columns, UNDEFINED_COLUMN)
+        return write_csv(path, rows, columns=columns)
 
 
 def _config_kwargs(d: dict[str, Any]) -> dict[str, Any]:
@@ -294,6 +340,7 @@ def _read_csv(path: Path) -> list[dict[str, Any]]:
         path,
         what="results",
         required=("mu", "sigma", "porosity"),
-        texts={"boundary", "law", "stop"},
+        texts={"boundary", "law", "stop", UNDEFINED_COLUMN},
         ints={"repeat", "seed", "disks", "dim"},
+        optional={"porosity", "window_y0", "window_y1"},
     )

@@ -22,7 +22,7 @@ import numpy as np
 
 from porepack import measure
 from porepack.checks import check_integer, check_positive, check_seed
-from porepack.domain import BOUNDARIES, Box, Strip
+from porepack.domain import BOUNDARIES, DOMAINS, Box, Strip
 from porepack.errors import InputError
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
@@ -138,8 +138,11 @@ def scene_seed(base_seed: int, mu: float, sigma: float, repeat: int) -> int:
     return (int(state[0]) << 31) ^ int(state[1])
 
 
+#: The domain class of each dimension a sweep deposits in (a strip of disks, a box of
+#: spheres).
+_DOMAIN_OF_DIM: dict[int, type[Strip] | type[Box]] = {cls.dim: cls for cls in DOMAINS.values()}
 #: The dimensions a sweep deposits in: 2 (disks on a strip), 3 (spheres in a box).
-DIMS: tuple[int, ...] = (2, 3)
+DIMS: tuple[int, ...] = tuple(sorted(_DOMAIN_OF_DIM))
 
 
 def _check_dim(dim: object) -> int:
@@ -174,9 +177,7 @@ class Scene:
     @property
     def domain(self) -> Strip | Box:
         """The strip (its width and boundary) or the box the scene is deposited in."""
-        if self.dim == 3:
-            return Box(self.width)
-        return Strip(self.width, self.boundary)  # type: ignore[arg-type]
+        return _DOMAIN_OF_DIM[self.dim](self.width, self.boundary)  # type: ignore[arg-type]
 
     @property
     def key(self) -> tuple[float, float, int, str]:
@@ -186,15 +187,20 @@ class Scene:
 
 @dataclass(frozen=True)
 class SceneResult:
-    """What a deposited scene measured."""
+    """What a deposited scene measured.
+
+    A pack too shallow for a bulk window has ``porosity``, ``y0`` and ``y1`` None and
+    ``undefined`` saying why (and the fix); it is a result all the same.
+    """
 
     scene: Scene
-    porosity: float
-    y0: float
-    y1: float
+    porosity: float | None
+    y0: float | None
+    y1: float | None
     disks: int
     seconds: float
     stop: str
+    undefined: str | None = None
 
     def row(self) -> dict[str, Any]:
         """One flat record: the scene's fields, s, and the measurements."""
@@ -204,7 +210,14 @@ class SceneResult:
             porosity=self.porosity, y0=self.y0, y1=self.y1, disks=self.disks,
             seconds=self.seconds, stop=self.stop,
         )  # fmt: skip
+        if self.undefined is not None:
+            out["porosity_undefined"] = self.undefined
         return out
+
+
+#: Keys `SweepConfig.to_dict` leaves out at their default, so a record reads as the ones
+#: written before the key existed (stores of disk sweeps predate ``dim``).
+_OMITTED_AT_DEFAULT: dict[str, Any] = {"dim": 2}
 
 
 @dataclass(frozen=True)
@@ -287,11 +300,14 @@ class SweepConfig:
                 f"boundaries must be distinct values from {', '.join(BOUNDARIES)} "
                 f"(got {self.boundaries!r})"
             )
-        if self.dim == 3 and bounds != ("periodic",):
+        try:
+            for boundary in bounds:
+                _DOMAIN_OF_DIM[self.dim](1.0, boundary)  # type: ignore[arg-type]
+        except InputError:
             raise InputError(
                 f"a box of spheres is periodic in x and y (got boundaries {', '.join(bounds)}); "
                 "drop the walls for a sweep of spheres (dim 3)"
-            )
+            ) from None
         object.__setattr__(self, "boundaries", bounds)
         for mu, sigma in combos:
             try:
@@ -338,8 +354,9 @@ class SweepConfig:
         out["combinations"] = [list(c) for c in self.combinations]
         out["boundaries"] = list(self.boundaries)
         del out["name"]
-        if self.dim == 2:
-            del out["dim"]
+        for key, default in _OMITTED_AT_DEFAULT.items():
+            if out[key] == default:
+                del out[key]
         return out
 
     @classmethod
@@ -466,6 +483,7 @@ PAPER_3D = SweepConfig(
 
 PRESETS: dict[str, SweepConfig] = {"paper": PAPER}
 PRESETS_3D: dict[str, SweepConfig] = {"paper": PAPER_3D}
+_PRESETS_OF_DIM: dict[int, dict[str, SweepConfig]] = {2: PRESETS, 3: PRESETS_3D}
 
 
 def preset(name: str, *, dim: int = 2) -> SweepConfig:
@@ -476,7 +494,7 @@ def preset(name: str, *, dim: int = 2) -> SweepConfig:
     >>> preset("paper", dim=3) is PAPER_3D
     True
     """
-    table = PRESETS_3D if _check_dim(dim) == 3 else PRESETS
+    table = _PRESETS_OF_DIM[_check_dim(dim)]
     if name not in table:
         raise InputError(f"unknown preset {name!r}; known: {', '.join(table)}")
     return table[name]
@@ -484,14 +502,25 @@ def preset(name: str, *, dim: int = 2) -> SweepConfig:
 
 def run_scene(scene: Scene) -> SceneResult:
     """Deposit one scene and measure its bulk porosity (for spheres: ``y0, y1`` are the
-    window's heights z0, z1 and ``disks`` counts spheres)."""
+    window's heights z0, z1 and ``disks`` counts spheres).
+
+    A pack without a bulk window (too shallow) gives a result with the porosity undefined
+    and the reason, not an error.
+    """
     from porepack.engines.native.deposit import deposit_stream
 
     start = time.perf_counter()
     psd = make_psd(scene.law, scene.mu, scene.sigma, weight_exponent=scene.dim)
     stream = ParticleStream(seed=scene.seed, psd=psd, domain=scene.domain)
     packing = deposit_stream(stream, height=scene.height)
-    window = measure.default_window(packing)
+    try:
+        window = measure.default_window(packing)
+    except InputError as exc:
+        return SceneResult(
+            scene=scene, porosity=None, y0=None, y1=None, disks=packing.n,
+            seconds=time.perf_counter() - start, stop=packing.stop,
+            undefined=f"{exc} (in a sweep: a larger height or height_per_mu)",
+        )  # fmt: skip
     porosity = measure.porosity(packing, window)
     seconds = time.perf_counter() - start
     return SceneResult(

@@ -38,7 +38,12 @@ def _save(fig: Any, stem: Path) -> list[Path]:
 
 
 def _columns(rows: Sequence[dict[str, Any]], boundary: str) -> dict[str, np.ndarray]:
-    rows = [r for r in rows if r.get("boundary", "periodic") == boundary]
+    """The columns of the scenes of ``boundary`` that have a porosity (a bulk window)."""
+    rows = [
+        r
+        for r in rows
+        if r.get("boundary", "periodic") == boundary and r.get("porosity") is not None
+    ]
     if len(rows) < 4:
         raise InputError(
             f"the sweep has {len(rows)} {boundary} scenes; a figure with a fit needs at least 4"
