@@ -13,12 +13,13 @@ import numpy as np
 import pytest
 
 from porepack.cli import app as cli
+from porepack.cli.animate import folder_paths
 from porepack.domain import Strip
 from porepack.engines.native.deposit import record_sequence, record_stream
 from porepack.errors import InputError
 from porepack.io.film import check_film_path, write_film
 from porepack.io.packfiles import read_packing
-from porepack.io.pathfiles import PATHS_NAME, folder_paths, read_paths, write_paths
+from porepack.io.pathfiles import PATHS_NAME, read_paths, write_paths
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.viz.film import FilmSettings, disk_film, film_frame_count

@@ -1,7 +1,8 @@
 """``porepack animate``: a film of the deposition of a simulated pack (docs/films.md).
 
 On a ``simulate`` folder the grains travel their recorded paths (``paths.npz``, or a
-replay of the stream, checked against the pack); on a ``validate`` folder the native and
+replay of the stream, checked against the pack: `folder_paths`); on a ``validate`` folder
+the native and
 the engine's pack of one seed grow side by side, frame-locked by grain index. MP4 or GIF
 by the extension of ``--out``.
 """
@@ -10,13 +11,20 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 import porepack.cli.common as common
 from porepack.errors import InputError
 
-__all__ = ["add_animate", "cmd_animate"]
+if TYPE_CHECKING:
+    from porepack.engines.native.paths import Paths
+    from porepack.packing import Packing
+
+__all__ = ["add_animate", "cmd_animate", "folder_paths"]
 
 
 def add_animate(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -136,6 +144,60 @@ def _validate_packs(args: argparse.Namespace) -> tuple[Any, Any, int, str]:
     return read_packing(where / "native"), read_packing(where / engine), seed, engine
 
 
+def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | None) -> Paths:
+    """Deposit the stream of ``folder``'s pack again with recording on; refuse unless it
+    gives the stored pack bit for bit."""
+    from porepack.engines.native import deposit as native
+    from porepack.io import packfiles
+    from porepack.io.pathfiles import stream_source
+    from porepack.stream import ParticleStream
+
+    source = stream_source(folder, packing)
+    n = max(1, packing.n)
+    if source is None:
+        assert packing.psd is not None and packing.seed is not None
+        stream = ParticleStream(seed=packing.seed, psd=packing.psd, domain=packing.domain)
+        replayed, paths = native.record_stream(
+            stream, height=packing.height, max_grains=n, progress=progress
+        )
+    else:
+        grains = common.GRAINS[packing.dim]
+        sequence = getattr(packfiles, grains.read_stream)(source)
+        replayed, paths = getattr(native, grains.record_sequence)(
+            *sequence, width=packing.width, height=packing.height, max_grains=n,
+            **grains.sequence_options(packing),
+        )  # fmt: skip
+    same = np.array_equal(replayed.centres, packing.centres) and np.array_equal(
+        replayed.r, packing.r
+    )
+    if not same:
+        raise InputError(
+            f"replaying the stream of {folder} does not give its pack (another porepack "
+            "version or edited files); rerun simulate with --record-paths"
+        )
+    return paths  # type: ignore[no-any-return]
+
+
+def folder_paths(
+    folder: Path,
+    packing: Packing,
+    *,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[Paths, bool]:
+    """The paths of the pack of an output folder, and whether they were replayed.
+
+    ``paths.npz`` when the folder has it (checked against the pack,
+    `porepack.io.pathfiles.stored_paths`), else a replay of the stream with recording on
+    that must give the stored pack bit for bit.
+    """
+    from porepack.io.pathfiles import stored_paths
+
+    paths = stored_paths(folder, packing)
+    if paths is not None:
+        return paths, False
+    return _replay(Path(folder), packing, progress), True
+
+
 def _settings(args: argparse.Namespace, pores: bool) -> Any:
     from porepack.viz.film import FilmSettings
 
@@ -159,21 +221,19 @@ def cmd_animate(args: argparse.Namespace) -> int:
 
         native, other, seed, engine = _validate_packs(args)
         size, count, frames = side_by_side_film(native, other, _settings(args, False))
-        grains = max(native.n, other.n)
+        n_grains = max(native.n, other.n)
         details.update(seed=seed, engine=engine, parted=int(parted(native, other).sum()))
         what = f"seed {seed}: native | {engine}, {details['parted']} grains parted"
     else:
         if args.seed is not None:
             raise InputError("--seed applies to validate folders; drop it for a simulate folder")
         from porepack.io.packfiles import read_packing
-        from porepack.io.pathfiles import folder_paths
-        from porepack.measure import default_window
 
         packing = read_packing(args.folder, check=True)
-        if packing.dim == 2 and args.turntable:
-            raise InputError("--turntable applies to packs of spheres; drop it for disks")
-        if packing.dim == 3 and args.no_pores:
-            raise InputError("--no-pores applies to packs of disks; drop it for spheres")
+        grains = common.GRAINS[packing.dim]
+        for name, refusal in grains.film_refuses:
+            if getattr(args, name):
+                raise InputError(refusal)
         with common.progress_bar(args, desc="replay", unit=" grains", total=packing.n) as bar:
 
             def progress(n: int) -> None:
@@ -181,28 +241,17 @@ def cmd_animate(args: argparse.Namespace) -> int:
 
             paths, replayed = folder_paths(args.folder, packing, progress=progress)
         settings = _settings(args, not args.no_pores)
-        if packing.dim == 3:
-            from porepack.viz.film3d import sphere_film
-
-            size, count, frames = sphere_film(packing, paths, settings, turntable=args.turntable)
-        else:
-            from porepack.viz.film import disk_film
-
-            try:
-                window = default_window(packing)
-            except InputError:
-                window = None  # a pack too thin for a bulk window: no pores to shade
-            size, count, frames = disk_film(packing, paths, settings, window=window)
-        grains = packing.n
+        size, count, frames = grains.film(packing, paths, settings, args)
+        n_grains = packing.n
         details.update(paths="replayed" if replayed else "paths.npz", dim=packing.dim)
-        what = f"{grains} {'spheres' if packing.dim == 3 else 'disks'}, paths {details['paths']}"
+        what = f"{packing.n} {packing.domain.grains}, paths {details['paths']}"
     bar = common.progress_bar(args, frames, desc="render", unit=" frames", total=count)
     with bar:
         write_film(args.out, bar, fps=args.fps, size=size)
     seconds = time.perf_counter() - start
     details.update(
         out=str(args.out), frames=count, width=size[0], height=size[1], fps=args.fps,
-        speed=args.speed, grains=grains, duration=count / args.fps, seconds=seconds,
+        speed=args.speed, grains=n_grains, duration=count / args.fps, seconds=seconds,
     )  # fmt: skip
     text = (
         f"film {count} frames {size[0]}x{size[1]} at {args.fps:g} fps ({count / args.fps:.1f} s), "

@@ -1,5 +1,6 @@
 """What every ``porepack`` command shares: exit codes, option types, common options,
-output (`emit`) and the progress bar (`progress_bar`).
+output (`emit`, `warn`), the progress bar (`progress_bar`) and what differs between disks
+and spheres on the command line (`GRAINS`, by ``--dim``).
 
 A command module declares its parser with ``add_<name>(subparsers)`` and runs with
 ``cmd_<name>(args) -> int``; it raises `porepack.errors.InputError` for bad input and
@@ -11,22 +12,28 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
-from porepack.domain import BOUNDARIES
+from porepack.domain import BOUNDARIES, Box, Strip
 from porepack.psd import LAWS
 
 if TYPE_CHECKING:
     from tqdm import tqdm
+
+    from porepack.packing import Packing
 
 __all__ = [
     "BOUNDARIES",
     "EXIT_ERROR",
     "EXIT_INPUT",
     "EXIT_OK",
+    "GRAINS",
     "LAWS",
     "PROG",
+    "Grains",
     "Parser",
     "add_common_options",
     "emit",
@@ -192,3 +199,106 @@ def progress_bar(
         iterable, desc=desc, unit=unit, delay=1.0, file=sys.stderr,
         disable=_progress_disabled(args), **options,
     )  # fmt: skip
+
+
+def _plot_disk_pictures(
+    packing: Packing,
+    folder: Path,
+    *,
+    window: tuple[float, float] | None,
+    porosity: float | None,
+) -> list[str]:
+    """Write packing.png, the picture of a pack of disks; return its name."""
+    from porepack.viz.pack import plot_packing
+
+    plot_packing(packing, folder / "packing.png", window=window, porosity=porosity)
+    return ["packing.png"]
+
+
+def _plot_sphere_pictures(
+    packing: Packing,
+    folder: Path,
+    *,
+    window: tuple[float, float] | None,
+    porosity: float | None,
+) -> list[str]:
+    """Write the four pictures of a pack of spheres; return their names."""
+    from porepack.viz.spheres import plot_sphere_pictures
+
+    return plot_sphere_pictures(packing, folder, window=window, porosity=porosity)
+
+
+def _disk_film(packing: Packing, paths: Any, settings: Any, args: argparse.Namespace) -> Any:
+    """The frames of ``porepack animate`` for disks, the pores of the bulk window shaded."""
+    from porepack.errors import InputError
+    from porepack.measure import default_window
+    from porepack.viz.film import disk_film
+
+    try:
+        window: tuple[float, float] | None = default_window(packing)
+    except InputError:
+        window = None  # a pack too thin for a bulk window: no pores to shade
+    return disk_film(packing, paths, settings, window=window)
+
+
+def _sphere_film(packing: Packing, paths: Any, settings: Any, args: argparse.Namespace) -> Any:
+    """The frames of ``porepack animate`` for spheres (with --turntable, a last turn)."""
+    from porepack.viz.film3d import sphere_film
+
+    return sphere_film(packing, paths, settings, turntable=args.turntable)
+
+
+@dataclass(frozen=True)
+class Grains:
+    """What the commands do differently for disks and spheres (`GRAINS`, by dimension)."""
+
+    #: The domain class (built from a width and a boundary).
+    domain: type[Strip] | type[Box]
+    #: Options of a given sequence's deposition beyond width, height and max_grains, read
+    #: off the parsed arguments or a pack (both have them as attributes).
+    options: tuple[str, ...]
+    #: Names in `porepack.io.packfiles` and `porepack.engines.native.deposit`.
+    read_stream: str
+    deposit_sequence: str
+    record_sequence: str
+    #: Writes a pack's pictures into a folder and returns their names.
+    pictures: Callable[..., list[str]]
+    #: The optional library the pictures need (checked before depositing), if any.
+    renderer: str | None
+    #: ``(packing, paths, settings, args) -> (size, count, frames)`` of ``porepack animate``.
+    film: Callable[..., Any]
+    #: The film options of the other grains: (argument name, the message refusing it).
+    film_refuses: tuple[tuple[str, str], ...]
+
+    def sequence_options(self, source: object) -> dict[str, Any]:
+        """The `options` of ``source`` (parsed arguments or a pack) as keywords."""
+        return {name: getattr(source, name) for name in self.options}
+
+
+#: The one table of what differs between ``--dim 2`` (disks) and ``--dim 3`` (spheres).
+GRAINS: dict[int, Grains] = {
+    2: Grains(
+        domain=Strip,
+        options=("boundary",),
+        read_stream="read_stream_csv",
+        deposit_sequence="deposit_sequence",
+        record_sequence="record_sequence",
+        pictures=_plot_disk_pictures,
+        renderer=None,
+        film=_disk_film,
+        film_refuses=(
+            ("turntable", "--turntable applies to packs of spheres; drop it for disks"),
+        ),
+    ),
+    3: Grains(
+        domain=Box,
+        options=(),
+        read_stream="read_sphere_stream_csv",
+        deposit_sequence="deposit_sphere_sequence",
+        record_sequence="record_sphere_sequence",
+        pictures=_plot_sphere_pictures,
+        renderer="pyvista",
+        film=_sphere_film,
+        film_refuses=(("no_pores", "--no-pores applies to packs of disks; drop it for spheres"),),
+    ),
+}

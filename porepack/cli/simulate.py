@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import hashlib
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -14,6 +13,7 @@ from porepack import measure
 from porepack.cli.common import (
     BOUNDARIES,
     EXIT_OK,
+    GRAINS,
     LAWS,
     Parser,
     add_common_options,
@@ -31,7 +31,6 @@ from porepack.errors import InputError
 if TYPE_CHECKING:
     import numpy as np
 
-    from porepack.domain import Box, Strip
     from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
     from porepack.psd import PSD
@@ -240,9 +239,9 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
     if args.stream is not None:
         from porepack.io import packfiles
 
-        grains = _GRAINS[args.dim]
+        grains = GRAINS[args.dim]
         sequence = getattr(packfiles, grains.read_stream)(args.stream)
-        domain = grains.domain(args)
+        domain = grains.domain(args.width, args.boundary)
         for name, values in zip(domain.axes[:-1], sequence, strict=False):
             _check_stream_inside(args.stream, values, args.width, name=name, domain=domain.kind)
         record = _file_record(args.stream, rows=int(sequence[0].shape[0]))
@@ -273,8 +272,8 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
     if inputs.psd is not None:
         inputs.psd.ppf(0.5)  # set the sampler up (PINV imports scipy.stats) before the clock
     start = time.perf_counter()
-    grains = _GRAINS[args.dim]
-    unit = " " + grains.domain(args).grains
+    grains = GRAINS[args.dim]
+    unit = " " + grains.domain.grains
     with progress_bar(args, desc="deposit", unit=unit, unit_scale=True) as bar:
 
         def progress(n: int) -> None:
@@ -283,7 +282,7 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
         if inputs.sequence is not None:
             packing = getattr(native, grains.deposit_sequence)(
                 *inputs.sequence, width=args.width, height=args.height,
-                max_grains=args.max_grains, progress=progress, **grains.options(args),
+                max_grains=args.max_grains, progress=progress, **grains.sequence_options(args),
             )  # fmt: skip
         else:
             assert inputs.psd is not None
@@ -300,15 +299,16 @@ def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
     from porepack.engines.native import deposit as native
     from porepack.stream import ParticleStream
 
-    grains = _GRAINS[args.dim]
+    grains = GRAINS[args.dim]
     if inputs.sequence is not None:
         return getattr(native, grains.record_sequence)(  # type: ignore[no-any-return]
             *inputs.sequence, width=args.width, height=args.height,
-            max_grains=args.max_grains, **grains.options(args),
+            max_grains=args.max_grains, **grains.sequence_options(args),
         )  # fmt: skip
     assert inputs.psd is not None
     seed = 0 if args.seed is None else args.seed
-    stream = ParticleStream(seed=seed, psd=inputs.psd, domain=grains.domain(args))
+    domain = grains.domain(args.width, args.boundary)
+    stream = ParticleStream(seed=seed, psd=inputs.psd, domain=domain)
     with progress_bar(args, desc="deposit", unit=" grains", unit_scale=True) as bar:
 
         def progress(n: int) -> None:
@@ -344,7 +344,7 @@ def _write_folder(
         write_paths(stage / PATHS_NAME, paths)
         files.append(PATHS_NAME)
     if not args.no_plot:
-        files += _GRAINS[packing.dim].pictures(packing, stage, window=window, porosity=porosity)
+        files += GRAINS[packing.dim].pictures(packing, stage, window=window, porosity=porosity)
     extra = {
         "window_source": "given" if args.window is not None else "default",
         "max_grains": args.max_grains,
@@ -399,7 +399,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from porepack.io.atomic import OutputFolder
 
     _check_simulate_args(args)
-    renderer = _GRAINS[args.dim].renderer
+    renderer = GRAINS[args.dim].renderer
     if renderer is not None and not args.no_plot:
         _require_renderer(renderer)
     inputs = _read_inputs(args)
@@ -416,83 +416,3 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     text = _summary(args, inputs, packing, window=window, porosity=porosity, seconds=seconds)
     emit(args, text, {**meta, "out": str(args.out)})
     return EXIT_OK
-
-
-def _plot_disk_pictures(
-    packing: Packing,
-    folder: Path,
-    *,
-    window: tuple[float, float] | None,
-    porosity: float | None,
-) -> list[str]:
-    """Write packing.png, the picture of a pack of disks; return its name."""
-    from porepack.viz.pack import plot_packing
-
-    plot_packing(packing, folder / "packing.png", window=window, porosity=porosity)
-    return ["packing.png"]
-
-
-def _plot_sphere_pictures(
-    packing: Packing,
-    folder: Path,
-    *,
-    window: tuple[float, float] | None,
-    porosity: float | None,
-) -> list[str]:
-    """Write the four pictures of a pack of spheres; return their names."""
-    from porepack.viz.spheres import plot_sphere_pictures
-
-    return plot_sphere_pictures(packing, folder, window=window, porosity=porosity)
-
-
-@dataclass(frozen=True)
-class _Grains:
-    """What ``simulate`` does differently for disks and spheres (`_GRAINS`, by ``--dim``)."""
-
-    #: The domain of the options (--width, and --boundary for disks).
-    domain: Callable[[argparse.Namespace], Strip | Box]
-    #: Options of a given sequence's deposition beyond width, height and --max-grains.
-    options: Callable[[argparse.Namespace], dict[str, Any]]
-    #: Names in `porepack.io.packfiles` and `porepack.engines.native.deposit`.
-    read_stream: str
-    deposit_sequence: str
-    record_sequence: str
-    #: Writes the pictures into a folder and returns their names.
-    pictures: Callable[..., list[str]]
-    #: The optional library the pictures need (checked before depositing).
-    renderer: str | None
-
-
-def _strip(args: argparse.Namespace) -> Strip | Box:
-    from porepack.domain import Strip
-
-    return Strip(args.width, args.boundary)
-
-
-def _box(args: argparse.Namespace) -> Strip | Box:
-    from porepack.domain import Box
-
-    return Box(args.width)
-
-
-#: The one table of what differs between ``--dim 2`` and ``--dim 3``.
-_GRAINS: dict[int, _Grains] = {
-    2: _Grains(
-        domain=_strip,
-        options=lambda args: {"boundary": args.boundary},
-        read_stream="read_stream_csv",
-        deposit_sequence="deposit_sequence",
-        record_sequence="record_sequence",
-        pictures=_plot_disk_pictures,
-        renderer=None,
-    ),
-    3: _Grains(
-        domain=_box,
-        options=lambda args: {},
-        read_stream="read_sphere_stream_csv",
-        deposit_sequence="deposit_sphere_sequence",
-        record_sequence="record_sphere_sequence",
-        pictures=_plot_sphere_pictures,
-        renderer="pyvista",
-    ),
-}

@@ -1,11 +1,11 @@
-"""The recorded paths of an output folder: ``paths.npz``, or a replay of the pack's stream.
+"""The recorded paths of an output folder: ``paths.npz`` and what a replay would need.
 
 ``porepack simulate --record-paths`` writes ``paths.npz`` beside ``packing.csv``
-(`write_paths`). Any other folder of a native pack (every ``simulate`` output, the
-``seed-K/native`` packs of ``validate``) gets its paths from `folder_paths`: it replays
-the stream its ``packing.json`` describes (the seed, the PSD and the domain, or the
-``--stream`` file it names) once with recording on, and refuses unless the replayed pack
-equals the stored one bit for bit (docs/films.md, section 3).
+(`write_paths`); `stored_paths` reads it back, checked against the folder's pack. A folder
+without it (every other ``simulate`` output, the ``seed-K/native`` packs of ``validate``)
+can have its stream replayed with recording on by the caller (``porepack animate``): the
+pack's seed and PSD, or the ``--stream`` file `stream_source` finds and checks
+(docs/films.md, section 3). Nothing here deposits.
 """
 
 from __future__ import annotations
@@ -14,19 +14,17 @@ import hashlib
 import io
 import os
 import zipfile
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from porepack.domain import Box
 from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes
 from porepack.io.jsonfiles import read_json
 from porepack.packing import Packing
 
-__all__ = ["PATHS_NAME", "folder_paths", "read_paths", "write_paths"]
+__all__ = ["PATHS_NAME", "read_paths", "stored_paths", "stream_source", "write_paths"]
 
 #: The file of recorded paths in an output folder.
 PATHS_NAME = "paths.npz"
@@ -63,92 +61,58 @@ def read_paths(path: PathLike) -> Paths:
         raise InputError(f"{p}: {exc}; delete it to replay the stream") from None
 
 
-def _same(a: Packing, b: Packing) -> bool:
-    same = a.n == b.n and all(
-        np.array_equal(getattr(a, name), getattr(b, name)) for name in ("x", "y", "r")
-    )
-    return same and (a.z is None or (b.z is not None and np.array_equal(a.z, b.z)))
+def stream_source(folder: PathLike, packing: Packing) -> Path | None:
+    """The stream file to replay for the pack of ``folder``: None for a generated stream
+    (the pack's seed and PSD say it all), else the ``--stream`` file its ``packing.json``
+    names, checked to exist and to be unchanged (its SHA-256).
 
+    Raises
+    ------
+    InputError
+        If the pack is of a given sequence whose file is not named, is gone or changed.
+    """
+    from porepack.io.packfiles import JSON_NAME
 
-def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | None) -> Paths:
-    """Deposit the pack's stream again with recording on."""
-    from porepack.engines.native.deposit import (
-        record_sequence,
-        record_sphere_sequence,
-        record_stream,
-    )
-    from porepack.io.packfiles import JSON_NAME, read_sphere_stream_csv, read_stream_csv
-    from porepack.stream import ParticleStream
-
-    meta = read_json(folder / JSON_NAME, what="packing metadata")
+    where = Path(folder)
     if packing.psd is not None and packing.seed is not None:
-        domain = Box(packing.width) if packing.dim == 3 else packing.strip
-        stream = ParticleStream(seed=packing.seed, psd=packing.psd, domain=domain)
-        replayed, paths = record_stream(
-            stream, height=packing.height, max_grains=max(1, packing.n), progress=progress
-        )
-    else:
-        given = meta.get("stream")
-        if not isinstance(given, dict) or not isinstance(given.get("path"), str):
-            raise InputError(
-                f"{folder} holds a pack of a given sequence but names no stream file to "
-                "replay; rerun simulate with --record-paths"
-            )
-        source = Path(given["path"])
-        if not source.is_file():
-            raise InputError(
-                f"the stream file {source} of {folder} is gone; rerun simulate with --record-paths"
-            )
-        if given.get("sha256") not in (None, hashlib.sha256(source.read_bytes()).hexdigest()):
-            raise InputError(
-                f"the stream file {source} changed since {folder} was written; rerun "
-                "simulate with --record-paths"
-            )
-        n = max(1, packing.n)
-        if packing.dim == 3:
-            x, y, r, theta = read_sphere_stream_csv(source)
-            replayed, paths = record_sphere_sequence(
-                x, y, r, theta, width=packing.width, height=packing.height, max_grains=n
-            )
-        else:
-            x, r, tie = read_stream_csv(source)
-            replayed, paths = record_sequence(
-                x, r, tie, width=packing.width, height=packing.height,
-                boundary=packing.boundary, max_grains=n,
-            )  # fmt: skip
-    if not _same(replayed, packing):
+        return None
+    given = read_json(where / JSON_NAME, what="packing metadata").get("stream")
+    if not isinstance(given, dict) or not isinstance(given.get("path"), str):
         raise InputError(
-            f"replaying the stream of {folder} does not give its pack (another porepack "
-            "version or edited files); rerun simulate with --record-paths"
+            f"{where} holds a pack of a given sequence but names no stream file to "
+            "replay; rerun simulate with --record-paths"
+        )
+    source = Path(given["path"])
+    if not source.is_file():
+        raise InputError(
+            f"the stream file {source} of {where} is gone; rerun simulate with --record-paths"
+        )
+    if given.get("sha256") not in (None, hashlib.sha256(source.read_bytes()).hexdigest()):
+        raise InputError(
+            f"the stream file {source} changed since {where} was written; rerun "
+            "simulate with --record-paths"
+        )
+    return source
+
+
+def stored_paths(folder: PathLike, packing: Packing) -> Paths | None:
+    """The paths in ``folder``'s ``paths.npz``, checked to end at the grains of
+    ``packing``; None when the folder has no such file.
+
+    Raises
+    ------
+    InputError
+        If the file is unreadable or its paths do not end at the pack's grains.
+    """
+    stored = Path(folder) / PATHS_NAME
+    if not stored.is_file():
+        return None
+    paths = read_paths(stored)
+    ends = paths.end[np.maximum(paths.offsets[1:] - 1, 0)] if paths.n == packing.n else None
+    if ends is None or paths.dim != packing.dim or not np.array_equal(ends, packing.centres):
+        raise InputError(
+            f"{stored} does not end at the grains of the pack ({paths.n} paths in "
+            f"{paths.dim}D, {packing.n} grains in {packing.dim}D); delete it to replay "
+            "the stream"
         )
     return paths
-
-
-def folder_paths(
-    folder: PathLike,
-    packing: Packing,
-    *,
-    progress: Callable[[int], None] | None = None,
-) -> tuple[Paths, bool]:
-    """The paths of the pack of an output folder, and whether they were replayed.
-
-    ``paths.npz`` when the folder has it (checked against the pack), else a replay of the
-    stream (`porepack.engines.native.deposit.record_stream`) that must give the stored
-    pack bit for bit.
-    """
-    where = Path(folder)
-    stored = where / PATHS_NAME
-    if stored.is_file():
-        paths = read_paths(stored)
-        centres = np.column_stack(
-            [packing.x, packing.y] if packing.dim == 2 else [packing.x, packing.y, packing.heights]
-        )
-        ends = paths.end[np.maximum(paths.offsets[1:] - 1, 0)] if paths.n == packing.n else None
-        if ends is None or paths.dim != packing.dim or not np.array_equal(ends, centres):
-            raise InputError(
-                f"{stored} does not end at the grains of the pack ({paths.n} paths in "
-                f"{paths.dim}D, {packing.n} grains in {packing.dim}D); delete it to replay "
-                "the stream"
-            )
-        return paths, False
-    return _replay(where, packing, progress), True
