@@ -440,7 +440,7 @@ def add_plot(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 def cmd_plot(args: argparse.Namespace) -> int:
     """Run ``porepack plot``."""
     from porepack.study.store import read_results
-    from porepack.study.sweep import parse_values
+    from porepack.study.sweep import boundary_packs, parse_values, profile_packs
     from porepack.viz import study as figures
 
     config, rows = read_results(args.dir)
@@ -480,16 +480,15 @@ def cmd_plot(args: argparse.Namespace) -> int:
     jobs = [
         lambda: figures.porosity_against_s(rows, out / "porosity_vs_s", dim=dim),
         lambda: figures.porosity_against_mu(rows, out / "porosity_vs_mu"),
-        lambda: figures.porosity_profiles(
+        lambda: figures.porosity_profiles(profile_packs(
             mu=args.mu, s_values=profile_s, width=width, height=height,
-            seed=args.seed, stem=out / "profiles", dim=dim,
-        ),
+            seed=args.seed, dim=dim,
+        ), stem=out / "profiles"),
     ]  # fmt: skip
     if dim == 2:
-        jobs.insert(2, lambda: figures.boundary_effect(
-            mu=args.mu, sigma=args.s * args.mu, width=width, height=height,
-            seed=args.seed, stem=out / "boundary_effect",
-        ))  # fmt: skip
+        jobs.insert(2, lambda: figures.boundary_effect(boundary_packs(
+            mu=args.mu, sigma=args.s * args.mu, width=width, height=height, seed=args.seed,
+        ), seed=args.seed, stem=out / "boundary_effect"))  # fmt: skip
     if beside is not None:
         jobs.append(lambda: figures.dimensions(rows, beside, out / "dimensions"))
     written: list[Path] = []

@@ -16,7 +16,7 @@ import math
 import time
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +27,9 @@ from porepack.errors import InputError
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 
+if TYPE_CHECKING:
+    from porepack.packing import Packing
+
 __all__ = [
     "DIMS",
     "PAPER",
@@ -34,10 +37,12 @@ __all__ = [
     "Scene",
     "SceneResult",
     "SweepConfig",
+    "boundary_packs",
     "paper_combinations",
     "paper_sigma_max",
     "parse_values",
     "preset",
+    "profile_packs",
     "run_scene",
     "scene_seed",
 ]
@@ -532,6 +537,34 @@ def run_scene(scene: Scene) -> SceneResult:
         seconds=seconds,
         stop=packing.stop,
     )
+
+
+def boundary_packs(
+    *, mu: float, sigma: float, width: float, height: float, seed: int
+) -> dict[str, Packing]:
+    """One stream of the method note's law deposited with periodic sides and with walls
+    (the packs of `porepack.viz.study.boundary_effect`), by boundary."""
+    from porepack.engines.native.deposit import deposit_stream
+
+    psd = make_psd("weighted-normal", mu, sigma)
+    return {
+        b: deposit_stream(ParticleStream(seed, psd, Strip(width, b)), height=height)
+        for b in ("periodic", "walls")
+    }
+
+
+def profile_packs(
+    *, mu: float, s_values: Sequence[float], width: float, height: float, seed: int, dim: int = 2
+) -> dict[float, Packing]:
+    """Packs of mean radius ``mu`` for each relative spread ``s`` (disks on a strip, or
+    spheres with ``dim=3`` in the box of side ``width``): the packs of
+    `porepack.viz.study.porosity_profiles`, by s."""
+    from porepack.engines.native.deposit import simulate
+
+    return {
+        s: simulate(mu=mu, sigma=s * mu, width=width, height=height, seed=seed, dim=dim)
+        for s in s_values
+    }
 
 
 def with_overrides(config: SweepConfig, **changes: Any) -> SweepConfig:

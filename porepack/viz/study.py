@@ -2,14 +2,16 @@
 and a study of spheres beside a study of disks (`dimensions`).
 
 Every function writes one figure as PNG and SVG (``stem.png``, ``stem.svg``) and returns
-the paths. matplotlib is imported inside the functions only (through `porepack.viz.pack`).
+the paths. The figures of packs take the packs (the caller deposits them, e.g. with
+`porepack.study.sweep.boundary_packs` and `~porepack.study.sweep.profile_packs`).
+matplotlib is imported inside the functions only (through `porepack.viz.pack`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -17,6 +19,9 @@ from porepack.errors import InputError
 from porepack.measure import default_window, porosity, porosity_profile
 from porepack.study import fit as pfit
 from porepack.viz.pack import draw_packing, new_figure, save_figure
+
+if TYPE_CHECKING:
+    from porepack.packing import Packing
 
 __all__ = [
     "S_BINS",
@@ -54,6 +59,35 @@ def _columns(rows: Sequence[dict[str, Any]], boundary: str) -> dict[str, np.ndar
     return {"mu": mu, "sigma": sigma, "s": sigma / mu, "phi": phi}
 
 
+def _draw_note(ax: Any, grid: np.ndarray) -> None:
+    """The method note's parabola (disks)."""
+    note = np.asarray(pfit.NOTE_COEFFICIENTS)
+    ax.plot(
+        grid, np.column_stack([grid**2, grid, np.ones_like(grid)]) @ note, "--",
+        color="tab:red", label=f"note: {note[0]:.4f} s² + {note[1]:.5f} s + {note[2]:.4f}",
+    )  # fmt: skip
+
+
+def _draw_equal_spheres(ax: Any, grid: np.ndarray) -> None:
+    """The literature's packing fraction of equal spheres, and a packing-fraction axis."""
+    ref, err = pfit.EQUAL_SPHERES_FRACTION
+    ax.errorbar(
+        [0.0], [1.0 - ref], yerr=[err], fmt="s", ms=6, color="tab:red", capsize=4,
+        label=f"equal spheres, literature: packing fraction {ref} ± {err}",
+    )  # fmt: skip
+    ax.secondary_yaxis("right", functions=(lambda v: 1.0 - v, lambda v: 1.0 - v)).set_ylabel(
+        "packing fraction (1 - porosity)"
+    )
+
+
+#: What `porosity_against_s` draws beside the fit, by dimension: the reference, and the kind
+#: of packs its title names (None: the boundary).
+_REFERENCES: dict[int, tuple[Any, str | None]] = {
+    2: (_draw_note, None),
+    3: (_draw_equal_spheres, "sphere"),
+}
+
+
 def porosity_against_s(
     rows: Sequence[dict[str, Any]], stem: Path, *, boundary: str = "periodic", dim: int = 2
 ) -> list[Path]:
@@ -67,7 +101,6 @@ def porosity_against_s(
     s_max = max(pfit.S_RANGE[1], float(c["s"].max()))
     grid = np.linspace(0.0, s_max, 300)
     lo, hi = pfit.confidence_band(fit, grid)
-    note = np.asarray(pfit.NOTE_COEFFICIENTS)
 
     fig = new_figure(8.0, 5.5)
     ax = fig.add_subplot()
@@ -89,21 +122,9 @@ def porosity_against_s(
         grid, fit(grid), color="tab:blue",
         label=f"fit: {a:.4f} s² + {b:.4f} s + {cc:.4f} (R² = {fit.r2:.3f})",
     )  # fmt: skip
-    if dim == 2:
-        ax.plot(
-            grid, np.column_stack([grid**2, grid, np.ones_like(grid)]) @ note, "--",
-            color="tab:red", label=f"note: {note[0]:.4f} s² + {note[1]:.5f} s + {note[2]:.4f}",
-        )  # fmt: skip
-    else:
-        ref, err = pfit.EQUAL_SPHERES_FRACTION
-        ax.errorbar(
-            [0.0], [1.0 - ref], yerr=[err], fmt="s", ms=6, color="tab:red", capsize=4,
-            label=f"equal spheres, literature: packing fraction {ref} ± {err}",
-        )  # fmt: skip
-        ax.secondary_yaxis("right", functions=(lambda v: 1.0 - v, lambda v: 1.0 - v)).set_ylabel(
-            "packing fraction (1 - porosity)"
-        )
-    kind = "sphere" if dim == 3 else boundary
+    draw_reference, kind = _REFERENCES[dim]
+    draw_reference(ax, grid)
+    kind = kind or boundary
     ax.set_xlabel("s = sigma / mu")
     ax.set_ylabel("bulk porosity")
     ax.set_title(f"Porosity against relative spread ({c['s'].size} {kind} packs)")
@@ -167,24 +188,17 @@ def porosity_against_mu(
     return _save(fig, stem)
 
 
-def boundary_effect(
-    *, mu: float, sigma: float, width: float, height: float, seed: int, stem: Path
-) -> list[Path]:
-    """The same stream with walls and with periodic boundaries, and the porosity near
-    the walls: porosity in vertical slices of the bulk window against x."""
-    from porepack.domain import Strip
-    from porepack.engines.native.deposit import deposit_stream
+def boundary_effect(packs: Mapping[str, Packing], *, seed: int, stem: Path) -> list[Path]:
+    """The same stream with walls and with periodic boundaries (``packs`` by boundary, from
+    `porepack.study.sweep.boundary_packs`), and the porosity near the walls: porosity in
+    vertical slices of the common bulk window against x."""
     from porepack.measure.exact import column_profile
-    from porepack.psd import make_psd
-    from porepack.stream import ParticleStream
     from porepack.study.compare import common_window
 
-    psd = make_psd("weighted-normal", mu, sigma)
-    packs = {
-        b: deposit_stream(ParticleStream(seed, psd, Strip(width, b)), height=height)
-        for b in ("periodic", "walls")
-    }
     window = common_window(packs["periodic"], packs["walls"])
+    first = packs["periodic"]
+    assert first.psd is not None
+    mu, sigma = first.psd.mu, first.psd.sigma
 
     fig = new_figure(13.0, 9.0)
     grid = fig.add_gridspec(2, 2, height_ratios=[3, 2])
@@ -197,7 +211,7 @@ def boundary_effect(
     slice_width = 2.0 * mu
     for b, p in packs.items():
         edges, slices = column_profile(
-            p.x, p.y, p.r, p.width, window, slice_width, periodic=b == "periodic"
+            p.x, p.y, p.r, p.width, window, slice_width, periodic=p.domain.periodic
         )
         centres = 0.5 * (edges[:-1] + edges[1:])
         ax.plot(centres, slices, marker=".", ms=3, label=f"{b} (bulk {porosity(p, window):.4f})")
@@ -212,25 +226,23 @@ def boundary_effect(
     return _save(fig, stem)
 
 
-def porosity_profiles(
-    *,
-    mu: float,
-    s_values: Sequence[float],
-    width: float,
-    height: float,
-    seed: int,
-    stem: Path,
-    dim: int = 2,
-) -> list[Path]:
-    """Porosity in horizontal slices against height for a few PSDs: floor layer, bulk,
-    rough top, with each pack's default window marked (disks, or spheres with
-    ``dim=3`` in the box of side ``width``)."""
-    from porepack.engines.native.deposit import simulate
+#: The title of `porosity_profiles` by the grains of the packs.
+_PROFILE_TITLES: dict[str, str] = {
+    "disks": "Porosity profiles",
+    "spheres": "Porosity profiles of spheres",
+}
 
+
+def porosity_profiles(packs: Mapping[float, Packing], *, stem: Path) -> list[Path]:
+    """Porosity in horizontal slices against height for a few PSDs (``packs`` by s, from
+    `porepack.study.sweep.profile_packs`, one mean radius): floor layer, bulk, rough top,
+    with each pack's default window marked."""
     fig = new_figure(8.0, 6.0)
     ax = fig.add_subplot()
-    for s in s_values:
-        p = simulate(mu=mu, sigma=s * mu, width=width, height=height, seed=seed, dim=dim)
+    mu = 1.0
+    for s, p in packs.items():
+        assert p.psd is not None
+        mu = p.psd.mu
         edges, phi = porosity_profile(p, mu / 2.0)
         centres = 0.5 * (edges[:-1] + edges[1:])
         (line,) = ax.plot(phi, centres / (2 * mu), label=f"s = {s:g} (bulk {porosity(p):.4f})")
@@ -239,7 +251,8 @@ def porosity_profiles(
     ax.set_xlim(0.0, 1.0)
     ax.set_xlabel(f"porosity in slices of thickness {mu / 2:g} (mu / 2)")
     ax.set_ylabel("height / mean diameter (2 mu)")
-    kind = "Porosity profiles of spheres" if dim == 3 else "Porosity profiles"
+    grains = {p.domain.grains for p in packs.values()}
+    kind = _PROFILE_TITLES[grains.pop()] if len(grains) == 1 else "Porosity profiles"
     ax.set_title(f"{kind}, mu = {mu:g} (dotted: default windows)")
     ax.legend(fontsize="small")
     ax.grid(alpha=0.3)
