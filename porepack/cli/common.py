@@ -228,6 +228,14 @@ def _plot_sphere_pictures(
     return plot_sphere_pictures(packing, folder, window=window, porosity=porosity)
 
 
+def _sphere_views(packing: Packing, folder: Path, *, window: tuple[float, float] | None) -> None:
+    """Write a vertical section (section.png) and a top view (top.png) of a pack of spheres."""
+    from porepack.viz.spheres import plot_section, plot_top_view
+
+    plot_section(packing, folder / "section.png", window=window)
+    plot_top_view(packing, folder / "top.png")
+
+
 def _disk_film(packing: Packing, paths: Any, settings: Any, args: argparse.Namespace) -> Any:
     """The frames of ``porepack animate`` for disks, the pores of the bulk window shaded."""
     from porepack.errors import InputError
@@ -269,6 +277,9 @@ class Grains:
     film: Callable[..., Any]
     #: The film options of the other grains: (argument name, the message refusing it).
     film_refuses: tuple[tuple[str, str], ...]
+    #: ``(packing, folder, *, window)``: the views ``porepack validate`` adds to each pack
+    #: of a seed beside the pack files, if any.
+    views: Callable[..., None] | None
 
     def sequence_options(self, source: object) -> dict[str, Any]:
         """The `options` of ``source`` (parsed arguments or a pack) as keywords."""
@@ -289,6 +300,7 @@ GRAINS: dict[int, Grains] = {
         film_refuses=(
             ("turntable", "--turntable applies to packs of spheres; drop it for disks"),
         ),
+        views=None,
     ),
     3: Grains(
         domain=Box,
@@ -300,5 +312,6 @@ GRAINS: dict[int, Grains] = {
         renderer="pyvista",
         film=_sphere_film,
         film_refuses=(("no_pores", "--no-pores applies to packs of disks; drop it for spheres"),),
+        views=_sphere_views,
     ),
 }

@@ -8,9 +8,13 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import porepack.cli.common as common
 from porepack.errors import InputError
+
+if TYPE_CHECKING:
+    from porepack.packing import Packing
 
 __all__ = ["KINDS", "add_export", "cmd_export", "export_window"]
 
@@ -124,77 +128,95 @@ def _check_args(args: argparse.Namespace) -> None:
         )
 
 
+def _image_of_spheres(args: argparse.Namespace, packing: Packing) -> tuple[str, dict[str, Any]]:
+    """Write the voxel image of a pack of spheres; return the summary line and record."""
+    from porepack.io import export
+    from porepack.measure.voxels import Voxels
+
+    if args.out.suffix.lower() == ".png":
+        raise InputError(
+            f"--out {args.out}: a pack of spheres gives a 3D image, which a .png cannot "
+            "hold; use .npy or .tif"
+        )
+    resolution = (
+        _DEFAULT_RESOLUTION
+        if args.resolution is None and args.voxel_size is None
+        else args.resolution
+    )
+    voxels = export.export_image(
+        packing,
+        args.out,
+        resolution=resolution,
+        voxel_size=args.voxel_size,
+        window="bulk" if args.window is None else args.window,
+    )
+    assert isinstance(voxels, Voxels)
+    nx, ny, nz = voxels.image.shape
+    z0, z1 = voxels.window
+    phi = voxels.porosity()
+    text = (
+        f"image {nx} x {ny} x {nz} voxels (voxel {voxels.voxel_size:.4g}, "
+        f"{voxels.resolution:.3g} per mean radius), window [{z0:.4g}, {z1:.4g}], "
+        f"porosity {phi:.5f} (exact {voxels.exact_porosity:.5f}, "
+        f"difference {phi - voxels.exact_porosity:+.1e})  -> {args.out}"
+    )
+    data = {
+        "to": "image", "out": str(args.out), "shape": [nx, ny, nz],
+        "voxel_size": voxels.voxel_size, "resolution": voxels.resolution,
+        "window": [z0, z1], "porosity_image": phi,
+        "porosity_exact": voxels.exact_porosity,
+        "porosity_difference": phi - voxels.exact_porosity,
+    }  # fmt: skip
+    return text, data
+
+
+def _image_of_disks(args: argparse.Namespace, packing: Packing) -> tuple[str, dict[str, Any]]:
+    """Write the raster image of a pack of disks; return the summary line and record."""
+    from porepack.io import export
+    from porepack.measure.raster import Raster
+
+    if args.voxel_size is not None:
+        raise InputError("--voxel-size applies to packs of spheres; use --resolution for disks")
+    resolution = _DEFAULT_RESOLUTION if args.resolution is None else args.resolution
+    raster = export.export_image(
+        packing,
+        args.out,
+        resolution=resolution,
+        window="bulk" if args.window is None else args.window,
+    )
+    assert isinstance(raster, Raster)
+    ny, nx = raster.image.shape
+    y0, y1 = raster.window
+    text = (
+        f"image {ny} x {nx} pixels (pixel {raster.pixel_size:.4g}, "
+        f"{raster.resolution:.3g} per mean radius), window [{y0:.4g}, {y1:.4g}], "
+        f"porosity {raster.porosity():.5f} (exact {raster.exact_porosity:.5f}, "
+        f"difference {raster.porosity() - raster.exact_porosity:+.1e})  -> {args.out}"
+    )
+    data = {
+        "to": "image", "out": str(args.out), "shape": [ny, nx],
+        "pixel_size": raster.pixel_size, "resolution": raster.resolution,
+        "window": [y0, y1], "porosity_image": raster.porosity(),
+        "porosity_exact": raster.exact_porosity,
+    }  # fmt: skip
+    return text, data
+
+
+#: The image export by the dimension of the pack: a raster of disks, voxels of spheres.
+_IMAGES = {2: _image_of_disks, 3: _image_of_spheres}
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     """Run ``porepack export``."""
     from porepack.io import export as export
     from porepack.io.export import sidecar_path
     from porepack.io.packfiles import read_packing
-    from porepack.measure.raster import Raster
-    from porepack.measure.voxels import Voxels
 
     _check_args(args)
     packing = read_packing(args.pack)
-    grains = "spheres" if packing.dim == 3 else "disks"
-    if args.voxel_size is not None and packing.dim != 3:
-        raise InputError("--voxel-size applies to packs of spheres; use --resolution for disks")
-    if args.to == "image" and packing.dim == 3:
-        if args.out.suffix.lower() == ".png":
-            raise InputError(
-                f"--out {args.out}: a pack of spheres gives a 3D image, which a .png cannot "
-                "hold; use .npy or .tif"
-            )
-        resolution = (
-            _DEFAULT_RESOLUTION
-            if args.resolution is None and args.voxel_size is None
-            else args.resolution
-        )
-        voxels = export.export_image(
-            packing,
-            args.out,
-            resolution=resolution,
-            voxel_size=args.voxel_size,
-            window="bulk" if args.window is None else args.window,
-        )
-        assert isinstance(voxels, Voxels)
-        nx, ny, nz = voxels.image.shape
-        z0, z1 = voxels.window
-        phi = voxels.porosity()
-        text = (
-            f"image {nx} x {ny} x {nz} voxels (voxel {voxels.voxel_size:.4g}, "
-            f"{voxels.resolution:.3g} per mean radius), window [{z0:.4g}, {z1:.4g}], "
-            f"porosity {phi:.5f} (exact {voxels.exact_porosity:.5f}, "
-            f"difference {phi - voxels.exact_porosity:+.1e})  -> {args.out}"
-        )
-        data = {
-            "to": "image", "out": str(args.out), "shape": [nx, ny, nz],
-            "voxel_size": voxels.voxel_size, "resolution": voxels.resolution,
-            "window": [z0, z1], "porosity_image": phi,
-            "porosity_exact": voxels.exact_porosity,
-            "porosity_difference": phi - voxels.exact_porosity,
-        }  # fmt: skip
-    elif args.to == "image":
-        resolution = _DEFAULT_RESOLUTION if args.resolution is None else args.resolution
-        raster = export.export_image(
-            packing,
-            args.out,
-            resolution=resolution,
-            window="bulk" if args.window is None else args.window,
-        )
-        assert isinstance(raster, Raster)
-        ny, nx = raster.image.shape
-        y0, y1 = raster.window
-        text = (
-            f"image {ny} x {nx} pixels (pixel {raster.pixel_size:.4g}, "
-            f"{raster.resolution:.3g} per mean radius), window [{y0:.4g}, {y1:.4g}], "
-            f"porosity {raster.porosity():.5f} (exact {raster.exact_porosity:.5f}, "
-            f"difference {raster.porosity() - raster.exact_porosity:+.1e})  -> {args.out}"
-        )
-        data = {
-            "to": "image", "out": str(args.out), "shape": [ny, nx],
-            "pixel_size": raster.pixel_size, "resolution": raster.resolution,
-            "window": [y0, y1], "porosity_image": raster.porosity(),
-            "porosity_exact": raster.exact_porosity,
-        }  # fmt: skip
+    grains = packing.domain.grains
+    if args.to == "image":
+        text, data = _IMAGES[packing.dim](args, packing)
     elif args.to == "vtk":
         export.export_vtk(packing, args.out)
         text = f"{packing.n} {grains} -> {args.out} (+ {sidecar_path(args.out).name})"

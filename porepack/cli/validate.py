@@ -60,6 +60,10 @@ ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
 
 #: The grains each physics engine replays: 2 (disks on a strip) or 3 (spheres in a box).
 ENGINE_DIMS: dict[str, int] = {"pymunk": 2, "bullet": 3, "mujoco": 3}
+#: The optional library each engine's comparison needs (the union areas of disks: shapely).
+_ENGINE_LIBRARIES: dict[str, str] = {"pymunk": "shapely", "bullet": "pybullet", "mujoco": "mujoco"}
+#: How to fix a --dim that does not match the engine, by the engine's dimension.
+_DIM_FIX: dict[int, str] = {2: "drop --dim 3 (or use --engine bullet)", 3: "add --dim 3"}
 
 _SEED_LIMIT = 10_000
 
@@ -423,8 +427,8 @@ def _engine(args: argparse.Namespace) -> Engine:
         raise InputError("--engine native compares the rule with itself; use --engine pymunk")
     dim = ENGINE_DIMS.get(engine.name, 2)
     if dim != args.dim:
-        fix = "add --dim 3" if dim == 3 else "drop --dim 3 (or use --engine bullet)"
-        grains = "spheres" if dim == 3 else "disks"
+        grains = common.GRAINS[dim].domain.grains
+        fix = _DIM_FIX[dim]
         raise InputError(f"--engine {engine.name} replays {grains} (dim {dim}); {fix}")
     return engine
 
@@ -448,7 +452,7 @@ def _check_validate_args(args: argparse.Namespace) -> float:
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "
             "the packs end there, choose Y1 <= height"
         )
-    require("shapely" if args.dim == 2 else "mujoco" if args.engine == "mujoco" else "pybullet")
+    require(_ENGINE_LIBRARIES.get(args.engine, "shapely"))
     return area_tol
 
 
@@ -482,12 +486,10 @@ def _write_seed(
         folder / other.engine, other, window=row.window, porosity=row.phi_engine_union,
         porosity_union=row.phi_engine_union,
     )  # fmt: skip
-    if plot and native.packing.dim == 3:
-        from porepack.viz.spheres import plot_section, plot_top_view
-
+    views = common.GRAINS[native.packing.dim].views
+    if plot and views is not None:
         for name, run in (("native", native), (other.engine, other)):
-            plot_section(run.packing, folder / name / "section.png", window=row.window)
-            plot_top_view(run.packing, folder / name / "top.png")
+            views(run.packing, folder / name, window=row.window)
 
 
 def _validation_record(
@@ -529,7 +531,6 @@ def _validation_record(
 
 def cmd_validate(args: argparse.Namespace) -> int:
     """Run ``porepack validate`` (see the module docstring)."""
-    from porepack.domain import Box, Strip
     from porepack.io.atomic import OutputFolder
     from porepack.io.comparison import write_comparison_csv
     from porepack.io.jsonfiles import write_json
@@ -540,7 +541,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     engine = _engine(args)
     area_tol = _check_validate_args(args)
     psd = make_psd(args.law, args.mu, args.sigma, weight_exponent=args.dim)
-    domain = Box(args.width) if args.dim == 3 else Strip(args.width, args.boundary)
+    domain = common.GRAINS[args.dim].domain(args.width, args.boundary)
     domain.check_width(2.0 * psd.rmax)
 
     rows: list[SeedComparison] = []
@@ -568,8 +569,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         agg = aggregate(rows, confidence=args.confidence)
         write_comparison_csv(stage / "comparison.csv", [row.to_dict() for row in rows])
         record = _validation_record(args, engine, rows, agg, area_tol)
-        grains = "spheres" if args.dim == 3 else "disks"
-        text = format_table(rows, agg, grains=grains)
+        text = format_table(rows, agg, grains=domain.grains)
         if settled:
             record["settling"], settling_agg = _settling_record(
                 settled, confidence=args.confidence

@@ -109,7 +109,7 @@ def stored_paths(folder: PathLike, packing: Packing) -> Paths | None:
         return None
     paths = read_paths(stored)
     ends = paths.end[np.maximum(paths.offsets[1:] - 1, 0)] if paths.n == packing.n else None
-    if ends is None or paths.dim != packing.dim or not np.array_equal(ends, packing.centres):
+    if ends is None or not np.array_equal(ends, packing.centres):  # shapes hold the dims
         raise InputError(
             f"{stored} does not end at the grains of the pack ({paths.n} paths in "
             f"{paths.dim}D, {packing.n} grains in {packing.dim}D); delete it to replay "
