@@ -45,16 +45,16 @@ def plot_comparison(
     aspect = top / a.width
     fig = new_figure(12.0, max(4.0, min(9.0, 6.0 * aspect + 1.5)), dpi=dpi)
     ax, ax2 = fig.subplots(1, 2, width_ratios=[2.2, 1.0])
-    where = _draw_section_pair(ax, a, b, moved) if a.dim == 3 else _draw_pair(ax, a, b, moved)
+    draw, measured = _PAIRS[a.dim]
+    where = draw(ax, a, b, moved)
     ax.set_xlim(0.0, a.width)
     ax.set_ylim(0.0, top * 1.02)
     ax.set_aspect("equal")
     for y in rows[0].window:
         ax.axhline(y, color="tab:red", ls="--", lw=1.0)
-    grains = "spheres" if a.dim == 3 else "disks"
     ax.set_title(
         f"seed {rows[0].seed}{where}: native outlines (blue), {engine.engine} filled; "
-        f"prefix {rows[0].prefix} {grains}",
+        f"prefix {rows[0].prefix} {a.domain.grains}",
         fontsize="small",
     )
 
@@ -74,8 +74,7 @@ def plot_comparison(
     ax2.set_ylim(lim)
     ax2.set_aspect("equal")
     ax2.set_xlabel("porosity, native (exact)")
-    measure = "caps minus lenses" if a.dim == 3 else "shapely union"
-    ax2.set_ylabel(f"porosity, {engine.engine} ({measure})")
+    ax2.set_ylabel(f"porosity, {engine.engine} ({measured})")
     ax2.legend(fontsize="small")
     return save_figure(fig, path, dpi=dpi)
 
@@ -128,3 +127,11 @@ def _draw_section_pair(ax: Any, a: Packing, b: Packing, moved: np.ndarray) -> st
     ax.set_xlabel("x")
     ax.set_ylabel("z")
     return f", section y = {y0:g}"
+
+
+#: By dimension: how one seed's two packs are drawn, and how the engine's porosity is
+#: measured (the right panel's label).
+_PAIRS: dict[int, tuple[Any, str]] = {
+    2: (_draw_pair, "shapely union"),
+    3: (_draw_section_pair, "caps minus lenses"),
+}

@@ -21,6 +21,7 @@ from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
 from porepack.measure.closing import closing_order
 from porepack.packing import Packing
+from porepack.viz.pack import require_grains
 
 __all__ = [
     "DEFAULT_SPEED",
@@ -249,9 +250,10 @@ def disk_film(
     frames : iterator of numpy.ndarray
         ``(height, width, 3)`` uint8 RGB frames, rendered lazily.
     """
-    if packing.dim != 2:
-        raise InputError("disk_film films disks; use porepack.viz.film3d for spheres")
-    if paths is not None and (paths.n != packing.n or paths.dim != 2):
+    require_grains(packing, "disks", "disk_film films disks; use porepack.viz.film3d for spheres")
+    if paths is not None and (
+        paths.n != packing.n or paths.end.shape[1] != len(packing.domain.axes)
+    ):
         raise InputError(
             f"the paths ({paths.n} grains) do not belong to the pack ({packing.n} grains)"
         )

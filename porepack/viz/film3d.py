@@ -19,6 +19,7 @@ from porepack.errors import InputError
 from porepack.optional import require
 from porepack.packing import Packing
 from porepack.viz.film import FilmSettings, film_frame_count
+from porepack.viz.pack import require_grains
 
 __all__ = ["TURNTABLE_SECONDS", "sphere_film"]
 
@@ -39,9 +40,12 @@ def sphere_film(
     is three quarters of the width. The count is `film_frame_count` plus
     ``round(TURNTABLE_SECONDS * fps)`` with ``turntable``.
     """
-    if packing.dim != 3:
-        raise InputError("sphere_film films spheres; use porepack.viz.film for disks")
-    if paths is not None and (paths.n != packing.n or paths.dim != 3):
+    require_grains(
+        packing, "spheres", "sphere_film films spheres; use porepack.viz.film for disks"
+    )
+    if paths is not None and (
+        paths.n != packing.n or paths.end.shape[1] != len(packing.domain.axes)
+    ):
         raise InputError(
             f"the paths ({paths.n} grains) do not belong to the pack ({packing.n} grains)"
         )
@@ -64,10 +68,9 @@ def _frames(
     pv = require("pyvista")
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
-    assert packing.z is not None
     L = float(packing.width)
     top = packing.top + packing.d_max + 0.5 * packing.d_max
-    centres = np.column_stack([packing.x, packing.y, packing.z])
+    centres = packing.centres
     lo, hi = float(packing.r.min(initial=1.0)), float(packing.r.max(initial=1.0))
     clim = (lo, hi) if hi > lo else (0.9 * lo, 1.1 * lo)
     ball = pv.Sphere(radius=0.5, theta_resolution=14, phi_resolution=14)

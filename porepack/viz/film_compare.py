@@ -20,6 +20,7 @@ from porepack.errors import InputError
 from porepack.packing import Packing
 from porepack.study.compare import PREFIX_TOL, displacement
 from porepack.viz.film import DiskCanvas, FilmSettings, canvas_for, film_frame_count, grain_colours
+from porepack.viz.pack import require_grains
 
 __all__ = ["parted", "side_by_side_film"]
 
@@ -54,8 +55,8 @@ def side_by_side_film(
     Returns ``(size, count, frames)`` as `porepack.viz.film.disk_film`: the frames are
     the two canvases with a white gap between them.
     """
-    if left.dim != 2 or right.dim != 2:
-        raise InputError("the side-by-side film compares two packs of disks")
+    for pack in (left, right):
+        require_grains(pack, "disks", "the side-by-side film compares two packs of disks")
     if left.width != right.width or left.boundary != right.boundary:
         raise InputError("the two packs of a side-by-side film must share their strip")
     top = max(left.top, right.top) + 0.5 * left.d_max

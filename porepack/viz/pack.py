@@ -20,10 +20,25 @@ from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes
 from porepack.packing import Packing
 
-__all__ = ["PLOT_FORMATS", "draw_packing", "new_figure", "plot_packing", "save_figure"]
+__all__ = [
+    "PLOT_FORMATS",
+    "draw_packing",
+    "new_figure",
+    "plot_packing",
+    "require_grains",
+    "save_figure",
+]
 
 #: File extensions `plot_packing` writes, and the matplotlib format of each.
 PLOT_FORMATS: dict[str, str] = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
+
+
+def require_grains(packing: Packing, grains: str, message: str) -> None:
+    """Refuse a pack of other grains than ``grains`` (``"disks"`` or ``"spheres"``, the
+    domain's `~porepack.domain.Strip.grains`) with `InputError` ``message``: the guard of
+    a picture or film drawn for one kind of grain."""
+    if packing.domain.grains != grains:
+        raise InputError(message)
 
 
 def _figure_size(aspect: float) -> tuple[float, float]:
@@ -73,7 +88,7 @@ def draw_packing(
     porosity: float | None = None,
     colorbar: bool = True,
 ) -> None:
-    """Draw a pack onto matplotlib axes: disks coloured by radius, walls, the window.
+    """Draw a pack of disks onto matplotlib axes: coloured by radius, walls, the window.
 
     On a periodic strip the disks crossing ``x = 0`` or ``x = L`` are drawn on both sides
     and the picture is clipped to ``[0, L]``; with walls the walls are thick lines. The
@@ -81,11 +96,12 @@ def draw_packing(
     """
     from matplotlib.collections import EllipseCollection
 
-    if packing.dim == 3:
-        raise InputError(
-            "draw_packing draws disks; draw a pack of spheres with porepack.viz.spheres "
-            "(render_packing, plot_section, plot_top_view, plot_profile)"
-        )
+    require_grains(
+        packing,
+        "disks",
+        "draw_packing draws disks; draw a pack of spheres with porepack.viz.spheres "
+        "(render_packing, plot_section, plot_top_view, plot_profile)",
+    )
     width = float(packing.width)
     periodic = packing.boundary == "periodic"
     x, y, r = packing.x, packing.y, packing.r

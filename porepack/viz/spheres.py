@@ -31,7 +31,7 @@ from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes
 from porepack.optional import require
 from porepack.packing import Packing
-from porepack.viz.pack import PLOT_FORMATS, new_figure, save_figure
+from porepack.viz.pack import PLOT_FORMATS, new_figure, require_grains, save_figure
 
 __all__ = [
     "PICTURES",
@@ -57,12 +57,13 @@ PICTURES: dict[str, str] = {
 
 def _spheres(packing: Packing) -> np.ndarray:
     """The heights of a pack of spheres; `InputError` for a pack of disks."""
-    if packing.z is None:
-        raise InputError(
-            "this picture is of a pack of spheres (dim 3); draw disks with "
-            "porepack.viz.pack.plot_packing"
-        )
-    return packing.z
+    require_grains(
+        packing,
+        "spheres",
+        "this picture is of a pack of spheres (dim 3); draw disks with "
+        "porepack.viz.pack.plot_packing",
+    )
+    return packing.heights
 
 
 def _check_target(path: str | os.PathLike[str], formats: tuple[str, ...]) -> Path:
@@ -97,13 +98,12 @@ def pack_title(
         parts = ["given stream"]
     else:
         parts = [f"{psd.law} mu = {psd.mu:.4g}, sigma = {psd.sigma:.4g}"]
-    grains = "spheres" if packing.dim == 3 else "disks"
-    parts.append(f"{packing.n} {grains}")
+    parts.append(f"{packing.n} {packing.domain.grains}")
     parts.append(f"box {packing.width:g} x {packing.width:g}")
     if porosity is not None:
         text = f"porosity {porosity:.4f}"
         if window is not None:
-            axis = "z" if packing.dim == 3 else "y"
+            axis = packing.domain.axes[-1]
             text += f" in {axis} [{window[0]:.4g}, {window[1]:.4g}]"
         parts.append(text)
     return ", ".join(parts)
