@@ -50,23 +50,38 @@ __all__ = [
 PREFIX_TOL = 0.01
 
 
-def displacement(a: Packing, b: Packing) -> np.ndarray:
-    """Distance between the positions of disk ``i`` in ``a`` and in ``b``, over its radius.
+#: The length of each row of centre differences, by their number of columns: ``hypot`` in
+#: the plane, the 2-norm in space (as the comparisons have always measured them).
+_LENGTHS = {
+    2: lambda d: np.hypot(d[:, 0], d[:, 1]),
+    3: lambda d: np.linalg.norm(d, axis=1),
+}
 
-    Over the first ``min(a.n, b.n)`` grains (both packs are in stream order); x differences
-    (and y differences of spheres) use the minimum image.
+
+def displacement(a: Packing, b: Packing) -> np.ndarray:
+    """Distance between the positions of grain ``i`` in ``a`` and in ``b``, over its radius.
+
+    Over the first ``min(a.n, b.n)`` grains (both packs are in stream order); the
+    horizontal differences use the minimum image of ``a``'s domain.
     """
     m = min(a.n, b.n)
-    if a.z is not None and b.z is not None:
-        box = a.domain
-        d = np.c_[
-            box.minimum_image(b.x[:m] - a.x[:m]),
-            box.minimum_image(b.y[:m] - a.y[:m]),
-            b.z[:m] - a.z[:m],
-        ]
-        return np.asarray(np.linalg.norm(d, axis=1) / a.r[:m])
-    dx = a.strip.minimum_image(b.x[:m] - a.x[:m])
-    return np.hypot(dx, b.y[:m] - a.y[:m]) / a.r[:m]
+    d = b.centres[:m] - a.centres[:m]
+    d[:, :-1] = a.domain.minimum_image(d[:, :-1])
+    return np.asarray(_LENGTHS[d.shape[1]](d) / a.r[:m])
+
+
+def _union_of_spheres(packing: Packing, window: tuple[float, float], area_tol: float) -> float:
+    return union_slab_porosity(
+        packing.x, packing.y, packing.heights, packing.r, width=packing.width, window=window
+    )
+
+
+def _union_of_disks(packing: Packing, window: tuple[float, float], area_tol: float) -> float:
+    return union_porosity(packing, window, area_tol=area_tol)
+
+
+#: The porosity with each overlap counted once, by the dimension of the pack.
+_UNIONS = {2: _union_of_disks, 3: _union_of_spheres}
 
 
 def union_porosity_of(
@@ -78,11 +93,7 @@ def union_porosity_of(
     tolerance ``area_tol``). Spheres: caps minus the exact lens volumes of overlapping
     pairs (`porepack.measure.overlaps3d.union_slab_porosity`; ``area_tol`` unused).
     """
-    if packing.z is not None:
-        return union_slab_porosity(
-            packing.x, packing.y, packing.z, packing.r, width=packing.width, window=window
-        )
-    return union_porosity(packing, window, area_tol=area_tol)
+    return _UNIONS[packing.dim](packing, window, area_tol)
 
 
 def prefix_agreement(a: Packing, b: Packing, tol: float = PREFIX_TOL) -> tuple[int, float, float]:
