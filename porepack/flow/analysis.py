@@ -262,7 +262,7 @@ def analyze(packing: Packing, config: AnalysisConfig | None = None) -> FlowAnaly
     """
     start = time.perf_counter()
     config = AnalysisConfig() if config is None else config
-    if packing.dim != 3:
+    if packing.domain.grains != "spheres":
         raise InputError(
             "analyze takes a pack of spheres (porepack simulate --dim 3); a pack of disks "
             "has no 3D pore space"

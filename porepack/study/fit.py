@@ -11,6 +11,7 @@ fraction of equal spheres, the dip at small s and the rise after it).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -307,6 +308,33 @@ def sphere_summary(s: np.ndarray, phi: np.ndarray, fit: QuadraticFit) -> dict[st
 S_CLASSES: tuple[float, ...] = (0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35)
 
 
+@dataclass(frozen=True)
+class _Reference:
+    """What a study is compared with in `fit_study`: the method note's parabola (disks) or
+    the literature on spheres."""
+
+    #: The entries after ``fit``: the comparison with the note, or the dimension.
+    header: Callable[[QuadraticFit], dict[str, Any]]
+    #: The entries after the residuals (the spheres' summary).
+    summary: Callable[[np.ndarray, np.ndarray, QuadraticFit], dict[str, Any]]
+    #: Whether the fits are compared with the note's parabola.
+    note: bool
+
+
+_REFERENCES: dict[int, _Reference] = {
+    2: _Reference(
+        header=lambda fit: {"comparison": compare_with_note(fit)},
+        summary=lambda s, phi, fit: {},
+        note=True,
+    ),
+    3: _Reference(
+        header=lambda fit: {"dim": 3},
+        summary=lambda s, phi, fit: {"spheres": sphere_summary(s, phi, fit)},
+        note=False,
+    ),
+}
+
+
 def fit_study(
     rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0, dim: int = 2
 ) -> dict[str, Any]:
@@ -335,6 +363,7 @@ def fit_study(
     phi = np.array([r["porosity"] for r in rows], dtype=float)
     s = sigma / mu
     scenes = fit_quadratic(s, phi)
+    reference = _REFERENCES[dim]
     out: dict[str, Any] = {
         "boundary": boundary,
         "s_min": s_min,
@@ -342,7 +371,7 @@ def fit_study(
         **({"scenes_without_window": without_window} if without_window else {}),
         "combinations": int(np.unique(np.column_stack([mu, sigma]), axis=0).shape[0]),
         "fit": scenes.to_dict(),
-        **({"comparison": compare_with_note(scenes)} if dim == 2 else {"dim": dim}),
+        **reference.header(scenes),
         "mu_dependence": mu_dependence(mu, scenes.residuals),
         "residuals": [
             {
@@ -354,8 +383,7 @@ def fit_study(
             for m, g, r, e in zip(mu, sigma, rows, scenes.residuals, strict=True)
         ],
     }
-    if dim == 3:
-        out["spheres"] = sphere_summary(s, phi, scenes)
+    out.update(reference.summary(s, phi, scenes))
     means = replicate_means(mu, sigma, phi)
     if means["n"].max() > 1:
         on_means = fit_quadratic(means["s"], means["mean"])
@@ -366,9 +394,11 @@ def fit_study(
             "spread_median_std": float(np.nanmedian(means["std"])),
             "fit": on_means.to_dict(),
         }
-        if dim == 2:
+        if reference.note:
             out["replicate_means"]["comparison"] = compare_with_note(on_means)
-        out["single_pack_studies"] = _single_pack_studies(rows, mu, sigma, phi, note=dim == 2)
+        out["single_pack_studies"] = _single_pack_studies(
+            rows, mu, sigma, phi, note=reference.note
+        )
     return out
 
 
