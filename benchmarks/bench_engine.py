@@ -33,7 +33,7 @@ from porepack.measure.union import union_porosity
 from porepack.packing import Packing
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import common_window
+from porepack.study.crosscheck import common_window
 
 
 def main() -> None:

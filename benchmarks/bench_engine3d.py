@@ -40,7 +40,7 @@ from porepack.engines.native.engine import NativeEngine
 from porepack.engines.native.invariants import overlaps
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import compare_runs
+from porepack.study.crosscheck import crosscheck_runs
 
 #: engine name -> (engine class, config class)
 ENGINES: dict[str, tuple[Any, Any]] = {
@@ -145,7 +145,7 @@ def pareto(seeds: int, engine_name: str = "bullet") -> list[dict[str, Any]]:
             cpu = time.process_time()
             run = engine.replay(stream, height=16.0)
             secs += time.process_time() - cpu
-            c = compare_runs(native, run, seed=seed)
+            c = crosscheck_runs(native, run, seed=seed)
             diffs.append(c.difference)
             steps += run.info["steps"]
             n += run.packing.n

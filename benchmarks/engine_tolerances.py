@@ -21,7 +21,7 @@ import numpy as np
 from porepack.engines.pymunk_replay import PymunkEngine
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import aggregate, compare_seed
+from porepack.study.crosscheck import aggregate, crosscheck_seed
 
 
 def main() -> None:
@@ -38,7 +38,7 @@ def main() -> None:
     depths = []
     for seed in range(args.seeds):
         stream = ParticleStream(seed, WeightedNormalPSD(1.0, args.sigma), args.width)
-        row, _, run = compare_seed(stream, engine, height=args.height)
+        row, _, run = crosscheck_seed(stream, engine, height=args.height)
         rows.append(row)
         p = run.packing
         depths.append(float(np.max(p.r - p.y)))

@@ -40,7 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 FIT = ("porepack/study/fit.py",)
 SWEEP_FIT = ("porepack/study/fit.py",)
-COMPARE = ("porepack/study/compare.py",)
+COMPARE = ("porepack/study/crosscheck.py",)
 EXACT = ("porepack/measure/exact.py",)
 RASTER = ("porepack/measure/raster.py", "porepack/io/export.py")
 

@@ -1,5 +1,5 @@
 """The engine comparison's statistics and window, pinned on hand-made rows and packs
-(porepack.study.compare; no physics engine needed)."""
+(porepack.study.crosscheck; no physics engine needed)."""
 
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ import pytest
 from porepack.errors import InputError
 from porepack.measure import default_window, porosity
 from porepack.packing import FLOOR, NONE, Packing
-from porepack.study.compare import SeedComparison, aggregate, common_window
+from porepack.study.crosscheck import SeedCrossCheck, aggregate, common_window
 
-BASE = SeedComparison(
+BASE = SeedCrossCheck(
     seed=0, engine="pymunk", n_native=10, n_engine=10, window=(0.0, 1.0), phi_native=0.2,
     phi_native_union=0.2, phi_engine_union=0.2, prefix=3, prefix_error_max=0.0,
     prefix_error_mean=0.0, overlap_max=0.0, overlap_median=0.0, unsettled=0,
@@ -26,7 +26,7 @@ BASE = SeedComparison(
 T975 = {1: 12.7062047362, 2: 4.30265272975, 4: 2.7764451052}
 
 
-def rows_with(differences: list[float]) -> list[SeedComparison]:
+def rows_with(differences: list[float]) -> list[SeedCrossCheck]:
     return [
         dataclasses.replace(BASE, seed=k, phi_engine_union=0.2 + d)
         for k, d in enumerate(differences)

@@ -100,7 +100,7 @@ def test_importing_the_engines_and_validation_imports_no_physics() -> None:
     code = (
         "import sys, porepack, porepack.engines.registry, porepack.optional, porepack.cli, "
         "porepack.engines.pymunk_replay, porepack.measure.union, "
-        "porepack.study.compare, porepack.io.comparison, porepack.viz.compare, "
+        "porepack.study.crosscheck, porepack.io.comparison, porepack.viz.crosscheck, "
         "porepack.cli.validate; "
         "print(sorted(m for m in ('pymunk', 'shapely', 'matplotlib') if m in sys.modules))"
     )

@@ -23,7 +23,7 @@ from porepack.io.pathfiles import PATHS_NAME, read_paths, write_paths
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.viz.film import FilmSettings, disk_film, film_frame_count
-from porepack.viz.film_compare import parted, side_by_side_film
+from porepack.viz.film_crosscheck import parted, side_by_side_film
 
 SIM = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "14", "--height", "12", "--seed"]
 

@@ -22,7 +22,7 @@ from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletEngine
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import aggregate, compare_seed
+from porepack.study.crosscheck import aggregate, crosscheck_seed
 
 pytest.importorskip("pybullet")
 
@@ -40,7 +40,7 @@ POROSITY_TOL = 3.0 * DIFF_SD / math.sqrt(len(SEEDS))
 def rows() -> list[object]:
     engine = BulletEngine()
     return [
-        compare_seed(ParticleStream(seed, PSD, Box(WIDTH)), engine, height=HEIGHT)[0]
+        crosscheck_seed(ParticleStream(seed, PSD, Box(WIDTH)), engine, height=HEIGHT)[0]
         for seed in SEEDS
     ]
 

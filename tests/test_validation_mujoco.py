@@ -21,7 +21,7 @@ from porepack.domain import Box
 from porepack.engines.mujoco_replay import MujocoEngine
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import aggregate, compare_seed
+from porepack.study.crosscheck import aggregate, crosscheck_seed
 
 pytest.importorskip("mujoco")
 
@@ -39,7 +39,7 @@ POROSITY_TOL = 3.0 * DIFF_SD / math.sqrt(len(SEEDS))
 def rows() -> list[object]:
     engine = MujocoEngine()
     return [
-        compare_seed(ParticleStream(seed, PSD, Box(WIDTH)), engine, height=HEIGHT)[0]
+        crosscheck_seed(ParticleStream(seed, PSD, Box(WIDTH)), engine, height=HEIGHT)[0]
         for seed in SEEDS
     ]
 

@@ -27,7 +27,7 @@ from porepack.measure.union import union_porosity
 from porepack.packing import NONE
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import aggregate, compare_seed, prefix_agreement
+from porepack.study.crosscheck import aggregate, crosscheck_seed, prefix_agreement
 
 pytest.importorskip("pymunk")
 pytest.importorskip("shapely")
@@ -52,7 +52,7 @@ FLOOR_DEPTH = 1e-2
 def comparisons():
     engine = PymunkEngine()
     return [
-        compare_seed(ParticleStream(seed, PSD, WIDTH), engine, height=HEIGHT) for seed in SEEDS
+        crosscheck_seed(ParticleStream(seed, PSD, WIDTH), engine, height=HEIGHT) for seed in SEEDS
     ]
 
 

@@ -217,7 +217,7 @@ def cmd_animate(args: argparse.Namespace) -> int:
     if kind == "validate":
         if args.turntable:
             raise InputError("--turntable applies to packs of spheres; drop it for validate")
-        from porepack.viz.film_compare import parted, side_by_side_film
+        from porepack.viz.film_crosscheck import parted, side_by_side_film
 
         native, other, seed, engine = _validate_packs(args)
         size, count, frames = side_by_side_film(native, other, _settings(args, False))

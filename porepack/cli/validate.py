@@ -3,7 +3,7 @@
 `add_validate` declares the options and `cmd_validate` runs the comparison; the main
 ``porepack`` parser registers `add_validate` in its ``SUBCOMMANDS``. For each seed the
 stream is replayed by the native rule and the engine, the two packs are compared
-(`porepack.study.compare`), a table is printed (`format_table`: one row a seed, then the
+(`porepack.study.crosscheck`), a table is printed (`format_table`: one row a seed, then the
 aggregate) and the folder described in `porepack.io.comparison` is written. With
 ``--settle collective`` (``--freeze-depth``, ``--hold-time``) each seed also gets a frozen
 replay, and the summary and ``comparison.json`` a ``settling`` part.
@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 
     from porepack.engines.base import Engine, EngineRun
     from porepack.stream import ParticleStream
-    from porepack.study.compare import Aggregate, SeedComparison
+    from porepack.study.crosscheck import Aggregate, SeedCrossCheck
     from porepack.study.settling import SettlingAggregate, SettlingComparison
 
 __all__ = [
@@ -115,7 +115,7 @@ _COLUMNS = (
 )
 
 
-def format_table(rows: Sequence[SeedComparison], agg: Aggregate, *, grains: str = "disks") -> str:
+def format_table(rows: Sequence[SeedCrossCheck], agg: Aggregate, *, grains: str = "disks") -> str:
     """The text table: one row a seed, then the aggregate lines (``grains`` per second)."""
     records = [row.to_dict() for row in rows]
     cells = [[fmt.format(rec[key]) for key, _, fmt in _COLUMNS] for rec in records]
@@ -250,14 +250,14 @@ def _replay_seed_collective(
     height: float,
     area_tol: float,
     window: tuple[float, float] | None,
-) -> tuple[SeedComparison, EngineRun, EngineRun, _SeedSettling]:
+) -> tuple[SeedCrossCheck, EngineRun, EngineRun, _SeedSettling]:
     """The rule, the frozen and the collective replay of one stream, in one window.
 
     Returns the comparison rule/collective (the row of the usual table), the native and
     the collective run, and the settling record.
     """
     from porepack.engines import NativeEngine
-    from porepack.study.compare import compare_runs
+    from porepack.study.crosscheck import crosscheck_runs
     from porepack.study.settling import (
         bulk_displacements,
         compare_settling,
@@ -271,7 +271,9 @@ def _replay_seed_collective(
     settling = compare_settling(
         native, frozen, other, seed=stream.seed, area_tol=area_tol, window=window
     )
-    row = compare_runs(native, other, seed=stream.seed, area_tol=area_tol, window=settling.window)
+    row = crosscheck_runs(
+        native, other, seed=stream.seed, area_tol=area_tol, window=settling.window
+    )
     seed = _SeedSettling(
         settling, frozen, displacements(other), bulk_displacements(other, settling.window)
     )
@@ -458,19 +460,19 @@ def _check_validate_args(args: argparse.Namespace) -> float:
 
 def _replay_seed(
     engine: Engine, stream: ParticleStream, args: argparse.Namespace, area_tol: float
-) -> tuple[SeedComparison, EngineRun, EngineRun]:
+) -> tuple[SeedCrossCheck, EngineRun, EngineRun]:
     """Replay one stream natively and with ``engine`` and compare the two packs."""
     from porepack.engines import NativeEngine
-    from porepack.study.compare import compare_runs
+    from porepack.study.crosscheck import crosscheck_runs
 
     native = NativeEngine().replay(stream, height=args.height)
     other = engine.replay(stream, height=args.height)
-    row = compare_runs(native, other, seed=stream.seed, area_tol=area_tol, window=args.window)
+    row = crosscheck_runs(native, other, seed=stream.seed, area_tol=area_tol, window=args.window)
     return row, native, other
 
 
 def _write_seed(
-    folder: Path, row: SeedComparison, native: EngineRun, other: EngineRun, *, plot: bool
+    folder: Path, row: SeedCrossCheck, native: EngineRun, other: EngineRun, *, plot: bool
 ) -> None:
     """Write the two packs of one seed into ``folder``/native and ``folder``/<engine>.
 
@@ -495,7 +497,7 @@ def _write_seed(
 def _validation_record(
     args: argparse.Namespace,
     engine: Engine,
-    rows: list[SeedComparison],
+    rows: list[SeedCrossCheck],
     agg: Aggregate,
     area_tol: float,
 ) -> dict[str, Any]:
@@ -536,7 +538,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from porepack.io.jsonfiles import write_json
     from porepack.psd import make_psd
     from porepack.stream import ParticleStream
-    from porepack.study.compare import aggregate
+    from porepack.study.crosscheck import aggregate
 
     engine = _engine(args)
     area_tol = _check_validate_args(args)
@@ -544,7 +546,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     domain = common.GRAINS[args.dim].domain(args.width, args.boundary)
     domain.check_width(2.0 * psd.rmax)
 
-    rows: list[SeedComparison] = []
+    rows: list[SeedCrossCheck] = []
     settled: list[_SeedSettling] = []
     first: tuple[EngineRun, EngineRun] | None = None
     with OutputFolder(args.out, force=args.force) as stage:
@@ -577,9 +579,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
             write_comparison_csv(stage / "settling.csv", record["settling"]["rows"])
             text += "\n" + _settling_lines(settling_agg)
         if not args.no_plot and first is not None:
-            from porepack.viz.compare import plot_comparison
+            from porepack.viz.crosscheck import plot_crosscheck
 
-            plot_comparison(stage / "comparison.png", first[0], first[1], rows)
+            plot_crosscheck(stage / "comparison.png", first[0], first[1], rows)
         write_json(stage / "comparison.json", record)
     text = f"{text}\n-> {args.out}"
     common.emit(args, text, {**record, "out": str(args.out)})

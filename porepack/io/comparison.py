@@ -2,7 +2,7 @@
 
 A ``porepack validate`` output folder holds::
 
-    comparison.csv        one row a seed (every field of SeedComparison)
+    comparison.csv        one row a seed (every field of SeedCrossCheck)
     comparison.json       the inputs, the engine parameters, every seed and the aggregate
     comparison.png        one seed's packs overlaid, disks coloured by how far they moved,
                           and porosity native against engine for all seeds
@@ -19,7 +19,7 @@ and with ``--settle collective`` (the engine pack is then the collective replay)
     seed-<k>/displacements.csv   every grain's rest centre, final centre and displacement
 
 The folder is a `porepack.io.atomic.OutputFolder` (written completely or not at all);
-the figure is drawn by `porepack.viz.compare.plot_comparison` and the printed table by
+the figure is drawn by `porepack.viz.crosscheck.plot_crosscheck` and the printed table by
 `porepack.cli.validate.format_table`.
 """
 
@@ -44,7 +44,7 @@ __all__ = ["write_comparison_csv", "write_displacements", "write_pack"]
 def write_comparison_csv(
     path: str | os.PathLike[str], records: Sequence[Mapping[str, Any]]
 ) -> None:
-    """One row a seed: the records (``SeedComparison.to_dict()``), written atomically."""
+    """One row a seed: the records (``SeedCrossCheck.to_dict()``), written atomically."""
     write_csv(path, records)
 
 

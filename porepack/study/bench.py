@@ -354,7 +354,7 @@ def engine(size: str) -> BenchResult:
     from porepack.engines.pymunk_replay import PymunkConfig, PymunkEngine
     from porepack.psd import make_psd
     from porepack.stream import ParticleStream
-    from porepack.study.compare import aggregate, compare_seed
+    from porepack.study.crosscheck import aggregate, crosscheck_seed
 
     mu, s = 30.0, 0.2
     seeds = _pick(size, 3, 10)
@@ -376,7 +376,7 @@ def engine(size: str) -> BenchResult:
         seconds = disks = 0.0
         for seed in range(seeds):
             stream = ParticleStream(seed=seed, psd=psd, domain=Strip(width))
-            comp, _, run = compare_seed(stream, PymunkEngine(config), height=height)
+            comp, _, run = crosscheck_seed(stream, PymunkEngine(config), height=height)
             comps.append(comp)
             seconds += run.seconds
             disks += run.packing.n

@@ -7,7 +7,7 @@ image across periodic sides), in 2D and 3D alike; `displacement_stats` summarise
 
 For one stream, `settling_seed` builds three packs (the rule, the frozen replay and the
 collective replay), measures their porosity in one window common to all three
-(`porepack.study.compare.compare_runs`, so an engine pack is measured by its union) and
+(`porepack.study.crosscheck.crosscheck_runs`, so an engine pack is measured by its union) and
 returns a `SettlingComparison`; `aggregate_settling` gives the mean porosity differences
 over seeds with Student-t intervals and the pooled displacement statistics.
 """
@@ -26,7 +26,7 @@ from porepack.measure import default_window
 from porepack.measure.union import DEFAULT_AREA_TOL
 from porepack.packing import Packing
 from porepack.stream import ParticleStream
-from porepack.study.compare import compare_runs
+from porepack.study.crosscheck import crosscheck_runs
 
 __all__ = [
     "MOVED_LEVELS",
@@ -232,8 +232,8 @@ def compare_settling(
 ) -> SettlingComparison:
     """Compare the three replays of one stream (see `SettlingComparison`)."""
     w = window or _window3(native.packing, frozen.packing, collective.packing)
-    fz = compare_runs(native, frozen, seed=seed, area_tol=area_tol, window=w)
-    co = compare_runs(native, collective, seed=seed, area_tol=area_tol, window=w)
+    fz = crosscheck_runs(native, frozen, seed=seed, area_tol=area_tol, window=w)
+    co = crosscheck_runs(native, collective, seed=seed, area_tol=area_tol, window=w)
     info = getattr(collective, "info", {})
     config = info.get("config", {})
     depth = config.get("freeze_depth")

@@ -193,7 +193,7 @@ def boundary_effect(packs: Mapping[str, Packing], *, seed: int, stem: Path) -> l
     `porepack.study.sweep.boundary_packs`), and the porosity near the walls: porosity in
     vertical slices of the common bulk window against x."""
     from porepack.measure.exact import column_profile
-    from porepack.study.compare import common_window
+    from porepack.study.crosscheck import common_window
 
     window = common_window(packs["periodic"], packs["walls"])
     first = packs["periodic"]

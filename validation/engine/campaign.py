@@ -2,10 +2,10 @@
 
 For every relative width s = sigma/mu in GRID (mu = 30), SEEDS streams are replayed by the
 native rule and by the pymunk engine with its default parameters, and compared
-(`porepack.study.compare`). A sensitivity block repeats s = 0.2 with other damping
+(`porepack.study.crosscheck`). A sensitivity block repeats s = 0.2 with other damping
 rates and a low friction. Writes, next to this file:
 
-    results.csv     one row per (block, s, seed): every field of SeedComparison
+    results.csv     one row per (block, s, seed): every field of SeedCrossCheck
     summary.json    per (block, s): the aggregate (mean difference, 95% CI, ...)
     difference.png  mean porosity difference engine - native with its CI against s
     porosity.png    porosity native against engine, every seed
@@ -28,7 +28,7 @@ from porepack.engines.pymunk_replay import PymunkConfig, PymunkEngine
 from porepack.io.packfiles import write_json
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import aggregate, compare_seed
+from porepack.study.crosscheck import aggregate, crosscheck_seed
 from porepack.viz.campaign import plot_campaign
 
 HERE = Path(__file__).resolve().parent
@@ -68,7 +68,7 @@ def main() -> None:
     for name, s, seed, over in tqdm(jobs, desc="campaign", unit="pack"):
         engine = PymunkEngine(PymunkConfig(**over))
         stream = ParticleStream(seed, WeightedNormalPSD(MU, s * MU), WIDTH)
-        c, _, _ = compare_seed(stream, engine, height=HEIGHT)
+        c, _, _ = crosscheck_seed(stream, engine, height=HEIGHT)
         comps.setdefault((name, s), []).append(c)
         rows.append({"block": name, "s": s, "mu": MU, "sigma": s * MU, **c.to_dict()})
     args.out.mkdir(parents=True, exist_ok=True)

@@ -5,7 +5,7 @@ the same streams through the MuJoCo engine and writes into ../engine3d-mujoco/.
 
 For every relative width s = sigma/mu in GRID (mu = 1), SEEDS streams of spheres are
 replayed by the native rule and by the Bullet engine with its default parameters, and
-compared (`porepack.study.compare`: native porosity exact, Bullet porosity by caps minus
+compared (`porepack.study.crosscheck`: native porosity exact, Bullet porosity by caps minus
 lenses, in the bulk window common to both packs). The box side is the smallest allowed,
 4 d_max rounded up (at least 12), the target height 16. Sensitivity blocks repeat s = 0.2
 with other damping rates, friction and rolling friction (the time step is varied by
@@ -13,7 +13,7 @@ benchmarks/bench_engine3d.py); the block "test" is the geometry of the regressio
 tests/test_validation_bullet.py (s = 0.1, box 10, height 14), whose spread sets that
 test's tolerance. Writes, next to this file:
 
-    results.csv     one row per (block, s, seed): every field of SeedComparison
+    results.csv     one row per (block, s, seed): every field of SeedCrossCheck
     excluded.csv    packs left out: no bulk window common to both packs (a tall d_max in
                     a short pack), with the message; listed again in summary.json
     summary.json    per (block, s): the aggregate (mean difference, 95% CI, ...)
@@ -49,7 +49,7 @@ from porepack.errors import InputError
 from porepack.io.jsonfiles import write_json
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import SeedComparison, aggregate, compare_seed
+from porepack.study.crosscheck import SeedCrossCheck, aggregate, crosscheck_seed
 from porepack.study.executors import LocalExecutor
 from porepack.viz.campaign import plot_campaign
 
@@ -113,7 +113,7 @@ def run_job(job: tuple[str, str, float, int, dict[str, Any], float, float]) -> d
     stream = ParticleStream(seed, psd, Box(side))
     info = {"block": name, "s": s, "mu": MU, "sigma": s * MU, "width": side, "height": height}
     try:
-        c, _, _ = compare_seed(stream, engine, height=height)
+        c, _, _ = crosscheck_seed(stream, engine, height=height)
     except InputError as exc:  # no bulk window common to both packs: left out, and counted
         return {**info, "seed": seed, "excluded": str(exc)}
     return {**info, **c.to_dict()}
@@ -247,11 +247,11 @@ def read_rows(path: Path) -> list[dict[str, Any]]:
     return out
 
 
-def comparison(row: dict[str, Any]) -> SeedComparison:
-    """The SeedComparison a CSV row was written from."""
-    keep = {k: v for k, v in row.items() if k in SeedComparison.__dataclass_fields__}
+def comparison(row: dict[str, Any]) -> SeedCrossCheck:
+    """The SeedCrossCheck a CSV row was written from."""
+    keep = {k: v for k, v in row.items() if k in SeedCrossCheck.__dataclass_fields__}
     keep["window"] = (row["window_y0"], row["window_y1"])
-    return SeedComparison(**keep)
+    return SeedCrossCheck(**keep)
 
 
 def _block_order(item: tuple[tuple[str, float], Any]) -> tuple[bool, str, float]:
@@ -269,7 +269,7 @@ def summarize(
     settings: dict[str, Any] | None = None,
 ) -> None:
     _, config_cls, label, _ = ENGINES[engine]
-    groups: dict[tuple[str, float], list[SeedComparison]] = {}
+    groups: dict[tuple[str, float], list[SeedCrossCheck]] = {}
     for r in sorted(rows, key=lambda r: (r["block"], r["s"], r["seed"])):
         groups.setdefault((r["block"], r["s"]), []).append(comparison(r))
     overrides = {b[0]: b[3] for b in plan}

@@ -1,6 +1,8 @@
-"""Compare a physics engine with the native rule on the same particle streams.
+"""Cross-check a physics engine against the native rule on the same particle streams.
 
-For one seed (`compare_seed`): the porosity of the native pack (exact, and via the shapely
+"Cross-check" is the one name of this comparison in porepack (``porepack validate`` writes
+it as ``comparison.csv`` and ``comparison.json``, `porepack.io.comparison`). For one seed
+(`crosscheck_seed`): the porosity of the native pack (exact, and via the shapely
 union), of the engine pack (via the union, so overlaps the engine allows are not counted
 twice; for spheres the "union" is caps minus exact lens volumes,
 `porepack.measure.overlaps3d`), all in one window common to both packs; how many leading
@@ -35,11 +37,11 @@ from porepack.stream import ParticleStream
 __all__ = [
     "PREFIX_TOL",
     "Aggregate",
-    "SeedComparison",
+    "SeedCrossCheck",
     "aggregate",
     "common_window",
-    "compare_runs",
-    "compare_seed",
+    "crosscheck_runs",
+    "crosscheck_seed",
     "displacement",
     "prefix_agreement",
     "union_porosity_of",
@@ -136,8 +138,8 @@ def common_window(a: Packing, b: Packing) -> tuple[float, float]:
 
 
 @dataclass(frozen=True)
-class SeedComparison:
-    """The comparison of one stream (see the module docstring).
+class SeedCrossCheck:
+    """The cross-check of one stream (see the module docstring).
 
     Porosities are of the same ``window``; ``phi_native`` is exact, ``phi_native_union``
     and ``phi_engine_union`` are shapely union areas. Position errors and overlaps are in
@@ -180,20 +182,20 @@ class SeedComparison:
         return d
 
 
-def compare_runs(
+def crosscheck_runs(
     native: EngineRun,
     engine: EngineRun,
     *,
     seed: int,
     area_tol: float = DEFAULT_AREA_TOL,
     window: tuple[float, float] | None = None,
-) -> SeedComparison:
+) -> SeedCrossCheck:
     """Compare two replays of one stream (native first)."""
     a, b = native.packing, engine.packing
     w = common_window(a, b) if window is None else (float(window[0]), float(window[1]))
     prefix, worst, mean = prefix_agreement(a, b)
     _, ov = overlaps(b)
-    return SeedComparison(
+    return SeedCrossCheck(
         seed=int(seed),
         engine=engine.engine,
         n_native=a.n,
@@ -213,13 +215,13 @@ def compare_runs(
     )
 
 
-def compare_seed(
+def crosscheck_seed(
     stream: ParticleStream,
     engine: Engine,
     *,
     height: float,
     area_tol: float = DEFAULT_AREA_TOL,
-) -> tuple[SeedComparison, EngineRun, EngineRun]:
+) -> tuple[SeedCrossCheck, EngineRun, EngineRun]:
     """Replay ``stream`` natively and with ``engine``; return the comparison and both runs.
 
     Both replay on the stream's domain; the native side is
@@ -227,7 +229,7 @@ def compare_seed(
     """
     native = NativeEngine().replay(stream, height=height)
     other = engine.replay(stream, height=height)
-    return compare_runs(native, other, seed=stream.seed, area_tol=area_tol), native, other
+    return crosscheck_runs(native, other, seed=stream.seed, area_tol=area_tol), native, other
 
 
 @dataclass(frozen=True)
@@ -273,13 +275,13 @@ class Aggregate:
         return d
 
 
-def aggregate(rows: Sequence[SeedComparison], *, confidence: float = 0.95) -> Aggregate:
+def aggregate(rows: Sequence[SeedCrossCheck], *, confidence: float = 0.95) -> Aggregate:
     """Aggregate seed comparisons (see `Aggregate`).
 
     Examples
     --------
     >>> import dataclasses
-    >>> base = SeedComparison(0, "pymunk", 10, 10, (0.0, 1.0), 0.2, 0.2, 0.21, 3, 0.0,
+    >>> base = SeedCrossCheck(0, "pymunk", 10, 10, (0.0, 1.0), 0.2, 0.2, 0.21, 3, 0.0,
     ...                       0.0, 0.0, 0.0, 0, 0.1, 0.2)
     >>> rows = [dataclasses.replace(base, seed=seed, phi_engine_union=0.2 + d)
     ...         for seed, d in enumerate([0.018, 0.02, 0.022])]

@@ -1,6 +1,6 @@
 """The figure of an engine cross-check (``porepack validate``'s ``comparison.png``).
 
-matplotlib is imported inside `plot_comparison` only.
+matplotlib is imported inside `plot_crosscheck` only.
 """
 
 from __future__ import annotations
@@ -15,18 +15,18 @@ import numpy as np
 
 from porepack.engines.base import EngineRun
 from porepack.packing import Packing
-from porepack.study.compare import SeedComparison, displacement
+from porepack.study.crosscheck import SeedCrossCheck, displacement
 from porepack.viz.pack import new_figure, save_figure
 from porepack.viz.spheres import section_circles
 
-__all__ = ["plot_comparison"]
+__all__ = ["plot_crosscheck"]
 
 
-def plot_comparison(
+def plot_crosscheck(
     path: str | os.PathLike[str],
     native: EngineRun,
     engine: EngineRun,
-    rows: Sequence[SeedComparison],
+    rows: Sequence[SeedCrossCheck],
     *,
     dpi: int = 130,
 ) -> Path:

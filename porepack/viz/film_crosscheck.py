@@ -3,7 +3,7 @@
 
 Frame ``k`` shows the same number of grains on both sides, each at its resting place
 (the physics engine has no exact path to show). Grains whose centres differ between the
-two packs by `porepack.study.compare.PREFIX_TOL` of their radius or more (the tolerance of
+two packs by `porepack.study.crosscheck.PREFIX_TOL` of their radius or more (the tolerance of
 the prefix that ``validate`` reports), and grains one pack has and the other has not, are
 outlined in red on both sides, and the first of them in black: the film shows where the
 packs part, and the grains before it show why (what each grain landed on).
@@ -18,7 +18,7 @@ import numpy as np
 
 from porepack.errors import InputError
 from porepack.packing import Packing
-from porepack.study.compare import PREFIX_TOL, displacement
+from porepack.study.crosscheck import PREFIX_TOL, displacement
 from porepack.viz.film import DiskCanvas, FilmSettings, canvas_for, film_frame_count, grain_colours
 from porepack.viz.pack import require_grains
 
