@@ -62,7 +62,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = Parser(
         prog=PROG,
-        description="Sequential deposition of disks and the porosity of granular packs.",
+        description="Sequential deposition of grains (disks or spheres) and the porosity of "
+        "granular packs.",
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {porepack_version()}")
     add_common_options(parser, default=False)

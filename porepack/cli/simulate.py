@@ -122,7 +122,7 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         "--stream",
         type=Path,
         metavar="FILE",
-        help="deposit the disks of a CSV (header x,r or x,r,tie; with --dim 3 x,y,r or "
+        help="deposit the grains of a CSV (header x,r or x,r,tie; with --dim 3 x,y,r or "
         "x,y,r,tie, tie a direction in radians) instead of a generated stream; deposition "
         "also ends when the file runs out",
     )
@@ -161,7 +161,7 @@ def _check_simulate_args(args: argparse.Namespace) -> None:
         _refuse_with(args, "--psd-file", names, "the sieve table gives the radii")
     elif args.stream is not None:
         names = ("mu", "sigma", "law", "seed")
-        _refuse_with(args, "--stream", names, "the stream file gives the disks")
+        _refuse_with(args, "--stream", names, "the stream file gives the grains")
     else:
         missing = [f"--{name}" for name in ("mu", "sigma") if getattr(args, name) is None]
         if missing:

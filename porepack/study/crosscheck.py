@@ -6,13 +6,13 @@ it as ``comparison.csv`` and ``comparison.json``, `porepack.io.comparison`). For
 union), of the engine pack (via the union, so overlaps the engine allows are not counted
 twice; for spheres the "union" is caps minus exact lens volumes,
 `porepack.measure.overlaps3d`), all in one window common to both packs; how many leading
-disks the two packs place at the same spot (within ``prefix_tol`` of the radius) before
+grains the two packs place at the same spot (within ``prefix_tol`` of the radius) before
 they first diverge, and the position error over that prefix; the engine's worst and
-median overlap; the disks that did not come to rest; the run time of each engine.
+median overlap; the grains that did not come to rest; the run time of each engine.
 
 Over seeds (`aggregate`): the mean porosity difference engine - native with a Student-t
 confidence interval, so a user sees whether the rule is statistically indistinguishable
-from mechanics for that PSD. Positions are expected to diverge within a few disks (a disk
+from mechanics for that PSD. Positions are expected to diverge within a few grains (a grain
 rolls along the floor, or leaves a pivot before its equator when it has speed), so the
 verdict rests on porosity statistics; the prefix is reported, not demanded.
 """
@@ -47,7 +47,7 @@ __all__ = [
     "union_porosity_of",
 ]
 
-#: Two packs place a disk "at the same spot" when the centres differ by less than this
+#: Two packs place a grain "at the same spot" when the centres differ by less than this
 #: fraction of its radius.
 PREFIX_TOL = 0.01
 
@@ -99,11 +99,11 @@ def union_porosity_of(
 
 
 def prefix_agreement(a: Packing, b: Packing, tol: float = PREFIX_TOL) -> tuple[int, float, float]:
-    """Leading disks placed at the same spot, and the worst and mean error over them.
+    """Leading grains placed at the same spot, and the worst and mean error over them.
 
-    Returns ``(prefix, worst, mean)``: the number of leading disks whose positions differ
+    Returns ``(prefix, worst, mean)``: the number of leading grains whose positions differ
     by less than ``tol`` radii, and the largest and mean relative position error over those
-    disks (0 for an empty prefix).
+    grains (0 for an empty prefix).
 
     Examples
     --------
@@ -143,7 +143,7 @@ class SeedCrossCheck:
 
     Porosities are of the same ``window``; ``phi_native`` is exact, ``phi_native_union``
     and ``phi_engine_union`` are shapely union areas. Position errors and overlaps are in
-    units of the radius (of the smaller disk for overlaps).
+    units of the radius (of the smaller grain for overlaps).
     """
 
     seed: int
