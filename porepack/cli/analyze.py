@@ -94,7 +94,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     for name in ("porespy", "openpnm", "lbmpy"):
         require(name)
     packing = read_packing(args.pack, check=True)
-    if packing.dim != 3:
+    if packing.domain.grains != "spheres":
         raise InputError(
             f"{args.pack} holds a pack of disks; analyze takes a pack of spheres "
             "(porepack simulate --dim 3)"

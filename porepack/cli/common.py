@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
 from porepack.domain import BOUNDARIES, Box, Strip
+from porepack.errors import InputError
 from porepack.psd import LAWS
 
 if TYPE_CHECKING:
@@ -42,6 +43,7 @@ __all__ = [
     "positive_float",
     "positive_int",
     "progress_bar",
+    "refuse_boundary",
     "warn",
     "window_type",
 ]
@@ -238,7 +240,6 @@ def _sphere_views(packing: Packing, folder: Path, *, window: tuple[float, float]
 
 def _disk_film(packing: Packing, paths: Any, settings: Any, args: argparse.Namespace) -> Any:
     """The frames of ``porepack animate`` for disks, the pores of the bulk window shaded."""
-    from porepack.errors import InputError
     from porepack.measure import default_window
     from porepack.viz.film import disk_film
 
@@ -262,6 +263,8 @@ class Grains:
 
     #: The domain class (built from a width and a boundary).
     domain: type[Strip] | type[Box]
+    #: The values of --boundary the domain takes.
+    boundaries: tuple[str, ...]
     #: Options of a given sequence's deposition beyond width, height and max_grains, read
     #: off the parsed arguments or a pack (both have them as attributes).
     options: tuple[str, ...]
@@ -290,6 +293,7 @@ class Grains:
 GRAINS: dict[int, Grains] = {
     2: Grains(
         domain=Strip,
+        boundaries=BOUNDARIES,
         options=("boundary",),
         read_stream="read_stream_csv",
         deposit_sequence="deposit_sequence",
@@ -304,6 +308,7 @@ GRAINS: dict[int, Grains] = {
     ),
     3: Grains(
         domain=Box,
+        boundaries=("periodic",),
         options=(),
         read_stream="read_sphere_stream_csv",
         deposit_sequence="deposit_sphere_sequence",
@@ -315,3 +320,12 @@ GRAINS: dict[int, Grains] = {
         views=_sphere_views,
     ),
 }
+
+
+def refuse_boundary(args: argparse.Namespace, reason: str) -> None:
+    """Refuse a ``--boundary`` the domain of ``--dim`` does not take (``reason`` says why)."""
+    if args.boundary not in GRAINS[args.dim].boundaries:
+        raise InputError(
+            f"--boundary {args.boundary} cannot be used with --dim {args.dim} ({reason}); "
+            "drop --boundary"
+        )

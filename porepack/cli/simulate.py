@@ -23,6 +23,7 @@ from porepack.cli.common import (
     positive_float,
     positive_int,
     progress_bar,
+    refuse_boundary,
     warn,
     window_type,
 )
@@ -169,11 +170,7 @@ def _check_simulate_args(args: argparse.Namespace) -> None:
                 f"{' and '.join(missing)} required (or give --stream FILE to deposit a "
                 "given sequence)"
             )
-    if args.dim == 3 and args.boundary != "periodic":
-        raise InputError(
-            f"--boundary {args.boundary} cannot be used with --dim 3 (a box of spheres is "
-            "periodic in x and y, with no side walls); drop --boundary"
-        )
+    refuse_boundary(args, "a box of spheres is periodic in x and y, with no side walls")
     if args.window is not None and args.window[1] > args.height:
         raise InputError(
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "

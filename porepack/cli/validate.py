@@ -442,11 +442,7 @@ def _check_validate_args(args: argparse.Namespace) -> float:
 
     area_tol = DEFAULT_AREA_TOL if args.area_tol is None else args.area_tol
     quad_segs_for(area_tol)
-    if args.dim == 3 and args.boundary != "periodic":
-        raise InputError(
-            f"--boundary {args.boundary} cannot be used with --dim 3 (a box of spheres is "
-            "periodic in x and y); drop --boundary"
-        )
+    common.refuse_boundary(args, "a box of spheres is periodic in x and y")
     if not 0.0 < args.confidence < 1.0:
         raise InputError(f"--confidence must lie in (0, 1) (got {args.confidence:g})")
     if args.window is not None and args.window[1] > args.height:
