@@ -107,7 +107,8 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         "--window",
         type=window_type,
         metavar="Y0,Y1",
-        help="measurement window (default: the bulk, 2 d_max up to the lowest top - d_max)",
+        help="measurement window (default: the bulk, 2 d_max up to the lowest top - d_max; a "
+        "pack too shallow for it is written with its porosity undefined and a warning)",
     )
     run.add_argument(
         "--max-grains",
