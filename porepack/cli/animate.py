@@ -148,7 +148,6 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
     """Deposit the stream of ``folder``'s pack again with recording on; refuse unless it
     gives the stored pack bit for bit."""
     from porepack.engines.native import deposit as native
-    from porepack.io import packfiles
     from porepack.io.pathfiles import stream_source
     from porepack.stream import ParticleStream
 
@@ -162,8 +161,8 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
         )
     else:
         grains = common.GRAINS[packing.dim]
-        sequence = getattr(packfiles, grains.read_stream)(source)
-        replayed, paths = getattr(native, grains.record_sequence)(
+        sequence = grains.read_stream(source)
+        replayed, paths = grains.record_sequence(
             *sequence, width=packing.width, height=packing.height, max_grains=n,
             **grains.sequence_options(packing),
         )  # fmt: skip
@@ -175,7 +174,7 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
             f"replaying the stream of {folder} does not give its pack (another porepack "
             "version or edited files); rerun simulate with --record-paths"
         )
-    return paths  # type: ignore[no-any-return]
+    return paths
 
 
 def folder_paths(

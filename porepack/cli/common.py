@@ -22,8 +22,10 @@ from porepack.errors import InputError
 from porepack.psd import LAWS
 
 if TYPE_CHECKING:
+    import numpy as np
     from tqdm import tqdm
 
+    from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
 
 __all__ = [
@@ -203,6 +205,44 @@ def progress_bar(
     )  # fmt: skip
 
 
+def _read_disk_stream(path: Path) -> tuple[np.ndarray, ...]:
+    """The ``x, r, tie`` columns of a stream file of disks."""
+    from porepack.io.packfiles import read_stream_csv
+
+    return read_stream_csv(path)
+
+
+def _read_sphere_stream(path: Path) -> tuple[np.ndarray, ...]:
+    """The ``x, y, r, tie`` columns of a stream file of spheres."""
+    from porepack.io.packfiles import read_sphere_stream_csv
+
+    return read_sphere_stream_csv(path)
+
+
+def _deposit_disk_sequence(*columns: np.ndarray, **options: Any) -> Packing:
+    from porepack.engines.native.deposit import deposit_sequence
+
+    return deposit_sequence(*columns, **options)
+
+
+def _deposit_sphere_sequence(*columns: np.ndarray, **options: Any) -> Packing:
+    from porepack.engines.native.deposit import deposit_sphere_sequence
+
+    return deposit_sphere_sequence(*columns, **options)
+
+
+def _record_disk_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
+    from porepack.engines.native.deposit import record_sequence
+
+    return record_sequence(*columns, **options)
+
+
+def _record_sphere_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
+    from porepack.engines.native.deposit import record_sphere_sequence
+
+    return record_sphere_sequence(*columns, **options)
+
+
 def _plot_disk_pictures(
     packing: Packing,
     folder: Path,
@@ -268,10 +308,12 @@ class Grains:
     #: Options of a given sequence's deposition beyond width, height and max_grains, read
     #: off the parsed arguments or a pack (both have them as attributes).
     options: tuple[str, ...]
-    #: Names in `porepack.io.packfiles` and `porepack.engines.native.deposit`.
-    read_stream: str
-    deposit_sequence: str
-    record_sequence: str
+    #: Reads the columns of a stream file (``--stream``).
+    read_stream: Callable[[Path], tuple[np.ndarray, ...]]
+    #: Deposits a given sequence (its columns; width, height, max_grains, `options`, ...).
+    deposit_sequence: Callable[..., Packing]
+    #: Deposits a given sequence as `deposit_sequence` and records the paths.
+    record_sequence: Callable[..., tuple[Packing, Paths]]
     #: Writes a pack's pictures into a folder and returns their names.
     pictures: Callable[..., list[str]]
     #: The optional library the pictures need (checked before depositing), if any.
@@ -295,9 +337,9 @@ GRAINS: dict[int, Grains] = {
         domain=Strip,
         boundaries=BOUNDARIES,
         options=("boundary",),
-        read_stream="read_stream_csv",
-        deposit_sequence="deposit_sequence",
-        record_sequence="record_sequence",
+        read_stream=_read_disk_stream,
+        deposit_sequence=_deposit_disk_sequence,
+        record_sequence=_record_disk_sequence,
         pictures=_plot_disk_pictures,
         renderer=None,
         film=_disk_film,
@@ -310,9 +352,9 @@ GRAINS: dict[int, Grains] = {
         domain=Box,
         boundaries=("periodic",),
         options=(),
-        read_stream="read_sphere_stream_csv",
-        deposit_sequence="deposit_sphere_sequence",
-        record_sequence="record_sphere_sequence",
+        read_stream=_read_sphere_stream,
+        deposit_sequence=_deposit_sphere_sequence,
+        record_sequence=_record_sphere_sequence,
         pictures=_plot_sphere_pictures,
         renderer="pyvista",
         film=_sphere_film,

@@ -235,10 +235,8 @@ class _Inputs:
 def _read_inputs(args: argparse.Namespace) -> _Inputs:
     """The PSD of --psd-file or --mu/--sigma/--law, or the sequence of --stream."""
     if args.stream is not None:
-        from porepack.io import packfiles
-
         grains = GRAINS[args.dim]
-        sequence = getattr(packfiles, grains.read_stream)(args.stream)
+        sequence = grains.read_stream(args.stream)
         domain = grains.domain(args.width, args.boundary)
         for name, values in zip(domain.axes[:-1], sequence, strict=False):
             _check_stream_inside(args.stream, values, args.width, name=name, domain=domain.kind)
@@ -278,7 +276,7 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
             bar.update(n - bar.n)
 
         if inputs.sequence is not None:
-            packing = getattr(native, grains.deposit_sequence)(
+            packing = grains.deposit_sequence(
                 *inputs.sequence, width=args.width, height=args.height,
                 max_grains=args.max_grains, progress=progress, **grains.sequence_options(args),
             )  # fmt: skip
@@ -299,7 +297,7 @@ def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
 
     grains = GRAINS[args.dim]
     if inputs.sequence is not None:
-        return getattr(native, grains.record_sequence)(  # type: ignore[no-any-return]
+        return grains.record_sequence(
             *inputs.sequence, width=args.width, height=args.height,
             max_grains=args.max_grains, **grains.sequence_options(args),
         )  # fmt: skip
