@@ -524,7 +524,8 @@ def run_scene(scene: Scene) -> SceneResult:
         return SceneResult(
             scene=scene, porosity=None, y0=None, y1=None, disks=packing.n,
             seconds=time.perf_counter() - start, stop=packing.stop,
-            undefined=f"{exc} (in a sweep: a larger height or height_per_mu)",
+            undefined=f"{exc} (a sweep measures the default window only: raise height or "
+            "height_per_mu)",
         )  # fmt: skip
     porosity = measure.porosity(packing, window)
     seconds = time.perf_counter() - start
