@@ -1,5 +1,6 @@
 """What every ``porepack`` command shares: exit codes, option types, common options,
-output (`emit`) and the progress bar (`progress_bar`).
+output (`emit`, `warn`), the progress bar (`progress_bar`) and what differs between disks
+and spheres on the command line (`GRAINS`, by ``--dim``).
 
 A command module declares its parser with ``add_<name>(subparsers)`` and runs with
 ``cmd_<name>(args) -> int``; it raises `porepack.errors.InputError` for bad input and
@@ -11,22 +12,31 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
-from porepack.domain import BOUNDARIES
+from porepack.domain import BOUNDARIES, Box, Strip
+from porepack.errors import InputError
 from porepack.psd import LAWS
 
 if TYPE_CHECKING:
+    import numpy as np
     from tqdm import tqdm
+
+    from porepack.engines.native.paths import Paths
+    from porepack.packing import Packing
 
 __all__ = [
     "BOUNDARIES",
     "EXIT_ERROR",
     "EXIT_INPUT",
     "EXIT_OK",
+    "GRAINS",
     "LAWS",
     "PROG",
+    "Grains",
     "Parser",
     "add_common_options",
     "emit",
@@ -35,6 +45,8 @@ __all__ = [
     "positive_float",
     "positive_int",
     "progress_bar",
+    "refuse_boundary",
+    "warn",
     "window_type",
 ]
 
@@ -159,6 +171,11 @@ def emit(args: argparse.Namespace, text: str, data: Any) -> None:
         print(text)
 
 
+def warn(text: str) -> None:
+    """Print ``porepack: warning: text`` on stderr (a result that needs the user's eye)."""
+    print(f"{PROG}: warning: {text}", file=sys.stderr)
+
+
 def _progress_disabled(args: argparse.Namespace) -> bool | None:
     """tqdm's ``disable``: True when --quiet, --json or --no-progress, else None (a bar
     on a terminal only)."""
@@ -186,3 +203,171 @@ def progress_bar(
         iterable, desc=desc, unit=unit, delay=1.0, file=sys.stderr,
         disable=_progress_disabled(args), **options,
     )  # fmt: skip
+
+
+def _read_disk_stream(path: Path) -> tuple[np.ndarray, ...]:
+    """The ``x, r, tie`` columns of a stream file of disks."""
+    from porepack.io.packfiles import read_stream_csv
+
+    return read_stream_csv(path)
+
+
+def _read_sphere_stream(path: Path) -> tuple[np.ndarray, ...]:
+    """The ``x, y, r, tie`` columns of a stream file of spheres."""
+    from porepack.io.packfiles import read_sphere_stream_csv
+
+    return read_sphere_stream_csv(path)
+
+
+def _deposit_disk_sequence(*columns: np.ndarray, **options: Any) -> Packing:
+    from porepack.engines.native.deposit import deposit_sequence
+
+    return deposit_sequence(*columns, **options)
+
+
+def _deposit_sphere_sequence(*columns: np.ndarray, **options: Any) -> Packing:
+    from porepack.engines.native.deposit import deposit_sphere_sequence
+
+    return deposit_sphere_sequence(*columns, **options)
+
+
+def _record_disk_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
+    from porepack.engines.native.deposit import record_sequence
+
+    return record_sequence(*columns, **options)
+
+
+def _record_sphere_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
+    from porepack.engines.native.deposit import record_sphere_sequence
+
+    return record_sphere_sequence(*columns, **options)
+
+
+def _plot_disk_pictures(
+    packing: Packing,
+    folder: Path,
+    *,
+    window: tuple[float, float] | None,
+    porosity: float | None,
+) -> list[str]:
+    """Write packing.png, the picture of a pack of disks; return its name."""
+    from porepack.viz.pack import plot_packing
+
+    plot_packing(packing, folder / "packing.png", window=window, porosity=porosity)
+    return ["packing.png"]
+
+
+def _plot_sphere_pictures(
+    packing: Packing,
+    folder: Path,
+    *,
+    window: tuple[float, float] | None,
+    porosity: float | None,
+) -> list[str]:
+    """Write the four pictures of a pack of spheres; return their names."""
+    from porepack.viz.spheres import plot_sphere_pictures
+
+    return plot_sphere_pictures(packing, folder, window=window, porosity=porosity)
+
+
+def _sphere_views(packing: Packing, folder: Path, *, window: tuple[float, float] | None) -> None:
+    """Write a vertical section (section.png) and a top view (top.png) of a pack of spheres."""
+    from porepack.viz.spheres import plot_section, plot_top_view
+
+    plot_section(packing, folder / "section.png", window=window)
+    plot_top_view(packing, folder / "top.png")
+
+
+def _disk_film(packing: Packing, paths: Any, settings: Any, args: argparse.Namespace) -> Any:
+    """The frames of ``porepack animate`` for disks, the pores of the bulk window shaded."""
+    from porepack.measure import default_window
+    from porepack.viz.film import disk_film
+
+    try:
+        window: tuple[float, float] | None = default_window(packing)
+    except InputError:
+        window = None  # a pack too thin for a bulk window: no pores to shade
+    return disk_film(packing, paths, settings, window=window)
+
+
+def _sphere_film(packing: Packing, paths: Any, settings: Any, args: argparse.Namespace) -> Any:
+    """The frames of ``porepack animate`` for spheres (with --turntable, a last turn)."""
+    from porepack.viz.film3d import sphere_film
+
+    return sphere_film(packing, paths, settings, turntable=args.turntable)
+
+
+@dataclass(frozen=True)
+class Grains:
+    """What the commands do differently for disks and spheres (`GRAINS`, by dimension)."""
+
+    #: The domain class (built from a width and a boundary).
+    domain: type[Strip] | type[Box]
+    #: The values of --boundary the domain takes.
+    boundaries: tuple[str, ...]
+    #: Options of a given sequence's deposition beyond width, height and max_grains, read
+    #: off the parsed arguments or a pack (both have them as attributes).
+    options: tuple[str, ...]
+    #: Reads the columns of a stream file (``--stream``).
+    read_stream: Callable[[Path], tuple[np.ndarray, ...]]
+    #: Deposits a given sequence (its columns; width, height, max_grains, `options`, ...).
+    deposit_sequence: Callable[..., Packing]
+    #: Deposits a given sequence as `deposit_sequence` and records the paths.
+    record_sequence: Callable[..., tuple[Packing, Paths]]
+    #: Writes a pack's pictures into a folder and returns their names.
+    pictures: Callable[..., list[str]]
+    #: The optional library the pictures need (checked before depositing), if any.
+    renderer: str | None
+    #: ``(packing, paths, settings, args) -> (size, count, frames)`` of ``porepack animate``.
+    film: Callable[..., Any]
+    #: The film options of the other grains: (argument name, the message refusing it).
+    film_refuses: tuple[tuple[str, str], ...]
+    #: ``(packing, folder, *, window)``: the views ``porepack validate`` adds to each pack
+    #: of a seed beside the pack files, if any.
+    views: Callable[..., None] | None
+
+    def sequence_options(self, source: object) -> dict[str, Any]:
+        """The `options` of ``source`` (parsed arguments or a pack) as keywords."""
+        return {name: getattr(source, name) for name in self.options}
+
+
+#: The one table of what differs between ``--dim 2`` (disks) and ``--dim 3`` (spheres).
+GRAINS: dict[int, Grains] = {
+    2: Grains(
+        domain=Strip,
+        boundaries=BOUNDARIES,
+        options=("boundary",),
+        read_stream=_read_disk_stream,
+        deposit_sequence=_deposit_disk_sequence,
+        record_sequence=_record_disk_sequence,
+        pictures=_plot_disk_pictures,
+        renderer=None,
+        film=_disk_film,
+        film_refuses=(
+            ("turntable", "--turntable applies to packs of spheres; drop it for disks"),
+        ),
+        views=None,
+    ),
+    3: Grains(
+        domain=Box,
+        boundaries=("periodic",),
+        options=(),
+        read_stream=_read_sphere_stream,
+        deposit_sequence=_deposit_sphere_sequence,
+        record_sequence=_record_sphere_sequence,
+        pictures=_plot_sphere_pictures,
+        renderer="pyvista",
+        film=_sphere_film,
+        film_refuses=(("no_pores", "--no-pores applies to packs of disks; drop it for spheres"),),
+        views=_sphere_views,
+    ),
+}
+
+
+def refuse_boundary(args: argparse.Namespace, reason: str) -> None:
+    """Refuse a ``--boundary`` the domain of ``--dim`` does not take (``reason`` says why)."""
+    if args.boundary not in GRAINS[args.dim].boundaries:
+        raise InputError(
+            f"--boundary {args.boundary} cannot be used with --dim {args.dim} ({reason}); "
+            "drop --boundary"
+        )

@@ -11,6 +11,7 @@ fraction of equal spheres, the dip at small s and the rise after it).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -307,13 +308,42 @@ def sphere_summary(s: np.ndarray, phi: np.ndarray, fit: QuadraticFit) -> dict[st
 S_CLASSES: tuple[float, ...] = (0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35)
 
 
+@dataclass(frozen=True)
+class _Reference:
+    """What a study is compared with in `fit_study`: the method note's parabola (disks) or
+    the literature on spheres."""
+
+    #: The entries after ``fit``: the comparison with the note, or the dimension.
+    header: Callable[[QuadraticFit], dict[str, Any]]
+    #: The entries after the residuals (the spheres' summary).
+    summary: Callable[[np.ndarray, np.ndarray, QuadraticFit], dict[str, Any]]
+    #: Whether the fits are compared with the note's parabola.
+    note: bool
+
+
+_REFERENCES: dict[int, _Reference] = {
+    2: _Reference(
+        header=lambda fit: {"comparison": compare_with_note(fit)},
+        summary=lambda s, phi, fit: {},
+        note=True,
+    ),
+    3: _Reference(
+        header=lambda fit: {"dim": 3},
+        summary=lambda s, phi, fit: {"spheres": sphere_summary(s, phi, fit)},
+        note=False,
+    ),
+}
+
+
 def fit_study(
     rows: list[dict[str, Any]], boundary: str, *, s_min: float = 0.0, dim: int = 2
 ) -> dict[str, Any]:
     """The content of ``fit.json`` for the sweep rows of one boundary with s >= s_min.
 
     A 2D study (``dim=2``) is compared with the method note's parabola; a 3D study
-    (spheres) with the literature instead (`sphere_summary`, key ``"spheres"``).
+    (spheres) with the literature instead (`sphere_summary`, key ``"spheres"``). Scenes
+    without a bulk window (porosity None) are skipped and counted under
+    ``"scenes_without_window"`` (present only when there are some).
     """
     rows = [r for r in rows if r.get("boundary", "periodic") == boundary]
     if not rows:
@@ -321,18 +351,27 @@ def fit_study(
     rows = [r for r in rows if r["sigma"] / r["mu"] >= s_min]
     if not rows:
         raise InputError(f"no scene has sigma/mu >= {s_min:g}; lower --s-min")
+    without_window = sum(r.get("porosity") is None for r in rows)
+    rows = [r for r in rows if r.get("porosity") is not None]
+    if not rows:
+        raise InputError(
+            f"none of the {without_window} scenes has a bulk window (porosity undefined: "
+            "the packs are too shallow); rerun the sweep with a larger height"
+        )
     mu = np.array([r["mu"] for r in rows], dtype=float)
     sigma = np.array([r["sigma"] for r in rows], dtype=float)
     phi = np.array([r["porosity"] for r in rows], dtype=float)
     s = sigma / mu
     scenes = fit_quadratic(s, phi)
+    reference = _REFERENCES[dim]
     out: dict[str, Any] = {
         "boundary": boundary,
         "s_min": s_min,
         "scenes": len(rows),
+        **({"scenes_without_window": without_window} if without_window else {}),
         "combinations": int(np.unique(np.column_stack([mu, sigma]), axis=0).shape[0]),
         "fit": scenes.to_dict(),
-        **({"comparison": compare_with_note(scenes)} if dim == 2 else {"dim": dim}),
+        **reference.header(scenes),
         "mu_dependence": mu_dependence(mu, scenes.residuals),
         "residuals": [
             {
@@ -344,8 +383,7 @@ def fit_study(
             for m, g, r, e in zip(mu, sigma, rows, scenes.residuals, strict=True)
         ],
     }
-    if dim == 3:
-        out["spheres"] = sphere_summary(s, phi, scenes)
+    out.update(reference.summary(s, phi, scenes))
     means = replicate_means(mu, sigma, phi)
     if means["n"].max() > 1:
         on_means = fit_quadratic(means["s"], means["mean"])
@@ -356,9 +394,11 @@ def fit_study(
             "spread_median_std": float(np.nanmedian(means["std"])),
             "fit": on_means.to_dict(),
         }
-        if dim == 2:
+        if reference.note:
             out["replicate_means"]["comparison"] = compare_with_note(on_means)
-        out["single_pack_studies"] = _single_pack_studies(rows, mu, sigma, phi, note=dim == 2)
+        out["single_pack_studies"] = _single_pack_studies(
+            rows, mu, sigma, phi, note=reference.note
+        )
     return out
 
 

@@ -3,7 +3,7 @@
 
 Frame ``k`` shows the same number of grains on both sides, each at its resting place
 (the physics engine has no exact path to show). Grains whose centres differ between the
-two packs by `porepack.study.compare.PREFIX_TOL` of their radius or more (the tolerance of
+two packs by `porepack.study.crosscheck.PREFIX_TOL` of their radius or more (the tolerance of
 the prefix that ``validate`` reports), and grains one pack has and the other has not, are
 outlined in red on both sides, and the first of them in black: the film shows where the
 packs part, and the grains before it show why (what each grain landed on).
@@ -18,8 +18,9 @@ import numpy as np
 
 from porepack.errors import InputError
 from porepack.packing import Packing
-from porepack.study.compare import PREFIX_TOL, displacement
+from porepack.study.crosscheck import PREFIX_TOL, displacement
 from porepack.viz.film import DiskCanvas, FilmSettings, canvas_for, film_frame_count, grain_colours
+from porepack.viz.pack import require_grains
 
 __all__ = ["parted", "side_by_side_film"]
 
@@ -54,8 +55,8 @@ def side_by_side_film(
     Returns ``(size, count, frames)`` as `porepack.viz.film.disk_film`: the frames are
     the two canvases with a white gap between them.
     """
-    if left.dim != 2 or right.dim != 2:
-        raise InputError("the side-by-side film compares two packs of disks")
+    for pack in (left, right):
+        require_grains(pack, "disks", "the side-by-side film compares two packs of disks")
     if left.width != right.width or left.boundary != right.boundary:
         raise InputError("the two packs of a side-by-side film must share their strip")
     top = max(left.top, right.top) + 0.5 * left.d_max

@@ -1,16 +1,18 @@
-"""Compare a physics engine with the native rule on the same particle streams.
+"""Cross-check a physics engine against the native rule on the same particle streams.
 
-For one seed (`compare_seed`): the porosity of the native pack (exact, and via the shapely
+"Cross-check" is the one name of this comparison in porepack (``porepack validate`` writes
+it as ``comparison.csv`` and ``comparison.json``, `porepack.io.comparison`). For one seed
+(`crosscheck_seed`): the porosity of the native pack (exact, and via the shapely
 union), of the engine pack (via the union, so overlaps the engine allows are not counted
 twice; for spheres the "union" is caps minus exact lens volumes,
 `porepack.measure.overlaps3d`), all in one window common to both packs; how many leading
-disks the two packs place at the same spot (within ``prefix_tol`` of the radius) before
+grains the two packs place at the same spot (within ``prefix_tol`` of the radius) before
 they first diverge, and the position error over that prefix; the engine's worst and
-median overlap; the disks that did not come to rest; the run time of each engine.
+median overlap; the grains that did not come to rest; the run time of each engine.
 
 Over seeds (`aggregate`): the mean porosity difference engine - native with a Student-t
 confidence interval, so a user sees whether the rule is statistically indistinguishable
-from mechanics for that PSD. Positions are expected to diverge within a few disks (a disk
+from mechanics for that PSD. Positions are expected to diverge within a few grains (a grain
 rolls along the floor, or leaves a pivot before its equator when it has speed), so the
 verdict rests on porosity statistics; the prefix is reported, not demanded.
 """
@@ -35,38 +37,53 @@ from porepack.stream import ParticleStream
 __all__ = [
     "PREFIX_TOL",
     "Aggregate",
-    "SeedComparison",
+    "SeedCrossCheck",
     "aggregate",
     "common_window",
-    "compare_runs",
-    "compare_seed",
+    "crosscheck_runs",
+    "crosscheck_seed",
     "displacement",
     "prefix_agreement",
     "union_porosity_of",
 ]
 
-#: Two packs place a disk "at the same spot" when the centres differ by less than this
+#: Two packs place a grain "at the same spot" when the centres differ by less than this
 #: fraction of its radius.
 PREFIX_TOL = 0.01
 
 
-def displacement(a: Packing, b: Packing) -> np.ndarray:
-    """Distance between the positions of disk ``i`` in ``a`` and in ``b``, over its radius.
+#: The length of each row of centre differences, by their number of columns: ``hypot`` in
+#: the plane, the 2-norm in space (as the comparisons have always measured them).
+_LENGTHS = {
+    2: lambda d: np.hypot(d[:, 0], d[:, 1]),
+    3: lambda d: np.linalg.norm(d, axis=1),
+}
 
-    Over the first ``min(a.n, b.n)`` grains (both packs are in stream order); x differences
-    (and y differences of spheres) use the minimum image.
+
+def displacement(a: Packing, b: Packing) -> np.ndarray:
+    """Distance between the positions of grain ``i`` in ``a`` and in ``b``, over its radius.
+
+    Over the first ``min(a.n, b.n)`` grains (both packs are in stream order); the
+    horizontal differences use the minimum image of ``a``'s domain.
     """
     m = min(a.n, b.n)
-    if a.z is not None and b.z is not None:
-        box = a.domain
-        d = np.c_[
-            box.minimum_image(b.x[:m] - a.x[:m]),
-            box.minimum_image(b.y[:m] - a.y[:m]),
-            b.z[:m] - a.z[:m],
-        ]
-        return np.asarray(np.linalg.norm(d, axis=1) / a.r[:m])
-    dx = a.strip.minimum_image(b.x[:m] - a.x[:m])
-    return np.hypot(dx, b.y[:m] - a.y[:m]) / a.r[:m]
+    d = b.centres[:m] - a.centres[:m]
+    d[:, :-1] = a.domain.minimum_image(d[:, :-1])
+    return np.asarray(_LENGTHS[d.shape[1]](d) / a.r[:m])
+
+
+def _union_of_spheres(packing: Packing, window: tuple[float, float], area_tol: float) -> float:
+    return union_slab_porosity(
+        packing.x, packing.y, packing.heights, packing.r, width=packing.width, window=window
+    )
+
+
+def _union_of_disks(packing: Packing, window: tuple[float, float], area_tol: float) -> float:
+    return union_porosity(packing, window, area_tol=area_tol)
+
+
+#: The porosity with each overlap counted once, by the dimension of the pack.
+_UNIONS = {2: _union_of_disks, 3: _union_of_spheres}
 
 
 def union_porosity_of(
@@ -78,19 +95,15 @@ def union_porosity_of(
     tolerance ``area_tol``). Spheres: caps minus the exact lens volumes of overlapping
     pairs (`porepack.measure.overlaps3d.union_slab_porosity`; ``area_tol`` unused).
     """
-    if packing.z is not None:
-        return union_slab_porosity(
-            packing.x, packing.y, packing.z, packing.r, width=packing.width, window=window
-        )
-    return union_porosity(packing, window, area_tol=area_tol)
+    return _UNIONS[packing.dim](packing, window, area_tol)
 
 
 def prefix_agreement(a: Packing, b: Packing, tol: float = PREFIX_TOL) -> tuple[int, float, float]:
-    """Leading disks placed at the same spot, and the worst and mean error over them.
+    """Leading grains placed at the same spot, and the worst and mean error over them.
 
-    Returns ``(prefix, worst, mean)``: the number of leading disks whose positions differ
+    Returns ``(prefix, worst, mean)``: the number of leading grains whose positions differ
     by less than ``tol`` radii, and the largest and mean relative position error over those
-    disks (0 for an empty prefix).
+    grains (0 for an empty prefix).
 
     Examples
     --------
@@ -125,12 +138,12 @@ def common_window(a: Packing, b: Packing) -> tuple[float, float]:
 
 
 @dataclass(frozen=True)
-class SeedComparison:
-    """The comparison of one stream (see the module docstring).
+class SeedCrossCheck:
+    """The cross-check of one stream (see the module docstring).
 
     Porosities are of the same ``window``; ``phi_native`` is exact, ``phi_native_union``
     and ``phi_engine_union`` are shapely union areas. Position errors and overlaps are in
-    units of the radius (of the smaller disk for overlaps).
+    units of the radius (of the smaller grain for overlaps).
     """
 
     seed: int
@@ -169,20 +182,20 @@ class SeedComparison:
         return d
 
 
-def compare_runs(
+def crosscheck_runs(
     native: EngineRun,
     engine: EngineRun,
     *,
     seed: int,
     area_tol: float = DEFAULT_AREA_TOL,
     window: tuple[float, float] | None = None,
-) -> SeedComparison:
+) -> SeedCrossCheck:
     """Compare two replays of one stream (native first)."""
     a, b = native.packing, engine.packing
     w = common_window(a, b) if window is None else (float(window[0]), float(window[1]))
     prefix, worst, mean = prefix_agreement(a, b)
     _, ov = overlaps(b)
-    return SeedComparison(
+    return SeedCrossCheck(
         seed=int(seed),
         engine=engine.engine,
         n_native=a.n,
@@ -202,13 +215,13 @@ def compare_runs(
     )
 
 
-def compare_seed(
+def crosscheck_seed(
     stream: ParticleStream,
     engine: Engine,
     *,
     height: float,
     area_tol: float = DEFAULT_AREA_TOL,
-) -> tuple[SeedComparison, EngineRun, EngineRun]:
+) -> tuple[SeedCrossCheck, EngineRun, EngineRun]:
     """Replay ``stream`` natively and with ``engine``; return the comparison and both runs.
 
     Both replay on the stream's domain; the native side is
@@ -216,7 +229,7 @@ def compare_seed(
     """
     native = NativeEngine().replay(stream, height=height)
     other = engine.replay(stream, height=height)
-    return compare_runs(native, other, seed=stream.seed, area_tol=area_tol), native, other
+    return crosscheck_runs(native, other, seed=stream.seed, area_tol=area_tol), native, other
 
 
 @dataclass(frozen=True)
@@ -262,13 +275,13 @@ class Aggregate:
         return d
 
 
-def aggregate(rows: Sequence[SeedComparison], *, confidence: float = 0.95) -> Aggregate:
+def aggregate(rows: Sequence[SeedCrossCheck], *, confidence: float = 0.95) -> Aggregate:
     """Aggregate seed comparisons (see `Aggregate`).
 
     Examples
     --------
     >>> import dataclasses
-    >>> base = SeedComparison(0, "pymunk", 10, 10, (0.0, 1.0), 0.2, 0.2, 0.21, 3, 0.0,
+    >>> base = SeedCrossCheck(0, "pymunk", 10, 10, (0.0, 1.0), 0.2, 0.2, 0.21, 3, 0.0,
     ...                       0.0, 0.0, 0.0, 0, 0.1, 0.2)
     >>> rows = [dataclasses.replace(base, seed=seed, phi_engine_union=0.2 + d)
     ...         for seed, d in enumerate([0.018, 0.02, 0.022])]
