@@ -1,23 +1,27 @@
-"""Domains: the periodic strip (disks) and the periodic box (spheres), the one owner of wrapping.
+"""The domain of a pack, the one owner of periodic images, wrapping and bounds.
 
-Convention: the strip is ``[0, L)`` in x, unbounded above the floor ``y = 0``. With
-periodic boundaries a coordinate is wrapped into ``[0, L)`` and differences are taken as
-the minimum image ``mod(dx + L/2, L) - L/2``, which lies in ``[-L/2, L/2)``. With hard
-walls nothing wraps and differences are plain.
+One type, `Domain`, serves both dimensions (as freud's ``Box`` serves 2D and 3D); its two
+cases differ only in a few constants. `Strip` is the 2D case: ``[0, L)`` in x above the
+floor ``y = 0``, periodic in x or between hard side walls. `Box` is the 3D case: ``[0, L)
+x [0, L)`` above the floor ``z = 0``, periodic in x and in y. Axes are ordered with the
+height last (`Domain.axes`); the horizontal ones are `Domain.horizontal_axes`.
 
-The box ``[0, L) x [0, L)`` (`Box`) is periodic in x and in y, with the same wrapping and
-minimum image in each of the two horizontal directions; the floor is ``z = 0``.
+Convention: on a periodic axis a coordinate is wrapped into ``[0, L)`` and differences
+are taken as the minimum image ``mod(dx + L/2, L) - L/2``, which lies in ``[-L/2, L/2)``.
+With hard walls nothing wraps and differences are plain; the height never wraps.
 
 A domain is described by a small record, ``{"kind": "strip", "width": L, "boundary":
-...}`` (`Strip.to_dict`) or ``{"kind": "box", "width": L, "boundary": "periodic"}``
-(`Box.to_dict`), read back by `domain_from_dict`; ``kind`` and ``dim`` tell them apart.
+...}`` or ``{"kind": "box", "width": L, "boundary": "periodic"}`` (`Domain.to_dict`),
+read back by `domain_from_dict`; ``kind`` tells the cases apart.
 
-The scalar helpers are compiled with numba so the deposition kernel can call them; they
+The scalar helpers `minimum_image` and `wrap` and the array helpers `minimum_image_rows`
+and `image_distance` are compiled with numba so kernels and replays can call them; they
 also run as plain Python through their ``py_func`` attribute.
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
@@ -36,7 +40,9 @@ __all__ = [
     "Strip",
     "as_domain",
     "domain_from_dict",
+    "image_distance",
     "minimum_image",
+    "minimum_image_rows",
     "wrap",
 ]
 
@@ -83,9 +89,235 @@ def wrap(x: float, width: float, periodic: bool) -> float:
     return x
 
 
+@njit(cache=True)
+def minimum_image_rows(d: np.ndarray, width: float, periodic: np.ndarray) -> np.ndarray:
+    """`minimum_image` of every row of an ``(n, k)`` difference array, column by column.
+
+    ``periodic`` holds one flag per column (the domain's `Domain.periodic_axes`); the
+    result is a new array, the periodic columns in ``[-width/2, width/2)``.
+    """
+    out = np.empty_like(d)
+    for row in range(d.shape[0]):
+        for col in range(d.shape[1]):
+            out[row, col] = minimum_image(d[row, col], width, periodic[col])
+    return out
+
+
+@njit(cache=True)
+def image_distance(a: np.ndarray, b: np.ndarray, width: float, periodic: np.ndarray) -> float:
+    """Distance of two points ``a`` and ``b`` (length ``k``), minimum image per axis."""
+    total = 0.0
+    for col in range(a.shape[0]):
+        d = minimum_image(a[col] - b[col], width, periodic[col])
+        total += d * d
+    return float(np.sqrt(total))
+
+
 @dataclass(frozen=True)
-class Strip:
-    """A strip of given width with periodic x or hard side walls.
+class Domain:
+    """The one domain type: a width ``L``, a side boundary and the dimension of its grains.
+
+    `Strip` (disks, 2D) and `Box` (spheres, 3D) are its two cases; they differ only in the
+    constants below, so code that takes a domain never asks which one it has. `Domain.of`
+    makes the case of a dimension, `Domain.from_dict` the case of a record.
+
+    Parameters
+    ----------
+    width : float
+        Width ``L`` of the strip, side of the box.
+    boundary : {"periodic", "walls"}
+        Periodic horizontal axes (default) or hard side walls (the strip only).
+    """
+
+    #: Registry name of the domain, the ``"kind"`` of its record.
+    kind: ClassVar[str]
+    #: Dimension of the space the grains live in.
+    dim: ClassVar[int]
+    #: Names of the coordinate axes, the height last.
+    axes: ClassVar[tuple[str, ...]]
+    #: The grain the domain holds, singular and plural.
+    grain: ClassVar[str]
+    grains: ClassVar[str]
+    #: The side boundaries the domain accepts, and the message refusing the others.
+    boundaries: ClassVar[tuple[str, ...]]
+    refused_boundary: ClassVar[str]
+    #: The width's name in messages, and how to give it.
+    side: ClassVar[str]
+    width_hint: ClassVar[str]
+
+    width: float
+    boundary: Boundary = "periodic"
+
+    def __post_init__(self) -> None:
+        if type(self) is Domain:
+            raise TypeError("Domain has two cases: use Strip(width), Box(width) or Domain.of")
+        if self.boundary not in BOUNDARIES:
+            raise InputError(
+                f"unknown boundary {self.boundary!r}; use one of {', '.join(BOUNDARIES)}"
+            )
+        if self.boundary not in self.boundaries:
+            raise InputError(self.refused_boundary.format(boundary=self.boundary))
+        object.__setattr__(self, "width", _side(self.width))
+
+    @classmethod
+    def of(cls, dim: int, width: float, boundary: Boundary = "periodic") -> Domain:
+        """The domain of grains in ``dim`` dimensions: a `Strip` (2) or a `Box` (3).
+
+        Examples
+        --------
+        >>> Domain.of(3, 8.0)
+        Box(width=8.0, boundary='periodic')
+        """
+        case = next((c for c in DOMAINS.values() if c.dim == dim), None)
+        if case is None:
+            dims = ", ".join(str(c.dim) for c in DOMAINS.values())
+            raise InputError(f"no domain of dimension {dim!r}; use one of {dims}")
+        return case(width, boundary)
+
+    @property
+    def periodic(self) -> bool:
+        """True when the horizontal axes are periodic."""
+        return self.boundary == "periodic"
+
+    @property
+    def horizontal_axes(self) -> tuple[int, ...]:
+        """Indices of the horizontal axes (all but the height, the last)."""
+        return tuple(range(self.dim - 1))
+
+    @property
+    def periodic_axes(self) -> tuple[bool, ...]:
+        """One flag per axis: the horizontal ones follow the boundary, the height never wraps."""
+        return (self.periodic,) * (self.dim - 1) + (False,)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record ``{"kind": ..., "width": L, "boundary": ...}``."""
+        return {"kind": self.kind, "width": self.width, "boundary": self.boundary}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Domain:
+        """Inverse of `to_dict`; ``boundary`` defaults to ``"periodic"``.
+
+        On `Domain` the record's ``kind`` picks the case; on `Strip` or `Box` it may be
+        left out but must not name the other.
+
+        Raises
+        ------
+        InputError
+            If the record is of another or unknown kind, or lacks the width.
+        """
+        if cls is Domain:
+            return domain_from_dict(d)
+        if not isinstance(d, Mapping):
+            raise InputError(f"a domain record must be an object (got {d!r})")
+        if d.get("kind", cls.kind) != cls.kind:
+            raise InputError(f"domain record of kind {d.get('kind')!r} is not a {cls.kind!r}")
+        if "width" not in d:
+            raise InputError(f"{cls.kind} record lacks the key 'width'; give {cls.width_hint}")
+        return cls(d["width"], d.get("boundary", "periodic"))
+
+    def minimum_image(self, d: np.ndarray | float) -> np.ndarray:
+        """Minimum image, in ``[-L/2, L/2)``, of horizontal differences (plain with walls)."""
+        d = np.asarray(d, dtype=float)
+        if not self.periodic:
+            return d
+        L = self.width
+        return np.mod(d + 0.5 * L, L) - 0.5 * L
+
+    def wrap(self, x: np.ndarray | float) -> np.ndarray:
+        """Horizontal coordinates wrapped into ``[0, L)`` (unchanged with walls)."""
+        x = np.asarray(x, dtype=float)
+        if not self.periodic:
+            return x
+        w = np.mod(x, self.width)
+        return np.where(w >= self.width, 0.0, w)
+
+    def separation(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """``a - b`` for ``(..., dim)`` points, the minimum image along the periodic axes.
+
+        Examples
+        --------
+        >>> Box(10.0).separation(np.array([9.5, 0.5, 1.0]), np.array([0.5, 9.5, 3.0])).tolist()
+        [-1.0, 1.0, -2.0]
+        """
+        d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+        for axis in self.horizontal_axes:
+            d[..., axis] = self.minimum_image(d[..., axis])
+        return d
+
+    def distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Distance of ``(..., dim)`` points ``a`` and ``b`` (`separation`'s length)."""
+        return np.asarray(np.linalg.norm(self.separation(a, b), axis=-1))
+
+    def wrap_points(self, points: np.ndarray) -> np.ndarray:
+        """A copy of ``(..., dim)`` points, the horizontal coordinates wrapped (`wrap`)."""
+        p = np.array(points, dtype=float, copy=True)
+        for axis in self.horizontal_axes:
+            p[..., axis] = self.wrap(p[..., axis])
+        return p
+
+    def inside(self, points: np.ndarray) -> np.ndarray:
+        """Whether each of ``(n, dim)`` points is finite with horizontal coordinates in
+        ``[0, L)``."""
+        p = np.asarray(points, dtype=float)
+        ok = np.isfinite(p).all(axis=-1)
+        for axis in self.horizontal_axes:
+            ok &= (p[..., axis] >= 0.0) & (p[..., axis] < self.width)
+        return np.asarray(ok)
+
+    def ghost_copies(self, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The grains plus copies shifted by ``+-L`` of those crossing a periodic side.
+
+        ``columns`` are the ``dim`` coordinate arrays, the height last, then the radii;
+        as many come back. A grain crossing ``x = 0`` gets a copy at ``x + L``, one
+        crossing ``x = L`` a copy at ``x - L``, and in a box one crossing two sides a copy
+        across the corner too. With walls nothing crosses, so the grains come back as
+        given.
+
+        Examples
+        --------
+        >>> xs, ys, rs = Strip(10.0).ghost_copies(np.array([0.5, 5.0]), np.ones(2), np.ones(2))
+        >>> xs.tolist()
+        [0.5, 5.0, 10.5]
+        >>> one = np.ones(1)
+        >>> xs, ys, zs, rs = Box(10.0).ghost_copies(0.5 * one, 9.5 * one, one, one)
+        >>> sorted(zip(xs.tolist(), ys.tolist()))
+        [(0.5, -0.5), (0.5, 9.5), (10.5, -0.5), (10.5, 9.5)]
+        """
+        if len(columns) != self.dim + 1:
+            raise TypeError(
+                f"ghost_copies of a {self.kind} takes {self.dim} coordinate arrays and the "
+                f"radii (got {len(columns)} arrays)"
+            )
+        cols = [np.asarray(c, dtype=float) for c in columns]
+        if not self.periodic:
+            return tuple(cols)
+        *coords, r = cols
+        L = self.width
+        parts = []
+        for shifts in itertools.product((0.0, L, -L), repeat=self.dim - 1):
+            keep = np.ones(r.shape, dtype=bool)
+            for axis, s in enumerate(shifts):
+                if s > 0.0:
+                    keep &= coords[axis] - r < 0.0
+                elif s < 0.0:
+                    keep &= coords[axis] + r > L
+            moved = [c[keep] + s if s else c[keep] for c, s in zip(coords, shifts, strict=False)]
+            parts.append([*moved, coords[-1][keep], r[keep]])
+        return tuple(np.concatenate([p[k] for p in parts]) for k in range(len(cols)))
+
+    def check_width(self, d_max: float) -> None:
+        """Raise `InputError` unless the width is at least four largest diameters."""
+        if self.width < 4.0 * d_max:
+            raise InputError(
+                f"width {self.width:g} is less than 4 largest diameters (4 * {d_max:g} = "
+                f"{4.0 * d_max:g}); use a {self.side} of at least {4.0 * d_max:g} so periodic "
+                "images are unambiguous"
+            )
+
+
+class Strip(Domain):
+    """The strip of disks: ``[0, L)`` in x above the floor ``y = 0``, periodic in x or
+    between hard side walls.
 
     Parameters
     ----------
@@ -105,106 +337,20 @@ class Strip:
     True
     """
 
-    #: Registry name of the domain, the ``"kind"`` of its record.
-    kind: ClassVar[str] = "strip"
-    #: Dimension of the space the disks live in.
-    dim: ClassVar[int] = 2
-
-    #: Names of the coordinate axes, the height last.
-    axes: ClassVar[tuple[str, ...]] = ("x", "y")
-    #: The grain the domain holds, singular and plural.
-    grain: ClassVar[str] = "disk"
-    grains: ClassVar[str] = "disks"
-
-    width: float
-    boundary: Boundary = "periodic"
-
-    def __post_init__(self) -> None:
-        if self.boundary not in BOUNDARIES:
-            raise InputError(
-                f"unknown boundary {self.boundary!r}; use one of {', '.join(BOUNDARIES)}"
-            )
-        object.__setattr__(self, "width", _side(self.width))
-
-    @property
-    def periodic(self) -> bool:
-        """True for a periodic strip."""
-        return self.boundary == "periodic"
-
-    def to_dict(self) -> dict[str, Any]:
-        """The record ``{"kind": "strip", "width": L, "boundary": ...}``."""
-        return {"kind": self.kind, "width": self.width, "boundary": self.boundary}
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> Strip:
-        """Inverse of `to_dict`; ``boundary`` defaults to ``"periodic"``.
-
-        Raises
-        ------
-        InputError
-            If the record is of another kind or lacks the width.
-        """
-        if not isinstance(d, Mapping):
-            raise InputError(f"a domain record must be an object (got {d!r})")
-        if d.get("kind", cls.kind) != cls.kind:
-            raise InputError(f"domain record of kind {d.get('kind')!r} is not a {cls.kind!r}")
-        if "width" not in d:
-            raise InputError("strip record lacks the key 'width'; give the strip width")
-        return cls(d["width"], d.get("boundary", "periodic"))
-
-    def minimum_image(self, dx: np.ndarray | float) -> np.ndarray:
-        """Minimum-image x difference (plain difference with walls)."""
-        dx = np.asarray(dx, dtype=float)
-        if not self.periodic:
-            return dx
-        L = self.width
-        return np.mod(dx + 0.5 * L, L) - 0.5 * L
-
-    def wrap(self, x: np.ndarray | float) -> np.ndarray:
-        """Wrap x into ``[0, L)`` (unchanged with walls)."""
-        x = np.asarray(x, dtype=float)
-        if not self.periodic:
-            return x
-        w = np.mod(x, self.width)
-        return np.where(w >= self.width, 0.0, w)
-
-    def ghost_copies(
-        self, x: np.ndarray, y: np.ndarray, r: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The disks plus copies shifted by ``+-L`` of those crossing ``x = 0`` or ``x = L``.
-
-        With walls nothing crosses, so the disks come back unchanged.
-
-        Examples
-        --------
-        >>> import numpy as np
-        >>> xs, ys, rs = Strip(10.0).ghost_copies(np.array([0.5, 5.0]), np.ones(2), np.ones(2))
-        >>> xs.tolist()
-        [0.5, 5.0, 10.5]
-        """
-        x, y, r = (np.asarray(a, dtype=float) for a in (x, y, r))
-        if not self.periodic:
-            return x, y, r
-        left = x - r < 0.0
-        right = x + r > self.width
-        xs = np.concatenate([x, x[left] + self.width, x[right] - self.width])
-        ys = np.concatenate([y, y[left], y[right]])
-        rs = np.concatenate([r, r[left], r[right]])
-        return xs, ys, rs
-
-    def check_width(self, d_max: float) -> None:
-        """Raise `InputError` unless the strip is at least four largest diameters wide."""
-        if self.width < 4.0 * d_max:
-            raise InputError(
-                f"width {self.width:g} is less than 4 largest diameters (4 * {d_max:g} = "
-                f"{4.0 * d_max:g}); use a width of at least {4.0 * d_max:g} so periodic "
-                "images are unambiguous"
-            )
+    kind = "strip"
+    dim = 2
+    axes = ("x", "y")
+    grain = "disk"
+    grains = "disks"
+    boundaries = BOUNDARIES
+    refused_boundary = "unknown boundary {boundary!r}"
+    side = "width"
+    width_hint = "the strip width"
 
 
-@dataclass(frozen=True)
-class Box:
-    """The square box ``[0, L) x [0, L)`` of sphere packs, periodic in x and in y.
+class Box(Domain):
+    """The square box of spheres, ``[0, L) x [0, L)`` above the floor ``z = 0``, periodic
+    in x and in y.
 
     Parameters
     ----------
@@ -223,111 +369,25 @@ class Box:
     True
     """
 
-    #: Registry name of the domain, the ``"kind"`` of its record.
-    kind: ClassVar[str] = "box"
-    #: Dimension of the space the spheres live in.
-    dim: ClassVar[int] = 3
-
-    #: Names of the coordinate axes, the height last.
-    axes: ClassVar[tuple[str, ...]] = ("x", "y", "z")
-    #: The grain the domain holds, singular and plural.
-    grain: ClassVar[str] = "sphere"
-    grains: ClassVar[str] = "spheres"
-
-    width: float
-    boundary: Boundary = "periodic"
-
-    def __post_init__(self) -> None:
-        if self.boundary != "periodic":
-            raise InputError(
-                f"a box of spheres is periodic in x and y (got boundary {self.boundary!r}); "
-                "drop the walls option for spheres"
-            )
-        object.__setattr__(self, "width", _side(self.width))
-
-    @property
-    def periodic(self) -> bool:
-        """Always True: the box is periodic in x and y."""
-        return True
-
-    def to_dict(self) -> dict[str, Any]:
-        """The record ``{"kind": "box", "width": L, "boundary": "periodic"}``."""
-        return {"kind": self.kind, "width": self.width, "boundary": self.boundary}
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> Box:
-        """Inverse of `to_dict`.
-
-        Raises
-        ------
-        InputError
-            If the record is of another kind or lacks the width.
-        """
-        if not isinstance(d, Mapping):
-            raise InputError(f"a domain record must be an object (got {d!r})")
-        if d.get("kind") != cls.kind:
-            raise InputError(f"domain record of kind {d.get('kind')!r} is not a {cls.kind!r}")
-        if "width" not in d:
-            raise InputError("box record lacks the key 'width'; give the side of the box")
-        return cls(d["width"], d.get("boundary", "periodic"))
-
-    def minimum_image(self, d: np.ndarray | float) -> np.ndarray:
-        """Minimum-image difference, in ``[-L/2, L/2)``, of x or y differences."""
-        d = np.asarray(d, dtype=float)
-        L = self.width
-        return np.mod(d + 0.5 * L, L) - 0.5 * L
-
-    def wrap(self, x: np.ndarray | float) -> np.ndarray:
-        """Wrap x or y coordinates into ``[0, L)``."""
-        w = np.mod(np.asarray(x, dtype=float), self.width)
-        return np.where(w >= self.width, 0.0, w)
-
-    def ghost_copies(
-        self, x: np.ndarray, y: np.ndarray, z: np.ndarray, r: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The spheres plus their copies shifted by ``+-L`` across the seams and corners.
-
-        A sphere crossing ``x = 0`` gets a copy at ``x + L``, one crossing ``y = L`` a copy at
-        ``y - L``, and one crossing both a copy across the corner too.
-
-        Examples
-        --------
-        >>> import numpy as np
-        >>> one = np.ones(1)
-        >>> xs, ys, zs, rs = Box(10.0).ghost_copies(0.5 * one, 9.5 * one, one, one)
-        >>> sorted(zip(xs.tolist(), ys.tolist()))
-        [(0.5, -0.5), (0.5, 9.5), (10.5, -0.5), (10.5, 9.5)]
-        """
-        x, y, z, r = (np.asarray(a, dtype=float) for a in (x, y, z, r))
-        L = self.width
-        parts = []
-        for sx in (0.0, L, -L):
-            mx = np.ones(x.shape, bool) if sx == 0 else (x - r < 0) if sx > 0 else (x + r > L)
-            for sy in (0.0, L, -L):
-                my = np.ones(y.shape, bool) if sy == 0 else (y - r < 0) if sy > 0 else (y + r > L)
-                m = mx & my
-                parts.append((x[m] + sx, y[m] + sy, z[m], r[m]))
-        xs, ys, zs, rs = (np.concatenate([p[k] for p in parts]) for k in range(4))
-        return xs, ys, zs, rs
-
-    def check_width(self, d_max: float) -> None:
-        """Raise `InputError` unless the box side is at least four largest diameters."""
-        if self.width < 4.0 * d_max:
-            raise InputError(
-                f"width {self.width:g} is less than 4 largest diameters (4 * {d_max:g} = "
-                f"{4.0 * d_max:g}); use a box side of at least {4.0 * d_max:g} so periodic "
-                "images are unambiguous"
-            )
+    kind = "box"
+    dim = 3
+    axes = ("x", "y", "z")
+    grain = "sphere"
+    grains = "spheres"
+    boundaries = ("periodic",)
+    refused_boundary = (
+        "a box of spheres is periodic in x and y (got boundary {boundary!r}); "
+        "drop the walls option for spheres"
+    )
+    side = "box side"
+    width_hint = "the side of the box"
 
 
-#: A deposition domain: the strip of disks or the box of spheres.
-Domain = Strip | Box
-
-#: Domain classes by the ``kind`` of their record.
-DOMAINS: dict[str, type[Strip] | type[Box]] = {Strip.kind: Strip, Box.kind: Box}
+#: The cases of the domain by the ``kind`` of their record.
+DOMAINS: dict[str, type[Domain]] = {Strip.kind: Strip, Box.kind: Box}
 
 
-def domain_from_dict(d: Mapping[str, Any]) -> Strip | Box:
+def domain_from_dict(d: Mapping[str, Any]) -> Domain:
     """The domain a record (``to_dict`` of a domain) describes.
 
     Examples
@@ -343,7 +403,7 @@ def domain_from_dict(d: Mapping[str, Any]) -> Strip | Box:
     return cls.from_dict(d)
 
 
-def as_domain(value: object) -> Strip | Box:
+def as_domain(value: object) -> Domain:
     """``value`` as a domain: a domain passes through, a number is a periodic strip's width.
 
     Examples
@@ -351,7 +411,7 @@ def as_domain(value: object) -> Strip | Box:
     >>> as_domain(30)
     Strip(width=30.0, boundary='periodic')
     """
-    if isinstance(value, Strip | Box):
+    if isinstance(value, Domain):
         return value
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise InputError(

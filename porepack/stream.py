@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from porepack.checks import check_seed
-from porepack.domain import Box, Strip, as_domain, domain_from_dict
+from porepack.domain import Box, Domain, Strip, as_domain, domain_from_dict
 from porepack.errors import InputError
 from porepack.psd import PSD, SAMPLER, psd_from_dict
 
@@ -104,7 +104,7 @@ class ParticleStream:
 
     seed: int
     psd: PSD
-    domain: Strip | Box
+    domain: Domain
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seed", check_seed(self.seed))

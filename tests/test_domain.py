@@ -116,3 +116,96 @@ def test_the_box_checks_its_side_against_four_largest_diameters():
     Box(8.0).check_width(2.0)
     with pytest.raises(InputError, match=r"at least 8\.4"):
         Box(8.0).check_width(2.1)
+
+
+# --- the one domain type: its cases, images and ghosts on hand-built values ---
+
+
+def test_the_strip_and_the_box_are_the_two_cases_of_one_domain_type():
+    from porepack.domain import Domain
+
+    assert isinstance(Strip(4.0), Domain) and isinstance(Box(4.0), Domain)
+    assert Domain.of(2, 4.0, "walls") == Strip(4.0, "walls")
+    assert Domain.of(3, 4.0) == Box(4.0)
+    assert Strip(4.0) != Box(4.0)
+    assert (Strip(4.0).axes, Box(4.0).axes) == (("x", "y"), ("x", "y", "z"))
+    assert (Strip(4.0).grains, Box(4.0).grain) == ("disks", "sphere")
+    assert Strip(4.0).horizontal_axes == (0,) and Box(4.0).horizontal_axes == (0, 1)
+    assert Strip(4.0, "walls").periodic_axes == (False, False)
+    assert Box(4.0).periodic_axes == (True, True, False)
+    with pytest.raises(InputError, match="no domain of dimension 4; use one of 2, 3"):
+        Domain.of(4, 4.0)
+    with pytest.raises(TypeError, match="two cases"):
+        Domain(4.0)
+
+
+@pytest.mark.parametrize("domain", [Strip(7.5, "walls"), Strip(7.5), Box(7.5)])
+def test_both_kinds_of_record_round_trip_bit_for_bit(domain):
+    from porepack.domain import Domain
+
+    record = domain.to_dict()
+    assert record == {"kind": domain.kind, "width": 7.5, "boundary": domain.boundary}
+    assert list(record) == ["kind", "width", "boundary"]
+    back = Domain.from_dict(record)
+    assert back == domain and type(back) is type(domain)
+    assert repr(back) == f"{type(domain).__name__}(width=7.5, boundary={domain.boundary!r})"
+
+
+def test_separation_takes_minimum_images_on_the_horizontal_axes_only():
+    box = Box(10.0)
+    a = np.array([[9.5, 0.5, 9.0], [1.0, 2.0, 0.0]])
+    b = np.array([[0.5, 9.5, 1.0], [6.0, 8.0, 20.0]])
+    assert box.separation(a, b).tolist() == [[-1.0, 1.0, 8.0], [-5.0, 4.0, -20.0]]
+    assert box.distance(a[:1], b[:1]).tolist() == [np.sqrt(66.0)]
+    strip, walls = Strip(10.0), Strip(10.0, "walls")
+    assert strip.separation(np.array([9.0, 9.0]), np.array([1.0, 1.0])).tolist() == [-2.0, 8.0]
+    assert walls.separation(np.array([9.0, 9.0]), np.array([1.0, 1.0])).tolist() == [8.0, 8.0]
+
+
+def test_wrap_points_and_inside_use_the_horizontal_axes():
+    box = Box(10.0)
+    p = np.array([[-0.5, 10.0, -3.0], [3.0, 25.0, 30.0]])
+    assert box.wrap_points(p).tolist() == [[9.5, 0.0, -3.0], [3.0, 5.0, 30.0]]
+    assert p[0, 0] == -0.5  # a copy
+    assert box.inside(
+        np.array([[0.0, 9.9, -1.0], [10.0, 1.0, 1.0], [1.0, np.nan, 1.0]])
+    ).tolist() == [True, False, False]
+    assert Strip(10.0, "walls").wrap_points(np.array([[-1.0, 2.0]])).tolist() == [[-1.0, 2.0]]
+
+
+def test_a_disk_crossing_both_sides_of_a_narrow_strip_has_two_ghosts():
+    xs, ys, rs = Strip(2.0).ghost_copies(np.array([1.0]), np.array([3.0]), np.array([1.5]))
+    assert xs.tolist() == [1.0, 3.0, -1.0] and ys.tolist() == [3.0] * 3
+    assert rs.tolist() == [1.5] * 3
+    walls = Strip(2.0, "walls").ghost_copies(np.array([1.0]), np.array([3.0]), np.array([1.5]))
+    assert [a.tolist() for a in walls] == [[1.0], [3.0], [1.5]]
+    with pytest.raises(TypeError, match="takes 3 coordinate arrays and the radii"):
+        Box(2.0).ghost_copies(np.ones(1), np.ones(1), np.ones(1))
+
+
+def test_a_box_sphere_on_one_seam_has_one_ghost_and_keeps_its_height():
+    xs, ys, zs, rs = Box(10.0).ghost_copies(
+        np.array([5.0]), np.array([9.7]), np.array([2.5]), np.array([0.5])
+    )
+    assert list(zip(xs.tolist(), ys.tolist(), zs.tolist(), strict=True)) == [
+        (5.0, 9.7, 2.5),
+        (5.0, 9.7 - 10.0, 2.5),
+    ]
+    assert rs.tolist() == [0.5, 0.5]
+
+
+def test_the_compiled_helpers_agree_with_the_domain_on_hand_values():
+    from porepack.domain import image_distance, minimum_image, minimum_image_rows, wrap
+
+    d = np.array([[9.0, -6.0, 9.0], [-10.5, 25.0, -30.0]])
+    flags = np.array([True, True, False])
+    assert minimum_image_rows(d, 10.0, flags).tolist() == [[-1.0, 4.0, 9.0], [-0.5, -5.0, -30.0]]
+    assert (
+        minimum_image_rows.py_func(d, 10.0, flags).tolist()
+        == minimum_image_rows(d, 10.0, flags).tolist()
+    )
+    a, b = np.array([9.5, 0.5, 4.0]), np.array([0.5, 9.5, 1.0])
+    assert image_distance(a, b, 10.0, flags) == np.sqrt(11.0)
+    assert image_distance(a, b, 10.0, np.zeros(3, bool)) == np.sqrt(81.0 + 81.0 + 9.0)
+    assert minimum_image(5.0, 10.0, True) == -5.0 and minimum_image(5.0, 10.0, False) == 5.0
+    assert wrap(-1e-17, 10.0, True) == 0.0 and wrap(-2.0, 10.0, False) == -2.0

@@ -104,7 +104,8 @@ def with_ghosts(
 
     The periodic strip's own `porepack.domain.Strip.ghost_copies`.
     """
-    return Strip(width).ghost_copies(x, y, r)
+    xs, ys, rs = Strip(width).ghost_copies(x, y, r)
+    return xs, ys, rs
 
 
 def _triangles(pairs: np.ndarray) -> np.ndarray:
