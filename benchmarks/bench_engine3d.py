@@ -37,7 +37,7 @@ from porepack.domain import Box
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine
 from porepack.engines.mujoco_replay import MujocoConfig, MujocoEngine
 from porepack.engines.native.engine import NativeEngine
-from porepack.engines.native.invariants import overlaps
+from porepack.measure.invariants import overlaps
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 from porepack.study.compare import compare_runs

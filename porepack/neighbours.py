@@ -44,12 +44,6 @@ __all__ = ["neighbours_of", "pairs_within"]
 _MARGIN = 1e-9
 
 
-def _periodic_axes(domain: Domain, axes: int) -> list[bool]:
-    """Which of the first ``axes`` coordinate axes of ``domain`` are periodic."""
-    flags = [domain.periodic] * (domain.dim - 1) + [False]
-    return flags[:axes]
-
-
 def _centres(points: np.ndarray, domain: Domain, name: str) -> np.ndarray:
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != domain.dim:
@@ -60,23 +54,13 @@ def _centres(points: np.ndarray, domain: Domain, name: str) -> np.ndarray:
     return pts
 
 
-def _tree(points: np.ndarray, domain: Domain, periodic: list[bool]) -> cKDTree:
-    """A tree of finite ``points`` wrapped into ``[0, L)`` along the periodic axes."""
-    wrapped = np.array(points, dtype=float, copy=True)
-    for axis, flag in enumerate(periodic):
-        if flag:
-            wrapped[:, axis] = domain.wrap(wrapped[:, axis])
+def _tree(points: np.ndarray, domain: Domain, axes: int) -> cKDTree:
+    """A tree of the first ``axes`` coordinates of finite ``points``, wrapped by the domain
+    and periodic (``boxsize`` L) along its periodic axes, unbounded (0) along the others."""
+    periodic = domain.periodic_axes[:axes]
     boxsize = [domain.width if flag else 0.0 for flag in periodic]
+    wrapped = domain.wrap_points(points)[:, :axes]
     return cKDTree(wrapped, boxsize=boxsize if any(periodic) else None)
-
-
-def _distances(a: np.ndarray, b: np.ndarray, domain: Domain, periodic: list[bool]) -> np.ndarray:
-    """Distances of rows of ``a`` and ``b``, minimum images along the periodic axes."""
-    d = a - b
-    for axis, flag in enumerate(periodic):
-        if flag:
-            d[:, axis] = domain.minimum_image(d[:, axis])
-    return np.asarray(np.linalg.norm(d, axis=1))
 
 
 def pairs_within(
@@ -114,12 +98,11 @@ def pairs_within(
     reach = 2.0 * float(np.max(r[keep])) + gap if keep.size >= 2 else -1.0
     if reach < 0.0:
         return empty, empty.copy(), np.empty(0)
-    periodic = _periodic_axes(domain, domain.dim)
-    tree = _tree(pts[keep], domain, periodic)
+    tree = _tree(pts[keep], domain, domain.dim)
     found = tree.query_pairs(reach * (1.0 + _MARGIN) + _MARGIN, output_type="ndarray")
     a, b = keep[found[:, 0]], keep[found[:, 1]]
     i, j = np.minimum(a, b).astype(np.int64), np.maximum(a, b).astype(np.int64)
-    distance = _distances(pts[i], pts[j], domain, periodic)
+    distance = domain.distance(pts[i], pts[j])
     hit = distance - (r[i] + r[j]) <= gap
     i, j, distance = i[hit], j[hit], distance[hit]
     order = np.lexsort((j, i))
@@ -171,22 +154,18 @@ def neighbours_of(
     if not np.isfinite(reach).all():
         raise InputError("within must be finite distances")
     axes = domain.dim - 1 if horizontal else domain.dim
-    periodic = _periodic_axes(domain, axes)
     keep = np.flatnonzero(np.isfinite(pts).all(axis=1))
     out = [np.empty(0, np.int64) for _ in range(q.shape[0])]
     ask = np.flatnonzero(np.isfinite(q).all(axis=1) & (reach >= 0.0))
     if keep.size == 0 or ask.size == 0:
         return out
-    tree = _tree(pts[keep, :axes], domain, periodic)
-    wrapped = q[ask, :axes].copy()
-    for axis, flag in enumerate(periodic):
-        if flag:
-            wrapped[:, axis] = domain.wrap(wrapped[:, axis])
+    tree = _tree(pts[keep], domain, axes)
+    wrapped = domain.wrap_points(q[ask])[:, :axes]
     radius = reach[ask] * (1.0 + _MARGIN) + _MARGIN
     for row, cand in zip(ask, tree.query_ball_point(wrapped, radius), strict=True):
         idx = keep[np.asarray(cand, dtype=np.int64)]
         if idx.size:
-            d = _distances(pts[idx, :axes], q[row, :axes][None, :], domain, periodic)
+            d = np.linalg.norm(domain.separation(pts[idx], q[row])[:, :axes], axis=1)
             idx = np.sort(idx[d <= reach[row]])
         out[row] = idx.astype(np.int64)
     return out

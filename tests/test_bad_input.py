@@ -21,7 +21,7 @@ import pytest
 import porepack
 from porepack.cli import app as cli
 from porepack.domain import Strip
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.errors import InputError
 from porepack.flow.analysis import AnalysisConfig, analyze
 from porepack.flow.connectivity import check_open

@@ -9,7 +9,7 @@ import pytest
 
 from porepack.domain import Box, Strip
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine, UnsettledSphereWarning
-from porepack.engines.native.invariants import overlaps
+from porepack.measure.invariants import overlaps
 from porepack.engines.registry import get_engine
 from porepack.errors import InputError
 from porepack.psd import WeightedNormalPSD

@@ -12,7 +12,7 @@ import pytest
 
 import porepack
 from porepack import deposit_sequence, simulate
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.errors import InputError
 
 PSDS = [(1.0, 0.0), (1.0, 0.1), (1.0, 0.3), (1.0, 0.45), (30.0, 6.0)]

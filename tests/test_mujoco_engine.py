@@ -10,7 +10,7 @@ import pytest
 from porepack.domain import Box, Strip
 from porepack.engines import mujoco_replay
 from porepack.engines.mujoco_replay import MujocoConfig, MujocoEngine
-from porepack.engines.native.invariants import overlaps
+from porepack.measure.invariants import overlaps
 from porepack.engines.registry import get_engine
 from porepack.engines.sphere_replay import UnsettledSphereWarning
 from porepack.errors import InputError

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from porepack import deposit_sequence
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.packing import FLOOR, NONE, WALL
 
 

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from porepack import simulate
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.packing import Packing
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from porepack.engines.native import sphere_kernel as kernel
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError
 from porepack.packing import FLOOR, NONE, Packing

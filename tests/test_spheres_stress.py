@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from porepack.cli.app import main
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError, InputError
 from porepack.packing import FLOOR, NONE, Packing

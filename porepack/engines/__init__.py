@@ -3,8 +3,8 @@
 - `porepack.engines.base`: the `Engine` protocol and the `EngineRun` an engine returns;
 - `porepack.engines.registry`: engines by name (`get_engine`); optional engines load on
   demand;
-- `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver, pack
-  invariants), the product;
+- `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver), the
+  product;
 - `porepack.engines.pymunk_replay`: the same streams through rigid-body mechanics (the
   ``validation`` extra); `porepack.engines.bullet_replay` and
   `porepack.engines.mujoco_replay` the same for spheres (the ``engine3d`` extra);

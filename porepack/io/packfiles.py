@@ -221,7 +221,7 @@ def _check_disks(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
             f"{csv_path}:{row + 2}: disk {row} (y = {float(y[row])!r}, r = {float(r[row])!r}) "
             "reaches below the floor y = 0; the file is damaged"
         )
-    from porepack.engines.native.invariants import overlaps
+    from porepack.measure.invariants import overlaps
 
     pairs, rel = overlaps(packing)
     bad = rel > overlap_tol

@@ -6,6 +6,8 @@
 - `porepack.measure.pack`: porosity, bulk window and profile of a `Packing` (disks or
   spheres, dispatched on ``packing.dim``);
 - `porepack.measure.contacts`: the contact list and coordination numbers;
+- `porepack.measure.invariants`: the geometric invariants every deposited pack satisfies
+  (`check_packing`, `overlaps`);
 - `porepack.measure.union`: union areas of polygonal disks through shapely (the
   ``validation`` extra);
 - `porepack.measure.raster`: a band of a pack as a boolean image (True = pore); the files

@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from porepack.engines import Engine, EngineRun, NativeEngine
-from porepack.engines.native.invariants import overlaps
+from porepack.measure.invariants import overlaps
 from porepack.errors import InputError
 from porepack.measure import default_window, porosity
 from porepack.measure.overlaps3d import union_slab_porosity
