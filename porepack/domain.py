@@ -144,6 +144,10 @@ class Domain:
     #: The width's name in messages, and how to give it.
     side: ClassVar[str]
     width_hint: ClassVar[str]
+    #: Whether a pack record names the domain (``dim`` and ``domain`` keys): the strip, the
+    #: first domain, is what a record without them describes, so its records stay as they
+    #: were.
+    named_in_records: ClassVar[bool]
 
     width: float
     boundary: Boundary = "periodic"
@@ -159,6 +163,15 @@ class Domain:
             raise InputError(self.refused_boundary.format(boundary=self.boundary))
         object.__setattr__(self, "width", _side(self.width))
 
+    @staticmethod
+    def case(dim: int) -> type[Domain]:
+        """The case of the domain for grains in ``dim`` dimensions: `Strip` or `Box`."""
+        case = next((c for c in DOMAINS.values() if c.dim == dim), None)
+        if case is None or isinstance(dim, bool):
+            dims = ", ".join(str(c.dim) for c in DOMAINS.values())
+            raise InputError(f"no domain of dimension {dim!r}; use one of {dims}")
+        return case
+
     @classmethod
     def of(cls, dim: int, width: float, boundary: Boundary = "periodic") -> Domain:
         """The domain of grains in ``dim`` dimensions: a `Strip` (2) or a `Box` (3).
@@ -168,11 +181,7 @@ class Domain:
         >>> Domain.of(3, 8.0)
         Box(width=8.0, boundary='periodic')
         """
-        case = next((c for c in DOMAINS.values() if c.dim == dim), None)
-        if case is None:
-            dims = ", ".join(str(c.dim) for c in DOMAINS.values())
-            raise InputError(f"no domain of dimension {dim!r}; use one of {dims}")
-        return case(width, boundary)
+        return Domain.case(dim)(width, boundary)
 
     @property
     def periodic(self) -> bool:
@@ -346,6 +355,7 @@ class Strip(Domain):
     refused_boundary = "unknown boundary {boundary!r}"
     side = "width"
     width_hint = "the strip width"
+    named_in_records = False
 
 
 class Box(Domain):
@@ -381,6 +391,7 @@ class Box(Domain):
     )
     side = "box side"
     width_hint = "the side of the box"
+    named_in_records = True
 
 
 #: The cases of the domain by the ``kind`` of their record.

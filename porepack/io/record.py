@@ -7,8 +7,8 @@ validates one read back (every message names the file and the key), and
 `packing_from_record` rebuilds the `Packing` from it and the disk arrays.
 
 A pack of spheres adds two keys to the record, ``dim`` (3) and ``domain`` (the box's
-record, `porepack.domain.Box.to_dict`); a record without them is a pack of disks, so
-the records of 2D packs are unchanged.
+record, `porepack.domain.Domain.to_dict`); a record without them is a pack of disks, so
+the records of 2D packs are unchanged (`porepack.domain.Domain.named_in_records`).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from porepack.domain import Box
+from porepack.domain import DOMAINS, Domain
 from porepack.errors import InputError
 from porepack.packing import Packing
 from porepack.psd import PSD, psd_from_dict
@@ -84,14 +84,18 @@ def pack_record(packing: Packing, *, format: str, format_version: int) -> dict[s
         "n_disks": int(packing.n),
         "psd": None if packing.psd is None else packing.psd.to_dict(),
     }
-    if packing.dim == 3:
-        record["dim"] = 3
-        record["domain"] = packing.domain.to_dict()
+    domain = packing.domain
+    if domain.named_in_records:
+        record["dim"] = domain.dim
+        record["domain"] = domain.to_dict()
     return record
 
 
 def record_dim(record: Mapping[str, Any], *, where: str) -> int:
-    """The dimension of the pack a record describes: 3 with a box ``domain``, else 2.
+    """The dimension of the pack a record describes: its ``dim``, 2 without one.
+
+    A domain whose records name it (the box) must be named by ``domain``, of its kind and
+    with the record's width; a named domain must be of the record's dimension.
 
     Raises
     ------
@@ -99,26 +103,35 @@ def record_dim(record: Mapping[str, Any], *, where: str) -> int:
         If ``dim`` is neither 2 nor 3, or ``dim`` and ``domain`` disagree (a box is 3D).
     """
     dim = record.get("dim", 2)
-    if isinstance(dim, bool) or dim not in (2, 3):
-        raise InputError(f"{where}: 'dim' must be 2 (disks) or 3 (spheres), got {dim!r}")
-    domain = record.get("domain")
-    if dim == 3 or domain is not None:
-        if not isinstance(domain, Mapping) or domain.get("kind") != Box.kind:
-            raise InputError(
-                f"{where}: a pack of spheres needs 'domain' {{'kind': 'box', ...}} beside "
-                f"'dim': 3 (got dim {dim!r}, domain {domain!r}); the file is incomplete"
-            )
-        if dim != 3:
-            raise InputError(f"{where}: 'domain' is a box but 'dim' is {dim!r}; a box is 3D")
-        try:
-            box = Box.from_dict(domain)
-        except InputError as exc:
-            raise InputError(f"{where}: bad 'domain': {exc}") from None
-        if box.width != record.get("width"):
-            raise InputError(
-                f"{where}: 'domain' has width {box.width!r} but 'width' is "
-                f"{record.get('width')!r}; the record was edited"
-            )
+    if isinstance(dim, bool) or dim not in tuple(c.dim for c in DOMAINS.values()):
+        dims = " or ".join(f"{c.dim} ({c.grains})" for c in DOMAINS.values())
+        raise InputError(f"{where}: 'dim' must be {dims}, got {dim!r}")
+    case = Domain.case(dim)
+    named = record.get("domain")
+    kind = named.get("kind") if isinstance(named, Mapping) else None
+    if not (isinstance(kind, str) and kind in DOMAINS):
+        kind = None
+    if kind is None and (named is not None or case.named_in_records):
+        raise InputError(
+            f"{where}: a pack of {case.grains} needs 'domain' {{'kind': {case.kind!r}, ...}} "
+            f"beside 'dim': {dim} (got dim {dim!r}, domain {named!r}); the file is incomplete"
+        )
+    if kind is None or not isinstance(named, Mapping):
+        return int(dim)
+    other = DOMAINS[kind]
+    if other.dim != dim:
+        raise InputError(
+            f"{where}: 'domain' is a {kind} but 'dim' is {dim!r}; a {kind} is {other.dim}D"
+        )
+    try:
+        domain = other.from_dict(named)
+    except InputError as exc:
+        raise InputError(f"{where}: bad 'domain': {exc}") from None
+    if domain.width != record.get("width"):
+        raise InputError(
+            f"{where}: 'domain' has width {domain.width!r} but 'width' is "
+            f"{record.get('width')!r}; the record was edited"
+        )
     return int(dim)
 
 
@@ -200,12 +213,13 @@ def packing_from_record(
     """
     width, height, seed, psd = check_pack_record(record, where=where, format=format)
     dim = record_dim(record, where=where)
-    if dim != (2 if z is None else 3):
-        grains = "spheres (dim 3)" if dim == 3 else "disks (dim 2)"
-        given = "heights z" if z is not None else "no heights z"
+    given = sum(c is not None for c in (x, y, z))
+    if given != dim:
+        # the third coordinate is the height z of a sphere; disks have none
+        heights = "heights z" if z is not None else "no heights z"
         raise InputError(
-            f"{where}: the record describes {grains} but the data has {given}; "
-            "the files do not belong together"
+            f"{where}: the record describes {Domain.case(dim).grains} (dim {dim}) but the "
+            f"data has {heights}; the files do not belong together"
         )
     if record["n_disks"] != x.shape[0]:
         raise InputError(
