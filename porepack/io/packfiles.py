@@ -25,11 +25,13 @@ from __future__ import annotations
 import datetime as _dt
 import hashlib
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from porepack.domain import Box, Domain, Strip
 from porepack.errors import InputError
 from porepack.io.atomic import OutputFolder, PathLike, atomic_write_bytes, atomic_write_text
 from porepack.io.jsonfiles import read_json, write_json
@@ -42,6 +44,7 @@ from porepack.io.record import (
     record_dim,
 )
 from porepack.io.tables import format_columns, read_numeric_table
+from porepack.measure.invariants import overlaps
 from porepack.packing import FLOOR, NONE, Packing
 from porepack.psd import SAMPLER
 from porepack.stream import STREAM_VERSION
@@ -87,6 +90,19 @@ _PACKING_HEADER = "x,y,r"
 _STREAM_HEADERS = ("x,r", "x,r,tie")
 
 
+@dataclass(frozen=True)
+class _Table:
+    """The columns of ``packing.csv`` for one kind of domain: the header, and whether the
+    support codes follow the centre and radius (the disk table, older, has none)."""
+
+    header: str
+    supports: bool
+
+
+#: The pack table of each kind of domain.
+_TABLES = {Strip.kind: _Table(_PACKING_HEADER, False), Box.kind: _Table(SPHERE_HEADER, True)}
+
+
 # ------------------------------------------------------------------------------- writing
 
 
@@ -111,13 +127,11 @@ def write_packing_csv(path: PathLike, packing: Packing) -> str:
         The SHA-256 of the bytes written; ``porepack simulate`` records it in
         ``packing.json`` as ``csv_sha256``, and `read_packing` checks it.
     """
-    if packing.dim == 3:
-        assert packing.z is not None
-        support = packing.support.astype(np.int64)
-        columns = (packing.x, packing.y, packing.z, packing.r, *support.T)
-        data = format_columns(SPHERE_HEADER, columns).encode()
-    else:
-        data = format_columns(_PACKING_HEADER, (packing.x, packing.y, packing.r)).encode()
+    table = _TABLES[packing.domain.kind]
+    columns = [*packing.centres.T, packing.r]
+    if table.supports:
+        columns += list(packing.support.astype(np.int64).T)
+    data = format_columns(table.header, columns).encode()
     atomic_write_bytes(path, data)
     return hashlib.sha256(data).hexdigest()
 
@@ -204,128 +218,75 @@ def _packing_paths(path: PathLike) -> tuple[Path, Path]:
     )
 
 
-def _check_disks(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
-    """Refuse a pack whose disks leave the strip, cross the floor or overlap."""
-    x, y, r, L = packing.x, packing.y, packing.r, packing.width
-    outside = (x < 0) | (x >= L)
-    if outside.any():
-        row = int(outside.argmax())
-        raise InputError(
-            f"{csv_path}:{row + 2}: x = {float(x[row])!r} is outside the strip [0, {L:g}); "
-            "the file is damaged or belongs to another width"
-        )
-    below = y - r < -overlap_tol * r
+def _check_grains(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
+    """Refuse a pack whose grains leave the domain, cross the floor or overlap, or whose
+    recorded supports (spheres) do not touch."""
+    domain, r, h = packing.domain, packing.r, packing.heights
+    centres = packing.centres
+    for axis in domain.horizontal_axes:
+        c = centres[:, axis]
+        outside = (c < 0) | (c >= domain.width)
+        if outside.any():
+            row = int(outside.argmax())
+            raise InputError(
+                f"{csv_path}:{row + 2}: {domain.axes[axis]} = {float(c[row])!r} is outside "
+                f"the {domain.kind} [0, {domain.width:g}); the file is damaged or belongs to "
+                "another width"
+            )
+    below = h - r < -overlap_tol * r
     if below.any():
         row = int(below.argmax())
+        up = domain.axes[-1]
         raise InputError(
-            f"{csv_path}:{row + 2}: disk {row} (y = {float(y[row])!r}, r = {float(r[row])!r}) "
-            "reaches below the floor y = 0; the file is damaged"
+            f"{csv_path}:{row + 2}: {domain.grain} {row} ({up} = {float(h[row])!r}, r = "
+            f"{float(r[row])!r}) reaches below the floor {up} = 0; the file is damaged"
         )
-    from porepack.measure.invariants import overlaps
-
     pairs, rel = overlaps(packing)
     bad = rel > overlap_tol
     if bad.any():
         k = int(np.argmax(np.where(bad, rel, -np.inf)))
         i, j = sorted(int(v) for v in pairs[k])
         raise InputError(
-            f"{csv_path}: disks {i} and {j} (lines {i + 2} and {j + 2}) overlap by "
+            f"{csv_path}: {domain.grains} {i} and {j} (lines {i + 2} and {j + 2}) overlap by "
             f"{float(rel[k]):.3g} of the smaller radius (more than {overlap_tol:g}); "
             "a pack of porepack never overlaps, the file is damaged or edited"
         )
+    _check_supports(packing, csv_path, overlap_tol)
 
 
-def _sphere_overlaps(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
-    """Pairs of spheres closer than the sum of their radii (minimum images in x and y)
-    and their overlaps relative to the smaller radius (positive values only)."""
-    from scipy.spatial import cKDTree
+def _check_supports(packing: Packing, csv_path: Path, tol: float) -> None:
+    """Every recorded support touches its grain (the floor: height ``r``) to ``tol``.
 
-    assert packing.z is not None
-    x, y, z, r = packing.x, packing.y, packing.z, packing.r
-    if packing.n < 2:
-        return np.empty((0, 2), dtype=np.int64), np.empty(0)
-    box = packing.domain
-    rmax = float(np.max(r))
-    zz = z - float(np.min(z)) + rmax
-    span = float(np.max(zz)) + 4.0 * rmax + 1.0
-    L = packing.width
-    tree = cKDTree(np.c_[box.wrap(x), box.wrap(y), zz], boxsize=[L, L, 2.0 * span])
-    pairs = tree.query_pairs(2.0 * rmax, output_type="ndarray")
-    i, j = pairs[:, 0], pairs[:, 1]
-    dx = box.minimum_image(x[i] - x[j])
-    dy = box.minimum_image(y[i] - y[j])
-    dist = np.sqrt(dx * dx + dy * dy + (z[i] - z[j]) ** 2)
-    rel = ((r[i] + r[j]) - dist) / np.minimum(r[i], r[j])
-    hit = rel > 0
-    return pairs[hit], rel[hit]
-
-
-def _check_spheres(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
-    """Refuse a pack whose spheres leave the box, cross the floor or overlap, or whose
-    recorded supports do not touch."""
-    assert packing.z is not None
-    x, y, z, r, L = packing.x, packing.y, packing.z, packing.r, packing.width
-    for name, c in (("x", x), ("y", y)):
-        outside = (c < 0) | (c >= L)
-        if outside.any():
-            row = int(outside.argmax())
-            raise InputError(
-                f"{csv_path}:{row + 2}: {name} = {float(c[row])!r} is outside the box "
-                f"[0, {L:g}); the file is damaged or belongs to another width"
-            )
-    below = z - r < -overlap_tol * r
-    if below.any():
-        row = int(below.argmax())
-        raise InputError(
-            f"{csv_path}:{row + 2}: sphere {row} (z = {float(z[row])!r}, r = "
-            f"{float(r[row])!r}) reaches below the floor z = 0; the file is damaged"
-        )
-    pairs, rel = _sphere_overlaps(packing)
-    bad = rel > overlap_tol
-    if bad.any():
-        k = int(np.argmax(np.where(bad, rel, -np.inf)))
-        i, j = sorted(int(v) for v in pairs[k])
-        raise InputError(
-            f"{csv_path}: spheres {i} and {j} (lines {i + 2} and {j + 2}) overlap by "
-            f"{float(rel[k]):.3g} of the smaller radius (more than {overlap_tol:g}); "
-            "a pack of porepack never overlaps, the file is damaged or edited"
-        )
-    _check_sphere_supports(packing, csv_path, overlap_tol)
-
-
-def _check_sphere_supports(packing: Packing, csv_path: Path, tol: float) -> None:
-    """Every recorded support touches its sphere (the floor: ``z = r``) to ``tol``."""
-    assert packing.z is not None
-    x, y, z, r, box = packing.x, packing.y, packing.z, packing.r, packing.domain
+    Disk tables store no supports, so this checks spheres only."""
+    r, h, grain = packing.r, packing.heights, packing.domain.grain
     rows, cols = np.nonzero(packing.support >= 0)
     k = packing.support[rows, cols].astype(np.int64)
     if rows.size:
-        dx = box.minimum_image(x[rows] - x[k])
-        dy = box.minimum_image(y[rows] - y[k])
-        dist = np.sqrt(dx * dx + dy * dy + (z[rows] - z[k]) ** 2)
+        dist = packing.domain.distance(packing.centres[rows], packing.centres[k])
         gap = np.abs(dist - (r[rows] + r[k])) / np.minimum(r[rows], r[k])
         bad = gap > tol
         if bad.any():
             m = int(np.argmax(np.where(bad, gap, -np.inf)))
             row = int(rows[m])
             raise InputError(
-                f"{csv_path}:{row + 2}: sphere {row} does not touch its support {int(k[m])} "
+                f"{csv_path}:{row + 2}: {grain} {row} does not touch its support {int(k[m])} "
                 f"(gap {float(gap[m]):.3g} of the smaller radius, more than {tol:g}); "
                 "the file is damaged or edited"
             )
     floor = np.flatnonzero((packing.support == FLOOR).any(axis=1))
-    off = np.abs(z[floor] - r[floor]) > tol * r[floor]
+    off = np.abs(h[floor] - r[floor]) > tol * r[floor]
     if off.any():
         row = int(floor[int(off.argmax())])
+        up = packing.domain.axes[-1]
         raise InputError(
-            f"{csv_path}:{row + 2}: sphere {row} rests on the floor but z = {float(z[row])!r} "
-            f"is not its radius {float(r[row])!r}; the file is damaged or edited"
+            f"{csv_path}:{row + 2}: {grain} {row} rests on the floor but {up} = "
+            f"{float(h[row])!r} is not its radius {float(r[row])!r}; the file is damaged or "
+            "edited"
         )
 
 
-def _sphere_supports(table: np.ndarray, csv_path: Path) -> np.ndarray:
-    """The support columns of a sphere table as integers, each a code or an earlier sphere."""
-    codes = table[:, 4:7]
+def _supports(codes: np.ndarray, csv_path: Path, grain: str) -> np.ndarray:
+    """The support columns of a pack table as integers, each a code or an earlier grain."""
     n = codes.shape[0]
     earlier = np.arange(n)[:, None]
     valid = (codes == FLOOR) | (codes == NONE) | ((codes >= 0) & (codes < earlier))
@@ -334,7 +295,7 @@ def _sphere_supports(table: np.ndarray, csv_path: Path) -> np.ndarray:
         row, col = (int(v) for v in np.argwhere(~valid)[0])
         raise InputError(
             f"{csv_path}:{row + 2}: support_{col + 1} = {float(codes[row, col])!r} is neither "
-            f"an earlier sphere (0 to {row - 1}), -1 (the floor) nor -3 (none)"
+            f"an earlier {grain} (0 to {row - 1}), -1 (the floor) nor -3 (none)"
         )
     return codes.astype(np.int64)
 
@@ -400,32 +361,27 @@ def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e
     meta = read_json(json_path, what="packing metadata")
     check_pack_record(meta, where=str(json_path))
     n_disks = meta["n_disks"]
-    dim = record_dim(meta, where=str(json_path))
-    header = SPHERE_HEADER if dim == 3 else _PACKING_HEADER
-    _, table = read_numeric_table(csv_path, what="packing table", headers=(header,))
+    domain = Domain.case(record_dim(meta, where=str(json_path)))
+    dim, layout = domain.dim, _TABLES[domain.kind]
+    _, table = read_numeric_table(csv_path, what="packing table", headers=(layout.header,))
     n = table.shape[0]
-    grains = "spheres" if dim == 3 else "disks"
     if n != n_disks:
         raise InputError(
-            f"{csv_path} has {n} {grains} but {json_path.name} says n_disks = {n_disks}; "
-            "the files are truncated or do not belong together"
+            f"{csv_path} has {n} {domain.grains} but {json_path.name} says n_disks = "
+            f"{n_disks}; the files are truncated or do not belong together"
         )
-    rcol = 3 if dim == 3 else 2
-    if n and not np.all(table[:, rcol] > 0):
-        row = int(np.argmax(~(table[:, rcol] > 0)))
-        raise InputError(
-            f"{csv_path}:{row + 2}: radius {float(table[row, rcol])!r} is not positive"
-        )
-    if dim == 3:
-        packing = packing_from_record(
-            meta, table[:, 0], table[:, 1], table[:, 3], _sphere_supports(table, csv_path),
-            where=str(json_path), z=table[:, 2],
-        )  # fmt: skip
+    radius = table[:, dim]
+    if n and not np.all(radius > 0):
+        row = int(np.argmax(~(radius > 0)))
+        raise InputError(f"{csv_path}:{row + 2}: radius {float(radius[row])!r} is not positive")
+    if layout.supports:
+        support = _supports(table[:, dim + 1 :], csv_path, domain.grain)
     else:
-        support = np.full((n, 2), NONE, dtype=np.int64)
-        packing = packing_from_record(
-            meta, table[:, 0], table[:, 1], table[:, 2], support, where=str(json_path)
-        )
+        support = np.full((n, dim), NONE, dtype=np.int64)
+    coordinates = dict(zip(domain.axes, table[:, :dim].T, strict=True))
+    packing = packing_from_record(
+        meta, r=radius, support=support, where=str(json_path), **coordinates
+    )
     digest = meta.get("csv_sha256")
     if digest is not None:
         if not isinstance(digest, str):
@@ -436,10 +392,7 @@ def read_packing(path: PathLike, *, check: bool = False, overlap_tol: float = 1e
                 "it is truncated, edited or from another run"
             )
     if check:
-        if dim == 3:
-            _check_spheres(packing, csv_path, overlap_tol)
-        else:
-            _check_disks(packing, csv_path, overlap_tol)
+        _check_grains(packing, csv_path, overlap_tol)
     return packing
 
 
