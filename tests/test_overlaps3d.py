@@ -12,6 +12,7 @@ from porepack.measure.overlaps3d import (
     disk_intersection_area,
     lens_slab_volume,
     lens_volume,
+    overlapping_pairs,
     union_slab_porosity,
     union_slab_volume,
 )
@@ -74,6 +75,15 @@ def test_two_spheres_across_a_seam() -> None:
     assert u.pairs == 1
     assert u.lenses == pytest.approx(lens_volume(1.0, 1.0, d))
     assert u.volume == pytest.approx(8 / 3 * math.pi - lens_volume(1.0, 1.0, d))
+
+
+def test_overlapping_pairs_give_the_offset_from_i_to_j_and_skip_touching_ones() -> None:
+    x = np.array([9.5, 0.25, 5.0, 7.0])
+    y = np.array([0.25, 9.5, 5.0, 5.0])
+    z = np.array([2.0, 2.5, 1.0, 1.0])
+    pairs, off = overlapping_pairs(x, y, z, np.ones(4), 10.0)
+    assert pairs.tolist() == [[0, 1]]  # 2 and 3 touch exactly: no lens
+    assert off.tolist() == [[0.75, -0.75, 0.5]]
 
 
 def test_triple_overlap_bound_brackets_the_truth() -> None:

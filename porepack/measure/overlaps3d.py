@@ -30,10 +30,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from porepack.domain import Box
 from porepack.errors import InputError
 from porepack.measure.spheres import slab_solid_volume
+from porepack.neighbours import pairs_within
 
 __all__ = [
     "UnionVolume",
@@ -169,28 +170,15 @@ def overlapping_pairs(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Pairs ``i < j`` of spheres that overlap (minimum image in x and y) and their offsets.
 
-    Returns ``(pairs, offsets)``: an ``(m, 2)`` index array and the ``(m, 3)`` minimum-image
-    vector from centre ``i`` to centre ``j``.
+    Returns ``(pairs, offsets)``: an ``(m, 2)`` index array, sorted, and the ``(m, 3)``
+    minimum-image vector from centre ``i`` to centre ``j`` (`porepack.neighbours`).
     """
-    n = x.size
-    if n < 2:
-        return np.empty((0, 2), dtype=np.int64), np.empty((0, 3))
-    rmax = float(r.max())
-    zmin = float((z - r).min())
-    span = float(z.max() - zmin) + 4.0 * rmax + 1.0
-    pts = np.c_[np.mod(x, width), np.mod(y, width), z - zmin + rmax]
-    pts[:, :2] = np.where(pts[:, :2] >= width, 0.0, pts[:, :2])
-    tree = cKDTree(pts, boxsize=[width, width, 2.0 * span])
-    pairs = tree.query_pairs(2.0 * rmax, output_type="ndarray")
-    i, j = pairs[:, 0], pairs[:, 1]
-    half = 0.5 * width
-    off = np.c_[
-        np.mod(x[j] - x[i] + half, width) - half,
-        np.mod(y[j] - y[i] + half, width) - half,
-        z[j] - z[i],
-    ]
+    box = Box(width)
+    centres = np.column_stack([x, y, z])
+    i, j, _ = pairs_within(centres, r, box)
+    off = box.separation(centres[j], centres[i])
     hit = np.linalg.norm(off, axis=1) < r[i] + r[j]
-    return pairs[hit], off[hit]
+    return np.column_stack([i[hit], j[hit]]), off[hit]
 
 
 @dataclass(frozen=True)
@@ -246,7 +234,7 @@ def union_slab_volume(
             (0.0, 0.0, zi), float(r[gi]), (o[0], o[1], zi + o[2]), float(r[gj]), z0, z1
         )
     bound, triples = _triple_bound(pairs, lens)
-    total = float(lens.sum())
+    total = math.fsum(lens.tolist())  # exactly rounded: the same for any order of the pairs
     return UnionVolume(
         volume=caps - total,
         caps=caps,
@@ -266,14 +254,13 @@ def _triple_bound(pairs: np.ndarray, lens: np.ndarray) -> tuple[float, int]:
         vol[(a, b)] = v
         nbrs.setdefault(a, set()).add(b)
         nbrs.setdefault(b, set()).add(a)
-    bound = 0.0
-    count = 0
-    for (a, b), vab in vol.items():
-        for c in nbrs[a] & nbrs[b]:
-            if c > b:
-                bound += min(vab, vol[(a, c)], vol[(b, c)])
-                count += 1
-    return bound, count
+    smallest = [
+        min(vab, vol[(a, c)], vol[(b, c)])
+        for (a, b), vab in vol.items()
+        for c in nbrs[a] & nbrs[b]
+        if c > b
+    ]
+    return math.fsum(smallest), len(smallest)
 
 
 def union_slab_porosity(
