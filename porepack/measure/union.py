@@ -41,11 +41,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from porepack.domain import Strip
 from porepack.errors import InputError
 from porepack.measure import default_window
+from porepack.neighbours import pairs_within
 from porepack.optional import require
 
 if TYPE_CHECKING:
@@ -191,20 +191,17 @@ def union_solid_area(
     factor = area_factor(q)
     box = shapely.box(0.0, y0, width, y1)
 
-    if n > 1:
-        tree = cKDTree(np.c_[x, y])
-        pairs = tree.query_pairs(2.0 * float(r.max()), output_type="ndarray")
-        i, j = pairs[:, 0], pairs[:, 1]
-        gap = np.hypot(x[i] - x[j], y[i] - y[j]) - (r[i] + r[j])
-        pairs = pairs[gap < -_TOUCH * np.minimum(r[i], r[j])]
-    else:
-        pairs = np.empty((0, 2), dtype=np.int64)
+    # the ghosts stand for the periodic images, so the pairs are those of the plane
+    i, j, distance = pairs_within(np.c_[x, y], r, Strip(width, "walls"))
+    overlap = distance - (r[i] + r[j]) < -_TOUCH * np.minimum(r[i], r[j])
+    pairs = np.column_stack([i[overlap], j[overlap]])
 
     inside = (x - r >= 0.0) & (x + r <= width) & (y - r >= y0) & (y + r <= y1)
     in_pair = np.zeros(n, dtype=bool)
     in_pair[pairs.ravel()] = True
     need = ~inside | in_pair
-    area = float(np.sum(factor * math.pi * r[~need] ** 2))
+    # every sum exactly rounded (math.fsum), so the area does not depend on the order
+    area = math.fsum((factor * math.pi * r[~need] ** 2).tolist())
     idx = np.flatnonzero(need)
     polys = np.empty(n, dtype=object)
     polys[idx] = shapely.buffer(shapely.points(x[idx], y[idx]), r[idx], quad_segs=q)
@@ -226,15 +223,15 @@ def union_solid_area(
         tri = tri[keep[tri[:, 0]]] if tri.size else tri
         idx = idx[keep[idx]]
 
-    area += float(np.sum(shapely.area(shapely.intersection(polys[idx], box))))
+    area += math.fsum(shapely.area(shapely.intersection(polys[idx], box)).tolist())
     if pairs.size:
         lens = shapely.intersection(polys[pairs[:, 0]], polys[pairs[:, 1]])
-        area -= float(np.sum(shapely.area(shapely.intersection(lens, box))))
+        area -= math.fsum(shapely.area(shapely.intersection(lens, box)).tolist())
     if tri.size:
         triple = shapely.intersection(
             shapely.intersection(polys[tri[:, 0]], polys[tri[:, 1]]), polys[tri[:, 2]]
         )
-        area += float(np.sum(shapely.area(shapely.intersection(triple, box))))
+        area += math.fsum(shapely.area(shapely.intersection(triple, box)).tolist())
     return area
 
 
