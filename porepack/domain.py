@@ -14,9 +14,9 @@ A domain is described by a small record, ``{"kind": "strip", "width": L, "bounda
 ...}`` or ``{"kind": "box", "width": L, "boundary": "periodic"}`` (`Domain.to_dict`),
 read back by `domain_from_dict`; ``kind`` tells the cases apart.
 
-The scalar helpers `minimum_image` and `wrap` and the array helpers `minimum_image_rows`
-and `image_distance` are compiled with numba so kernels and replays can call them; they
-also run as plain Python through their ``py_func`` attribute.
+The scalar helpers `minimum_image`, `minimum_image_mod` and `wrap` and the array helpers
+`minimum_image_rows` and `image_distance` are compiled with numba so kernels and replays
+can call them; they also run as plain Python through their ``py_func`` attribute.
 """
 
 from __future__ import annotations
@@ -42,6 +42,7 @@ __all__ = [
     "domain_from_dict",
     "image_distance",
     "minimum_image",
+    "minimum_image_mod",
     "minimum_image_rows",
     "wrap",
 ]
@@ -87,6 +88,13 @@ def wrap(x: float, width: float, periodic: bool) -> float:
         # tiny negative x plus width (or x % width) can round up to width itself
         return 0.0 if x >= width else x
     return x
+
+
+@njit(cache=True)
+def minimum_image_mod(d: float, width: float) -> float:
+    """Minimum image on a periodic axis by the formula of `Domain.minimum_image`,
+    ``(d + L/2) mod L - L/2``, for compiled code that must agree with it bit for bit."""
+    return (d + 0.5 * width) % width - 0.5 * width
 
 
 @njit(cache=True)

@@ -209,3 +209,13 @@ def test_the_compiled_helpers_agree_with_the_domain_on_hand_values():
     assert image_distance(a, b, 10.0, np.zeros(3, bool)) == np.sqrt(81.0 + 81.0 + 9.0)
     assert minimum_image(5.0, 10.0, True) == -5.0 and minimum_image(5.0, 10.0, False) == 5.0
     assert wrap(-1e-17, 10.0, True) == 0.0 and wrap(-2.0, 10.0, False) == -2.0
+
+
+def test_the_compiled_mod_formula_is_the_domain_minimum_image_bit_for_bit():
+    from porepack.domain import minimum_image_mod
+
+    d = np.random.default_rng(3).uniform(-35.0, 35.0, 1000)
+    box = Box(7.3)
+    compiled = np.array([minimum_image_mod(v, 7.3) for v in d])
+    assert compiled.tobytes() == box.minimum_image(d).tobytes()
+    assert minimum_image_mod(3.65, 7.3) == -3.65

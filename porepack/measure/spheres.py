@@ -23,6 +23,7 @@ from typing import Final
 import numpy as np
 from numba import njit
 
+from porepack.domain import minimum_image_mod, wrap
 from porepack.errors import InputError
 from porepack.measure.exact import _check_window, _slice_solid
 
@@ -210,11 +211,6 @@ def _columns(x: np.ndarray, y: np.ndarray, width: float, nc: int) -> tuple[np.nd
 
 
 @njit(cache=True)
-def _min_image(d: float, width: float) -> float:
-    return (d + 0.5 * width) % width - 0.5 * width
-
-
-@njit(cache=True)
 def _refine(
     x0: np.ndarray,
     y0: np.ndarray,
@@ -251,8 +247,8 @@ def _refine(
                 for t in range(start[cell], start[cell + 1]):
                     k = order[t]
                     rr = r[k] * r[k]
-                    dx0 = _min_image(x0[c] - x[k], width)
-                    dy0 = _min_image(y0[c] - y[k], width)
+                    dx0 = minimum_image_mod(x0[c] - x[k], width)
+                    dy0 = minimum_image_mod(y0[c] - y[k], width)
                     for q4 in range(4):
                         dx = dx0 + s * (q4 // 2)
                         dy = dy0 + s * (q4 % 2)
@@ -358,7 +354,9 @@ def top_surface_minimum(
             lower = min(lower, float(np.min(clow[~go], initial=upper)))
             cx, cy, clow = cx[go], cy[go], clow[go]
         lower = min(lower, float(np.min(clow, initial=upper)))
-    return SurfaceMinimum(min(lower, upper), upper, px % width, py % width)
+    return SurfaceMinimum(
+        min(lower, upper), upper, float(wrap(px, width, True)), float(wrap(py, width, True))
+    )
 
 
 def sphere_bulk_window(
