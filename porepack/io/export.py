@@ -46,15 +46,17 @@ from __future__ import annotations
 import io as _io
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
 
+from porepack.domain import Box, Domain, Strip
 from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes, atomic_write_via
 from porepack.io.jsonfiles import dumps, read_json, write_json
-from porepack.io.record import check_pack_record, pack_record, packing_from_record
+from porepack.io.record import check_pack_record, pack_record, packing_from_record, record_dim
 from porepack.measure.raster import Raster, Window, rasterize
 from porepack.measure.voxels import Voxels, voxelize
 from porepack.packing import Packing
@@ -88,57 +90,8 @@ _SUPPORT_ARRAYS: Final[tuple[str, ...]] = ("support_a", "support_b", "support_c"
 
 
 def _record(packing: Packing) -> dict[str, Any]:
-    record = pack_record(packing, format=EXPORT_FORMAT, format_version=_FORMAT_VERSION)
-    if packing.dim == 3:  # a pack of spheres: the dimension and the box
-        record.setdefault("dim", 3)
-        record.setdefault("domain", packing.domain.to_dict())
-    return record
-
-
-def _record_is_3d(record: Any, where: str) -> bool:
-    dim = record.get("dim", 2) if isinstance(record, dict) else 2
-    if isinstance(dim, bool) or dim not in (2, 3):
-        raise InputError(f"{where}: 'dim' must be 2 (disks) or 3 (spheres), got {dim!r}")
-    return bool(dim == 3)
-
-
-def _from_record(
-    record: Any,
-    x: Any,
-    y: Any,
-    r: Any,
-    support: Any,
-    events: Any = None,
-    *,
-    where: str,
-    z: Any = None,
-) -> Packing:
-    is_3d = _record_is_3d(record, where)
-    if is_3d != (z is not None):
-        grains = "spheres (dim 3)" if is_3d else "disks (dim 2)"
-        given = "heights z" if z is not None else "no heights z"
-        raise InputError(
-            f"{where}: the record describes {grains} but the data has {given}; "
-            "the files do not belong together"
-        )
-    if not is_3d:
-        return packing_from_record(
-            record, x, y, r, support, events, where=where, format=EXPORT_FORMAT
-        )
-    width, height, seed, psd = check_pack_record(record, where=where, format=EXPORT_FORMAT)
-    if record["n_disks"] != x.shape[0]:
-        raise InputError(
-            f"{where}: says n_disks = {record['n_disks']!r} but the data holds {x.shape[0]} "
-            "spheres; the files do not belong together"
-        )
-    try:
-        return Packing(
-            x=x, y=y, z=z, r=r, support=support, width=width, height=height,
-            boundary=record["boundary"], psd=psd, seed=seed, stop=record["stop"],
-            events=events,
-        )  # fmt: skip
-    except (InputError, TypeError, ValueError) as exc:
-        raise InputError(f"{where}: {exc}") from None
+    """The pack record of an export (a pack of spheres names its dimension and box)."""
+    return pack_record(packing, format=EXPORT_FORMAT, format_version=_FORMAT_VERSION)
 
 
 def sidecar_path(path: str | os.PathLike[str]) -> Path:
@@ -195,6 +148,43 @@ def _image_bytes(image: np.ndarray, suffix: str) -> bytes:
     return buffer.getvalue()
 
 
+def _pixels(
+    packing: Packing,
+    target: Path,
+    resolution: float | None,
+    window: Window,
+    voxel_size: float | None,
+) -> Raster:
+    """The image of a pack of disks (`rasterize`, 10 pixels per mean radius by default)."""
+    if voxel_size is not None:
+        raise InputError(
+            "voxel_size applies to packs of spheres; give a pack of disks a resolution"
+        )
+    return rasterize(packing, resolution=10.0 if resolution is None else resolution, window=window)
+
+
+def _voxels(
+    packing: Packing,
+    target: Path,
+    resolution: float | None,
+    window: Window,
+    voxel_size: float | None,
+) -> Voxels:
+    """The image of a pack of spheres (`voxelize`); a ``.png`` holds no 3D image."""
+    if target.suffix.lower() == ".png":
+        raise InputError(
+            f"cannot write a 3D image to {target.name}: a .png holds one slice; use .npy or .tif"
+        )
+    return voxelize(packing, resolution=resolution, voxel_size=voxel_size, window=window)
+
+
+#: How a pack in each kind of domain becomes an image.
+_IMAGES: Final[dict[str, Callable[..., Raster | Voxels]]] = {
+    Strip.kind: _pixels,
+    Box.kind: _voxels,
+}
+
+
 def export_image(
     packing: Packing,
     path: str | os.PathLike[str],
@@ -237,22 +227,7 @@ def export_image(
     """
     target = Path(path)
     suffix = _suffix(target, IMAGE_SUFFIXES, "an image")
-    image: Raster | Voxels
-    if packing.dim == 3:
-        if suffix == ".png":
-            raise InputError(
-                f"cannot write a 3D image to {target.name}: a .png holds one slice; "
-                "use .npy or .tif"
-            )
-        image = voxelize(packing, resolution=resolution, voxel_size=voxel_size, window=window)
-    else:
-        if voxel_size is not None:
-            raise InputError(
-                "voxel_size applies to packs of spheres; give a pack of disks a resolution"
-            )
-        image = rasterize(
-            packing, resolution=10.0 if resolution is None else resolution, window=window
-        )
+    image = _IMAGES[packing.domain.kind](packing, target, resolution, window, voxel_size)
     data = _image_bytes(image.image, suffix)
     atomic_write_bytes(target, data)
     record = _record(packing)
@@ -312,8 +287,8 @@ def export_vtk(packing: Packing, path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     suffix = _suffix(target, VTK_SUFFIXES, "VTK")
     n = packing.n
-    height = packing.heights if packing.dim == 3 else np.zeros(n)
-    points = np.column_stack([packing.x, packing.y, height])
+    points = np.zeros((n, 3))  # VTK points are 3D: disks lie in the plane z = 0
+    points[:, : packing.dim] = packing.centres
     point_data = {
         "radius": np.asarray(packing.r, dtype=np.float64),
         "order": np.arange(n, dtype=np.int32),
@@ -353,9 +328,11 @@ def read_vtk(path: str | os.PathLike[str]) -> Packing:
     except Exception as exc:  # meshio raises its own ReadError and assorted others
         raise InputError(f"{target}: not a readable VTK file ({exc})") from None
     data = mesh.point_data
+    where = str(sidecar_path(target))
     record = _read_sidecar(sidecar_path(target))
-    is_3d = _record_is_3d(record, str(sidecar_path(target)))
-    supports = _SUPPORT_ARRAYS if is_3d else _SUPPORT_ARRAYS[:2]
+    check_pack_record(record, where=where, format=EXPORT_FORMAT)
+    domain = Domain.case(record_dim(record, where=where))
+    supports = _SUPPORT_ARRAYS[: domain.dim]
     missing = [k for k in ("radius", *supports) if k not in data]
     if missing:
         raise InputError(f"{target}: no point array {missing[0]!r}; not a porepack export")
@@ -368,14 +345,14 @@ def read_vtk(path: str | os.PathLike[str]) -> Packing:
         return np.asarray(a)[order].astype(np.asarray(a).dtype.newbyteorder("="))
 
     support = np.column_stack([column(data[name]) for name in supports])
-    return _from_record(
+    coordinates = {a: np.ascontiguousarray(points[order, k]) for k, a in enumerate(domain.axes)}
+    return packing_from_record(
         record,
-        np.ascontiguousarray(points[order, 0]),
-        np.ascontiguousarray(points[order, 1]),
-        np.ascontiguousarray(column(data["radius"]), dtype=np.float64),
-        support.astype(np.int32),
-        where=str(sidecar_path(target)),
-        z=np.ascontiguousarray(points[order, 2]) if is_3d else None,
+        r=np.ascontiguousarray(column(data["radius"]), dtype=np.float64),
+        support=support.astype(np.int32),
+        where=where,
+        format=EXPORT_FORMAT,
+        **coordinates,
     )
 
 
@@ -394,15 +371,15 @@ def export_npz(packing: Packing, path: str | os.PathLike[str]) -> Path:
     """
     target = Path(path)
     _suffix(target, NPZ_SUFFIXES, "npz")
+    axes = packing.domain.axes
+    # the plane's axes first and the height of spheres after the record, as ever written
     arrays: dict[str, np.ndarray] = {
-        "x": np.asarray(packing.x),
-        "y": np.asarray(packing.y),
+        **{a: np.asarray(getattr(packing, a)) for a in axes[:2]},
         "r": np.asarray(packing.r),
         "support": np.asarray(packing.support),
         "meta": np.array(dumps(_record(packing), indent=None)),
+        **{a: np.asarray(getattr(packing, a)) for a in axes[2:]},
     }
-    if packing.dim == 3:
-        arrays["z"] = np.asarray(packing.heights)
     if packing.events is not None:
         arrays["events"] = np.asarray(packing.events)
     buffer = _io.BytesIO()
@@ -429,7 +406,7 @@ def read_npz(path: str | os.PathLike[str]) -> Packing:
         record = json.loads(str(arrays["meta"]))
     except json.JSONDecodeError as exc:
         raise InputError(f"{target}: the record is not valid JSON ({exc})") from None
-    return _from_record(
+    return packing_from_record(
         record,
         arrays["x"],
         arrays["y"],
@@ -437,5 +414,6 @@ def read_npz(path: str | os.PathLike[str]) -> Packing:
         arrays["support"],
         arrays.get("events"),
         where=str(target),
+        format=EXPORT_FORMAT,
         z=arrays.get("z"),
     )

@@ -224,7 +224,7 @@ def packing_from_record(
     if record["n_disks"] != x.shape[0]:
         raise InputError(
             f"{where}: says n_disks = {record['n_disks']!r} but the data holds {x.shape[0]} "
-            "disks; the files do not belong together"
+            f"{Domain.case(dim).grains}; the files do not belong together"
         )
     try:
         return Packing(
