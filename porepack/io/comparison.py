@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from porepack.domain import Box, Strip
 from porepack.engines.base import EngineRun
 from porepack.io.atomic import atomic_write_text
 from porepack.io.jsonfiles import write_json
@@ -48,11 +49,16 @@ def write_comparison_csv(
     write_csv(path, records)
 
 
+#: How the porosity of an engine's pack (whose grains may overlap) is measured, by the
+#: kind of its domain.
+UNION_METHODS: dict[str, str] = {Strip.kind: "shapely-union", Box.kind: "caps-minus-lenses"}
+
+
 def _method(run: EngineRun) -> str:
     """How the porosity written with a pack was measured."""
     if run.engine == "native":
         return "exact"
-    return "caps-minus-lenses" if run.packing.dim == 3 else "shapely-union"
+    return UNION_METHODS[run.packing.domain.kind]
 
 
 def write_pack(
@@ -99,9 +105,9 @@ def write_displacements(
     ``run.rest_centres`` (the final centres when it is None).
     """
     p = run.packing
-    final = [p.x, p.y] if p.z is None else [p.x, p.y, p.z]
-    rest = np.column_stack(final) if run.rest_centres is None else run.rest_centres
-    axes = "xyz"[: len(final)]
+    final = list(p.centres.T)
+    rest = p.centres if run.rest_centres is None else run.rest_centres
+    axes = p.domain.axes
     header = ",".join(["i", "r", *(f"rest_{a}" for a in axes), *axes, "displacement"])
     columns = [np.arange(p.n), p.r, *np.asarray(rest).T, *final, displacement]
     atomic_write_text(path, format_columns(header, columns))
