@@ -20,20 +20,23 @@ refuses them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from porepack.checks import check_seed
-from porepack.domain import Box, Domain, Strip, as_domain, domain_from_dict
+from porepack.domain import DOMAINS, Box, Domain, Strip, as_domain, domain_from_dict
 from porepack.errors import InputError
 from porepack.psd import PSD, SAMPLER, psd_from_dict
 
 __all__ = [
     "BLOCK_SIZE",
     "STREAM_VERSION",
+    "TIE_BREAKS",
     "ParticleStream",
+    "TieBreak",
     "describe_stream_version",
     "stream_version",
 ]
@@ -45,6 +48,32 @@ BLOCK_SIZE = 4096
 STREAM_VERSION = 1
 #: The sampler of version 0, as reported for records that carry no version.
 _LEGACY_SAMPLER = "inverse-cdf-table-1e-9"
+
+
+def _roll_direction(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Disks: the roll direction, ``-1`` or ``+1`` with equal chances."""
+    return np.where(rng.random(n) < 0.5, -1, 1).astype(np.int8)
+
+
+def _way_down(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Spheres: the way down, an angle uniform in ``[0, 2 pi)``."""
+    return rng.random(n) * (2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class TieBreak:
+    """How a stream draws the tie-break of a grain that lands exactly on top of another,
+    in one kind of domain: ``draw(rng, n)`` and the dtype of the values."""
+
+    draw: Callable[[np.random.Generator, int], np.ndarray]
+    dtype: type
+
+
+#: The tie-break of each kind of domain.
+TIE_BREAKS: dict[str, TieBreak] = {
+    Strip.kind: TieBreak(_roll_direction, np.int8),
+    Box.kind: TieBreak(_way_down, np.float64),
+}
 
 
 def stream_version() -> dict[str, Any]:
@@ -111,10 +140,10 @@ class ParticleStream:
         object.__setattr__(self, "domain", as_domain(self.domain))
         k = getattr(self.psd, "weight_exponent", self.domain.dim)
         if k != self.domain.dim:
-            grains = {2: "disks", 3: "spheres"}
+            grains = {case.dim: case.grains for case in DOMAINS.values()}
             raise InputError(
                 f"the PSD is weighted for {grains.get(k, k)} (weight 1/r^{k}) but the "
-                f"{self.domain.kind} holds {grains[self.domain.dim]}; build the PSD with "
+                f"{self.domain.kind} holds {self.domain.grains}; build the PSD with "
                 f"weight_exponent={self.domain.dim}"
             )
 
@@ -136,32 +165,22 @@ class ParticleStream:
         rng = np.random.Generator(
             np.random.PCG64(np.random.SeedSequence(self.seed, spawn_key=(b,)))
         )
-        if isinstance(self.domain, Box):
-            return self._sphere_block(rng)
-        ux = rng.random(BLOCK_SIZE)
-        ur = rng.random(BLOCK_SIZE)
-        tie = np.where(rng.random(BLOCK_SIZE) < 0.5, -1, 1).astype(np.int8)
-        x = ux * self.width
-        x = np.minimum(x, np.nextafter(self.width, 0.0))
-        r = np.asarray(self.psd.ppf(ur), dtype=np.float64)
-        return x, r, tie
-
-    def _sphere_block(self, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+        # drawn in this order: each horizontal coordinate, the radius, the tie-break
         below = np.nextafter(self.width, 0.0)
-        x = np.minimum(rng.random(BLOCK_SIZE) * self.width, below)
-        y = np.minimum(rng.random(BLOCK_SIZE) * self.width, below)
+        drop = [
+            np.minimum(rng.random(BLOCK_SIZE) * self.width, below)
+            for _ in self.domain.horizontal_axes
+        ]
         r = np.asarray(self.psd.ppf(rng.random(BLOCK_SIZE)), dtype=np.float64)
-        theta = rng.random(BLOCK_SIZE) * (2.0 * np.pi)
-        return x, y, r, theta
+        return *drop, r, TIE_BREAKS[self.domain.kind].draw(rng, BLOCK_SIZE)
 
     def take(self, start: int, count: int) -> tuple[np.ndarray, ...]:
         """Particles ``start`` on, ``count`` of them: ``(x, r, tie)`` or ``(x, y, r, theta)``."""
         if start < 0 or count < 0:
             raise InputError(f"start and count must be >= 0 (got {start}, {count})")
         if count == 0:
-            if self.dim == 3:
-                return np.empty(0), np.empty(0), np.empty(0), np.empty(0)
-            return np.empty(0), np.empty(0), np.empty(0, dtype=np.int8)
+            tie: np.ndarray = np.empty(0, dtype=TIE_BREAKS[self.domain.kind].dtype)
+            return *(np.empty(0) for _ in range(self.dim)), tie
         first, last = start // BLOCK_SIZE, (start + count - 1) // BLOCK_SIZE
         if first == last and start % BLOCK_SIZE == 0 and count == BLOCK_SIZE:
             return self.block(first)
