@@ -118,7 +118,7 @@ def resolve_window(packing: Packing, window: Window) -> tuple[float, float]:
         return default_window(packing)
     if window == "full":
         return 0.0, packing.top
-    a = "z" if packing.dim == 3 else "y"
+    a = packing.domain.axes[-1]  # the height axis
     if isinstance(window, str):
         raise InputError(f"window must be 'bulk', 'full' or ({a}0, {a}1) (got {window!r})")
     try:
