@@ -263,7 +263,11 @@ class Domain:
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Distance of ``(..., dim)`` points ``a`` and ``b`` (`separation`'s length)."""
-        return np.asarray(np.linalg.norm(self.separation(a, b), axis=-1))
+        d = self.separation(a, b)
+        squares = d[..., 0] * d[..., 0]
+        for axis in range(1, self.dim):  # summed in axis order, as numpy's norm sums them
+            squares += d[..., axis] * d[..., axis]
+        return np.asarray(np.sqrt(squares))
 
     def wrap_points(self, points: np.ndarray) -> np.ndarray:
         """A copy of ``(..., dim)`` points, the horizontal coordinates wrapped (`wrap`)."""

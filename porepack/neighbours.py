@@ -100,12 +100,12 @@ def pairs_within(
         return empty, empty.copy(), np.empty(0)
     tree = _tree(pts[keep], domain, domain.dim)
     found = tree.query_pairs(reach * (1.0 + _MARGIN) + _MARGIN, output_type="ndarray")
-    a, b = keep[found[:, 0]], keep[found[:, 1]]
-    i, j = np.minimum(a, b).astype(np.int64), np.maximum(a, b).astype(np.int64)
+    if keep.size < pts.shape[0]:
+        found = keep[found]  # increasing, so i < j still holds
+    i, j = found[:, 0].astype(np.int64), found[:, 1].astype(np.int64)
     distance = domain.distance(pts[i], pts[j])
-    hit = distance - (r[i] + r[j]) <= gap
-    i, j, distance = i[hit], j[hit], distance[hit]
-    order = np.lexsort((j, i))
+    hit = np.flatnonzero(distance - (r[i] + r[j]) <= gap)
+    order = hit[np.argsort(i[hit] * pts.shape[0] + j[hit], kind="stable")]
     return i[order], j[order], distance[order]
 
 
