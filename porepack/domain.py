@@ -62,7 +62,8 @@ def _side(w: object) -> float:
 
 @njit(cache=True, inline="always")
 def minimum_image(dx: float, width: float, periodic: bool) -> float:
-    """Shortest signed x difference ``dx`` on a strip of the given width."""
+    """Shortest signed difference ``dx`` along an axis of the given width (a periodic one;
+    unchanged otherwise), in ``[-width/2, width/2)``."""
     if periodic:
         half = 0.5 * width
         # one shift covers differences of two wrapped coordinates; mod only beyond that
@@ -77,7 +78,7 @@ def minimum_image(dx: float, width: float, periodic: bool) -> float:
 
 @njit(cache=True, inline="always")
 def wrap(x: float, width: float, periodic: bool) -> float:
-    """Map ``x`` into ``[0, width)`` on a periodic strip; unchanged with walls."""
+    """Map ``x`` into ``[0, width)`` along a periodic axis; unchanged along another."""
     if periodic:
         if x >= width:
             x -= width
@@ -148,7 +149,7 @@ class Domain:
     grains: ClassVar[str]
     #: The side boundaries the domain accepts, and the message refusing the others.
     boundaries: ClassVar[tuple[str, ...]]
-    refused_boundary: ClassVar[str]
+    refused_boundary: ClassVar[str] = "a {kind} takes no boundary {boundary!r}"
     #: The width's name in messages, and how to give it.
     side: ClassVar[str]
     width_hint: ClassVar[str]
@@ -168,7 +169,7 @@ class Domain:
                 f"unknown boundary {self.boundary!r}; use one of {', '.join(BOUNDARIES)}"
             )
         if self.boundary not in self.boundaries:
-            raise InputError(self.refused_boundary.format(boundary=self.boundary))
+            raise InputError(self.refused_boundary.format(kind=self.kind, boundary=self.boundary))
         object.__setattr__(self, "width", _side(self.width))
 
     @staticmethod
@@ -364,7 +365,6 @@ class Strip(Domain):
     grain = "disk"
     grains = "disks"
     boundaries = BOUNDARIES
-    refused_boundary = "unknown boundary {boundary!r}"
     side = "width"
     width_hint = "the strip width"
     named_in_records = False
