@@ -21,12 +21,12 @@ import pytest
 import porepack
 from porepack.cli import app as cli
 from porepack.domain import Strip
-from porepack.measure.invariants import check_packing
 from porepack.errors import InputError
 from porepack.flow.analysis import AnalysisConfig, analyze
 from porepack.flow.connectivity import check_open
 from porepack.io import packfiles as pio
 from porepack.measure import porosity, porosity_profile
+from porepack.measure.invariants import check_packing
 from porepack.packing import NONE, Packing
 from porepack.psd import TruncatedNormalPSD, WeightedNormalPSD, make_psd
 from porepack.stream import ParticleStream

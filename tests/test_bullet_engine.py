@@ -9,9 +9,9 @@ import pytest
 
 from porepack.domain import Box, Strip
 from porepack.engines.bullet_replay import BulletConfig, BulletEngine, UnsettledSphereWarning
-from porepack.measure.invariants import overlaps
 from porepack.engines.registry import get_engine
 from porepack.errors import InputError
+from porepack.measure.invariants import overlaps
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 

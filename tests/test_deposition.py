@@ -12,8 +12,8 @@ import pytest
 
 import porepack
 from porepack import deposit_sequence, simulate
-from porepack.measure.invariants import check_packing
 from porepack.errors import InputError
+from porepack.measure.invariants import check_packing
 
 PSDS = [(1.0, 0.0), (1.0, 0.1), (1.0, 0.3), (1.0, 0.45), (30.0, 6.0)]
 

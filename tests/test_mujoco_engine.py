@@ -10,10 +10,10 @@ import pytest
 from porepack.domain import Box, Strip
 from porepack.engines import mujoco_replay
 from porepack.engines.mujoco_replay import MujocoConfig, MujocoEngine
-from porepack.measure.invariants import overlaps
 from porepack.engines.registry import get_engine
 from porepack.engines.sphere_replay import UnsettledSphereWarning
 from porepack.errors import InputError
+from porepack.measure.invariants import overlaps
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
 

@@ -22,8 +22,8 @@ from hypothesis import strategies as st
 from porepack import deposit_sequence, deposit_stream, simulate
 from porepack.domain import Strip
 from porepack.engines.native import kernel as kernel
-from porepack.measure.invariants import check_packing
 from porepack.errors import DepositionError
+from porepack.measure.invariants import check_packing
 from porepack.packing import FLOOR, NONE, WALL, Packing
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream

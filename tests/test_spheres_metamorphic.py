@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from porepack import simulate
-from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
+from porepack.measure.invariants import check_packing
 from porepack.packing import Packing
 
 KINDS = ("equal", "two-size", "uniform")

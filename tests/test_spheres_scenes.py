@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from porepack.engines.native import sphere_kernel as kernel
-from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError
+from porepack.measure.invariants import check_packing
 from porepack.packing import FLOOR, NONE, Packing
 
 ON_FLOOR = [FLOOR, NONE, NONE]

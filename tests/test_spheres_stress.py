@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from porepack.cli.app import main
-from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError, InputError
+from porepack.measure.invariants import check_packing
 from porepack.packing import FLOOR, NONE, Packing
 from porepack.study.stress import (
     EVENT_BOUND,

@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from porepack.domain import Strip
-from porepack.measure.invariants import overlaps
 from porepack.engines.pymunk_replay import PymunkConfig, PymunkEngine, UnsettledDiskWarning
+from porepack.measure.invariants import overlaps
 from porepack.measure.union import union_porosity
 from porepack.packing import NONE
 from porepack.psd import WeightedNormalPSD

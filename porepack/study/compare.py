@@ -24,9 +24,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from porepack.engines import Engine, EngineRun, NativeEngine
-from porepack.measure.invariants import overlaps
 from porepack.errors import InputError
 from porepack.measure import default_window, porosity
+from porepack.measure.invariants import overlaps
 from porepack.measure.overlaps3d import union_slab_porosity
 from porepack.measure.union import DEFAULT_AREA_TOL, union_porosity
 from porepack.packing import Packing

@@ -38,9 +38,9 @@ import numpy as np
 from porepack.checks import check_integer, check_positive, check_seed
 from porepack.domain import Box, Strip
 from porepack.engines.native.deposit import deposit_sequence, deposit_stream
-from porepack.measure.invariants import check_packing
 from porepack.engines.native.spheres import deposit_sphere_sequence, deposit_sphere_stream
 from porepack.errors import InputError
+from porepack.measure.invariants import check_packing
 from porepack.packing import Packing
 from porepack.psd import PSD, make_psd
 from porepack.stream import ParticleStream
