@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from porepack.checks import check_integer, check_positive, check_seed
-from porepack.engines.native.invariants import check_packing
+from porepack.measure.invariants import check_packing
 from porepack.packing import Packing
 from porepack.study.stress_scenarios import Scenario, families, make_scenario, stress_dimension
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from porepack import measure
 from porepack.checks import check_integer, check_positive, check_seed
-from porepack.domain import BOUNDARIES, DOMAINS, Box, Strip
+from porepack.domain import BOUNDARIES, DOMAINS, Domain, Strip
 from porepack.errors import InputError
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
@@ -145,7 +145,7 @@ def scene_seed(base_seed: int, mu: float, sigma: float, repeat: int) -> int:
 
 #: The domain class of each dimension a sweep deposits in (a strip of disks, a box of
 #: spheres).
-_DOMAIN_OF_DIM: dict[int, type[Strip] | type[Box]] = {cls.dim: cls for cls in DOMAINS.values()}
+_DOMAIN_OF_DIM: dict[int, type[Domain]] = {cls.dim: cls for cls in DOMAINS.values()}
 #: The dimensions a sweep deposits in: 2 (disks on a strip), 3 (spheres in a box).
 DIMS: tuple[int, ...] = tuple(sorted(_DOMAIN_OF_DIM))
 
@@ -180,7 +180,7 @@ class Scene:
         return self.sigma / self.mu
 
     @property
-    def domain(self) -> Strip | Box:
+    def domain(self) -> Domain:
         """The strip (its width and boundary) or the box the scene is deposited in."""
         return _DOMAIN_OF_DIM[self.dim](self.width, self.boundary)  # type: ignore[arg-type]
 
