@@ -5,11 +5,16 @@
   demand;
 - `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver, pack
   invariants), the product;
+- `porepack.engines.replay`: the one base of the physics replays (the drop loop, the rest
+  loop, the band, the hold, the pack and its info), with `porepack.engines.replay_config`
+  (parameter checks, the particles of a replay) and `porepack.engines.grain_index` (the
+  settled grains by column: exact start height, column tops, the band);
 - `porepack.engines.pymunk_replay`: the same streams through rigid-body mechanics (the
-  ``validation`` extra); `porepack.engines.bullet_replay` and
-  `porepack.engines.mujoco_replay` the same for spheres (the ``engine3d`` extra);
-  `porepack.engines.replay` what the replays share, `porepack.engines.sphere_index` and
-  `porepack.engines.sphere_replay` what the two 3D replays share.
+  ``validation`` extra; its parameters in `porepack.engines.pymunk_config`, its worlds in
+  `porepack.engines.pymunk_frozen` and `porepack.engines.pymunk_collective`);
+  `porepack.engines.bullet_replay` and `porepack.engines.mujoco_replay` the same for
+  spheres (the ``engine3d`` extra), with `porepack.engines.sphere_replay`, what the two
+  share.
 """
 
 from __future__ import annotations

@@ -40,38 +40,26 @@ first came to rest.
 
 from __future__ import annotations
 
-import heapq
 import math
-import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 
-from porepack.domain import Box
-from porepack.engines.base import EngineRun
-from porepack.engines.replay import (
-    ReplayInput,
-    ReplayTrace,
-    config_from_params,
-    pop_buried,
-    replay_blocks,
-    warn_unsettled,
-)
-from porepack.engines.sphere_index import SphereIndex, moved, wrap_point
+from porepack.domain import Box, Strip
+from porepack.engines.grain_index import image_shifts, wrap_coordinate
+from porepack.engines.replay import ReplayScene
+from porepack.engines.replay_config import config_from_params
 from porepack.engines.sphere_replay import (
     SphereReplayConfig,
     SphereReplayEngine,
     UnsettledSphereWarning,
-    finish_run,
 )
 from porepack.errors import InputError
 from porepack.optional import require
 
 __all__ = ["SETTLE_MODES", "BulletConfig", "BulletEngine", "UnsettledSphereWarning"]
 
-#: The run records its wall-clock time after every this many spheres (``info["clock"]``).
-_CLOCK_EVERY = 500
 #: Settled static spheres (with their ghosts) are merged into compound bodies of at most
 #: this many spheres: pybullet's step costs about 0.2 us per body in the world, static or
 #: not, and ``createCollisionShapeArray`` keeps only the first 16 shapes of a compound.
@@ -188,23 +176,16 @@ class BulletConfig(SphereReplayConfig):
             )
 
 
-def _offsets(x: float, y: float, reach: float, width: float) -> list[tuple[float, float]]:
-    """Shifts of a sphere's copies: itself, then its ghosts across the seams within reach."""
-    ox = [0.0] + ([width] if x < reach else []) + ([-width] if x > width - reach else [])
-    oy = [0.0] + ([width] if y < reach else []) + ([-width] if y > width - reach else [])
-    return [(a, b) for a in ox for b in oy]
-
-
 @dataclass
 class _Body:
     """A dynamic settled sphere (collective mode): its body ids, the sphere then its ghosts."""
 
     ids: list[int]
-    offsets: list[tuple[float, float]]
+    offsets: list[tuple[float, ...]]
 
 
 @dataclass(kw_only=True)
-class _Scene(SphereIndex):
+class _Scene(ReplayScene):
     """The pybullet world of one replay and everything that changes while it runs."""
 
     cfg: BulletConfig
@@ -218,12 +199,16 @@ class _Scene(SphereIndex):
     open_ids: list[int] = field(default_factory=list)
     open_members: list[int] = field(default_factory=list)
     batches: dict[int, list[int]] = field(default_factory=dict)
-    steps: int = 0
-    removed: int = 0
     frozen_late: int = 0
     max_bodies: int = 0
     shapes: dict[float, int] = field(default_factory=dict)
+    # the drop: its body, where it is, its rest test
     moving: int = -1
+    centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    limit: float = 0.0
+    anchor: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    dyn: list[int] = field(default_factory=list)
+    anchors: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     def build(self) -> None:
         pb, cfg = self.pb, self.cfg
@@ -245,24 +230,39 @@ class _Scene(SphereIndex):
         # Bullet combines rolling friction as rf_a mu_b + rf_b mu_a
         self.body_rolling = float(cfg.rolling_friction) / (2.0 * mu)
         self.lin_damping = 1.0 - math.exp(-float(cfg.damping))
+        width = self.domain.width
         margin = 4.0 * self.rmax
-        half = 0.5 * self.width + margin
+        half = 0.5 * width + margin
         box = pb.createCollisionShape(
             pb.GEOM_BOX, halfExtents=[half, half, self.rmax], physicsClientId=cid
         )
         self.floor = int(
             pb.createMultiBody(
-                0.0, box, basePosition=[0.5 * self.width, 0.5 * self.width, -self.rmax],
+                0.0, box, basePosition=[0.5 * width, 0.5 * width, -self.rmax],
                 useMaximalCoordinates=True, physicsClientId=cid,
             )
         )  # fmt: skip
         self._material(self.floor)
-        self.setup_columns()
 
     def close(self) -> None:
         if self.cid >= 0:
             self.pb.disconnect(physicsClientId=self.cid)
             self.cid = -1
+
+    def info(self) -> dict[str, Any]:
+        return {
+            "frozen_below_depth": self.frozen_late,
+            "max_bodies": self.max_bodies,
+            "pybullet_api_version": int(self.pb.getAPIVersion()),
+        }
+
+    @property
+    def collective(self) -> bool:
+        return self.cfg.settle == "collective"
+
+    @property
+    def hold_time(self) -> float:
+        return float(self.cfg.hold_time) if self.collective else 0.0
 
     def _material(self, body: int) -> None:
         self.pb.changeDynamics(
@@ -293,101 +293,95 @@ class _Scene(SphereIndex):
         self._material(body)
         return body
 
+    def _shifts(self, rows: list[int], reach: float) -> list[list[tuple[float, ...]]]:
+        """The shifts of the copies (itself, then its ghosts) of each settled sphere of
+        ``rows``: across every seam within ``r + reach`` of it."""
+        index = self.index
+        return image_shifts(self.domain, index.pos[rows, :2], index.rad[rows] + reach)
+
     # -- one sphere ------------------------------------------------------------------------
 
-    def settle(
-        self, x: float, y: float, r: float
-    ) -> tuple[tuple[float, float, float], int, bool, float]:
-        """Drop one sphere and run it to rest; returns ``(centre, contacts, settled, time)``.
-
-        The sphere's body stays in the world (``moving``) until `add` settles it.
-        """
-        pb, cfg, cid = self.pb, self.cfg, self.cid
-        z = self.start_height(x, y, r) + cfg.start_gap * r
-        body = self._body(r, x, y, z, r**3)
-        dyn = list(self.dynamic)
-        step = pb.stepSimulation
-        get_pos = pb.getBasePositionAndOrientation
+    def release(self, i: int, centre: tuple[float, ...], r: float) -> None:
+        """A dynamic sphere at ``centre``; the rest test anchors it and the dynamic pack."""
+        cfg = self.cfg
+        x, y, z = centre
+        self.moving = self._body(r, x, y, z, r**3)
+        self.dyn = list(self.dynamic)
         # on a pack that can respond the sphere rides on its creep: the pack's criterion
-        limit = (cfg.rest_move if cfg.settle == "frozen" else cfg.pack_rest_move) * r
-        anchor = (x, y, z)
-        anchors = {i: tuple(self.pos[i]) for i in dyn}
-        quiet = 0.0
-        t = 0.0
-        settled = False
-        sub = range(cfg.substeps)
-        while t < cfg.max_time:
-            for _ in sub:
-                step(physicsClientId=cid)
-            t += cfg.dt
-            self.steps += cfg.substeps
-            centre, orn = get_pos(body, physicsClientId=cid)
-            centre = self._wrap(body, centre, orn)
-            still = moved(centre, anchor, self.width) < limit
-            if dyn:
-                still = self._sync(dyn, anchors) and still
-            if still:
-                quiet += cfg.dt
-                if quiet >= cfg.rest_time:
-                    settled = True
-                    break
-            else:
-                quiet = 0.0
-                anchor = centre
-                if dyn:
-                    anchors = {i: tuple(self.pos[i]) for i in dyn}
-        contacts = self._contacts(body)
-        centre, orn = get_pos(body, physicsClientId=cid)
-        centre = self._wrap(body, centre, orn)
-        self.moving = body
-        return centre, contacts, settled, t
+        self.limit = (cfg.rest_move if cfg.settle == "frozen" else cfg.pack_rest_move) * r
+        self.anchor = (x, y, z)
+        self.anchors = self.index.pos[self.dyn].copy()
 
-    def place(
-        self, i: int, point: tuple[float, ...], r: float
-    ) -> tuple[tuple[float, ...], int, bool, float]:
-        """Drop sphere ``i`` at ``point = (x, y)``, run it to rest and add it to the pack.
+    def _step(self) -> None:
+        step, cid = self.pb.stepSimulation, self.cid
+        for _ in range(self.cfg.substeps):
+            step(physicsClientId=cid)
+        self.steps += self.cfg.substeps
 
-        Returns ``(centre, contacts, settled, time)``.
-        """
-        x, y = point
-        centre, contacts, settled, t = self.settle(x, y, r)
-        self.add(i, centre, r)
-        return centre, contacts, settled, t
+    def advance(self) -> None:
+        self._step()
+        self.centre = self.read()
+        if self.dyn:
+            self._sync(self.dyn)
 
-    def after_drop(self, trace: ReplayTrace) -> None:
-        """Work once the drop is recorded (none: `add` did it all)."""
-        return
+    def advance_pack(self) -> None:
+        self._step()
+        self._sync(list(self.dynamic))
+
+    def still(self) -> bool:
+        """The sphere (and every dynamic sphere) stayed within its limit of its anchor; if
+        not, the anchors move to where they are now."""
+        index = self.index
+        moved = index.distance(np.array([self.centre]), np.array([self.anchor]))
+        still = bool(moved[0] < self.limit)
+        if self.dyn:
+            dyn = self.dyn
+            moved = index.distance(index.pos[dyn], self.anchors)
+            still = bool(np.all(moved < self.cfg.pack_rest_move * index.rad[dyn])) and still
+        if not still:
+            self.anchor = self.centre
+            if self.dyn:
+                self.anchors = index.pos[self.dyn].copy()
+        return still
+
+    def read(self) -> tuple[float, float, float]:
+        pb = self.pb
+        centre, orn = pb.getBasePositionAndOrientation(self.moving, physicsClientId=self.cid)
+        return self._wrap(self.moving, centre, orn)
 
     def _wrap(self, body: int, centre: Any, orn: Any) -> tuple[float, float, float]:
         """Move a sphere whose centre left the box back by one period (velocity kept)."""
         px, py, pz = centre
-        w = self.width
+        w = self.domain.width
         if 0.0 <= px < w and 0.0 <= py < w:
             return float(px), float(py), float(pz)
         pb, cid = self.pb, self.cid
         v, omega = pb.getBaseVelocity(body, physicsClientId=cid)
-        nx, ny = wrap_point(px, w), wrap_point(py, w)
+        nx, ny = wrap_coordinate(self.domain, px), wrap_coordinate(self.domain, py)
         pb.resetBasePositionAndOrientation(body, [nx, ny, pz], orn, physicsClientId=cid)
         pb.resetBaseVelocity(body, v, omega, physicsClientId=cid)
         return nx, ny, float(pz)
 
-    def _sync(self, dyn: list[int], anchors: dict[int, tuple[float, ...]]) -> bool:
-        """Collective mode: read the dynamic spheres, move their ghosts; True if all still."""
-        pb, cid, w = self.pb, self.cid, self.width
-        still = True
-        for i in dyn:
+    def _sync(self, dyn: list[int]) -> None:
+        """Collective mode: read the dynamic spheres into the index, move their ghosts."""
+        pb, cid = self.pb, self.cid
+        index = self.index
+        get = pb.getBasePositionAndOrientation
+        read = [get(self.dynamic[i].ids[0], physicsClientId=cid) for i in dyn]
+        # where each sphere is, wrapped, gives the shifts of its ghosts; the wrap itself
+        # and the ghosts' moves are then made sphere by sphere
+        where = np.array([centre for centre, _ in read], dtype=float)
+        where[:, :2] = np.asarray(self.domain.wrap(where[:, :2]))
+        index.pos[dyn] = where
+        shifts = self._shifts(dyn, 3.0 * self.rmax)
+        for i, (centre, orn), offsets in zip(dyn, read, shifts, strict=True):
             b = self.dynamic[i]
-            centre, orn = pb.getBasePositionAndOrientation(b.ids[0], physicsClientId=cid)
             c = self._wrap(b.ids[0], centre, orn)
-            self.pos[i] = c
-            if moved(c, anchors[i], w) >= self.cfg.pack_rest_move * self.rad[i]:
-                still = False
-            offsets = _offsets(c[0], c[1], self.rad[i] + 3.0 * self.rmax, w)
             if offsets != b.offsets:
                 for ghost in b.ids[1:]:
                     pb.removeBody(ghost, physicsClientId=cid)
                 b.ids[1:] = [
-                    self._body(self.rad[i], c[0] + ox, c[1] + oy, c[2], 0.0)
+                    self._body(index.rad[i], c[0] + ox, c[1] + oy, c[2], 0.0)
                     for ox, oy in offsets[1:]
                 ]
                 b.offsets = offsets
@@ -396,31 +390,14 @@ class _Scene(SphereIndex):
                     pb.resetBasePositionAndOrientation(
                         ghost, [c[0] + ox, c[1] + oy, c[2]], orn, physicsClientId=cid
                     )
-        return still
 
-    def hold(self, duration: float) -> np.ndarray:
-        """Step the dynamic spheres ``duration`` longer with nothing dropped (their ghosts
-        following them); returns how far each moved meanwhile, in radii (minimum image)."""
-        dyn = list(self.dynamic)
-        before = self.pos[dyn].copy()
-        t = 0.0
-        while t < duration:
-            for _ in range(self.cfg.substeps):
-                self.pb.stepSimulation(physicsClientId=self.cid)
-            self.steps += self.cfg.substeps
-            self._sync(dyn, {i: tuple(self.pos[i]) for i in dyn})
-            t += self.cfg.dt
-        d = self.pos[dyn] - before
-        d[:, :2] -= self.width * np.round(d[:, :2] / self.width)
-        return np.sqrt((d * d).sum(axis=1)) / self.rad[dyn]
-
-    def _contacts(self, body: int) -> int:
+    def contacts(self) -> int:
         """Contacts of the sphere (floor included): contact points within ``contact_gap``.
 
         Points with the same body and nearly the same normal are one contact (a batch of
         static spheres is one body).
         """
-        points = self.pb.getContactPoints(bodyA=body, physicsClientId=self.cid)
+        points = self.pb.getContactPoints(bodyA=self.moving, physicsClientId=self.cid)
         seen = {
             (p[2], *(round(float(c), 1) for c in p[7]))
             for p in points
@@ -430,23 +407,28 @@ class _Scene(SphereIndex):
 
     # -- settled spheres ---------------------------------------------------------------------
 
-    def add(self, i: int, centre: tuple[float, float, float], r: float) -> None:
+    def keep(self, i: int, centre: tuple[float, ...], r: float) -> None:
         """Add settled sphere ``i`` (static, or dynamic in collective mode) with its ghosts."""
         x, y, z = centre
-        self.store(i, centre, r)
+        index = self.index
+        index.store(i, centre, r)
         body, self.moving = self.moving, -1
-        if self.cfg.settle == "collective":
-            offsets = _offsets(x, y, r + 3.0 * self.rmax, self.width)
+        if self.collective:
+            (offsets,) = self._shifts([i], 3.0 * self.rmax)
             ids = [body] + [self._body(r, x + ox, y + oy, z, 0.0) for ox, oy in offsets[1:]]
             self.dynamic[i] = _Body(ids, offsets)
-            self._rebin()
+            for j in self.dynamic:
+                index.rebin(j)
             self._freeze_deep()
         else:
             self._make_static(i, body)
-        self._drop_buried()
+        self.drop_buried(self.cfg.band_depth)
         bodies = len(self.open_ids) + len(self.batches) + 1
         bodies += sum(len(b.ids) for b in self.dynamic.values())
         self.max_bodies = max(self.max_bodies, bodies)
+
+    def dynamic_keys(self) -> list[int]:
+        return list(self.dynamic)
 
     def _make_static(self, i: int, body: int = -1) -> None:
         """Sphere ``i`` becomes static: first alone, then in a compound of `_BATCH` shapes.
@@ -454,9 +436,9 @@ class _Scene(SphereIndex):
         ``body``, if given, is the sphere's dynamic body, made static where it is (mass 0,
         at rest): cheaper than a new body, which costs pybullet about 0.5 ms.
         """
-        x, y, z = (float(v) for v in self.pos[i])
-        r = float(self.rad[i])
-        offsets = _offsets(x, y, r + _GHOST_REACH * self.rmax, self.width)
+        x, y, z = (float(v) for v in self.index.pos[i])
+        r = float(self.index.rad[i])
+        (offsets,) = self._shifts([i], _GHOST_REACH * self.rmax)
         if len(self.open_ids) + len(offsets) > _BATCH:
             self._close_batch()
         if body >= 0:
@@ -476,11 +458,13 @@ class _Scene(SphereIndex):
         radii: list[float] = []
         where: list[list[float]] = []
         top = -math.inf
-        for i in self.open_members:
-            x, y, z = (float(v) for v in self.pos[i])
-            r = float(self.rad[i])
+        members = self.open_members
+        shifts = self._shifts(members, _GHOST_REACH * self.rmax)
+        for i, offsets in zip(members, shifts, strict=True):
+            x, y, z = (float(v) for v in self.index.pos[i])
+            r = float(self.index.rad[i])
             top = max(top, z + r)
-            for ox, oy in _offsets(x, y, r + _GHOST_REACH * self.rmax, self.width):
+            for ox, oy in offsets:
                 radii.append(r)
                 where.append([x + ox, y + oy, z])
         shape = pb.createCollisionShapeArray(
@@ -497,35 +481,27 @@ class _Scene(SphereIndex):
         for old in self.open_ids:
             pb.removeBody(old, physicsClientId=cid)
         self.batches[body] = list(self.open_members)
-        heapq.heappush(self.heap, (top, body))
+        self.index.push(top, body)
         self.open_ids, self.open_members = [], []
-
-    def _rebin(self) -> None:
-        """Collective mode: move dynamic spheres to the cells they now lie in."""
-        for i in self.dynamic:
-            new = self._cell(self.pos[i, 0], self.pos[i, 1])
-            if i not in self.cells.get(new, ()):
-                for members in self.cells.values():
-                    members.discard(i)
-                self.cells.setdefault(new, set()).add(i)
 
     def _freeze_deep(self) -> None:
         """Collective mode: make dynamic spheres below the freeze depth static."""
-        limit = float(self.coltop.min()) - self.cfg.freeze_depth * 2.0 * self.rmax
-        deep = [i for i in self.dynamic if self.pos[i, 2] + self.rad[i] < limit]
+        index = self.index
+        limit = index.below_surface(self.cfg.freeze_depth)
+        deep = [i for i in self.dynamic if index.pos[i, 2] + index.rad[i] < limit]
         for i in deep:
             for body in self.dynamic.pop(i).ids:
                 self.pb.removeBody(body, physicsClientId=self.cid)
             self._make_static(i)
             self.frozen_late += 1
 
-    def _drop_buried(self) -> None:
-        """Remove the batches whose highest top lies below the band."""
-        for body in pop_buried(self.heap, self.coltop, self.cfg.band_depth, self.rmax):
-            self.pb.removeBody(body, physicsClientId=self.cid)
-            for i in self.batches.pop(body):
-                self.cells[self._cell(self.pos[i, 0], self.pos[i, 1])].discard(i)
-                self.removed += 1
+    def remove_buried(self, key: int) -> int:
+        """Remove a batch whose highest top lies below the band; the spheres it held."""
+        self.pb.removeBody(key, physicsClientId=self.cid)
+        members = self.batches.pop(key)
+        for i in members:
+            self.index.discard(i)
+        return len(members)
 
 
 @dataclass(frozen=True)
@@ -550,46 +526,10 @@ class BulletEngine(SphereReplayEngine):
 
     config: BulletConfig = field(default_factory=BulletConfig)
 
-    @property
-    def name(self) -> str:
-        return "bullet"
-
     @classmethod
     def from_params(cls, **params: Any) -> BulletEngine:
         """An engine whose `BulletConfig` has the given parameters (the rest default)."""
         return cls(config_from_params(BulletConfig, params))
 
-    def _run(self, job: ReplayInput, box: Box) -> EngineRun:
-        pb = require("pybullet")
-        start_clock = time.perf_counter()
-        cfg = self.config
-        unit = job.unit
-        scene = _Scene(cfg=cfg, width=box.width / unit, rmax=job.rmax / unit, pb=pb)
-        scene.build()
-        trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
-        hold: dict[str, Any] = {}
-        try:
-            stop = replay_blocks(scene, trace, job)
-            if cfg.settle == "collective" and cfg.hold_time > 0.0 and scene.dynamic:
-                creep = scene.hold(float(cfg.hold_time))
-                hold = {
-                    "hold_grains": int(creep.size),
-                    "hold_creep_median": float(np.median(creep)),
-                    "hold_creep_max": float(creep.max()),
-                }
-        finally:
-            scene.close()
-        warn_unsettled(
-            trace.unsettled, trace.n, cfg.max_time, noun="sphere",
-            category=UnsettledSphereWarning,
-        )  # fmt: skip
-        return finish_run(
-            self.name, cfg, job, box, trace, scene, stop, start_clock,
-            engine_info={
-                "frozen_below_depth": scene.frozen_late,
-                "max_bodies": scene.max_bodies,
-                "pybullet_api_version": int(pb.getAPIVersion()),
-                **hold,
-            },
-            rest_centres=trace.rest() * unit if cfg.settle == "collective" else None,
-        )  # fmt: skip
+    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+        return _Scene(cfg=self.config, domain=domain, rmax=rmax, pb=require("pybullet"))

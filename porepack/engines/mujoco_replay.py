@@ -3,7 +3,7 @@
 The design is ``docs/engine3d-mujoco.md``. The model is compiled once: a floor plane, a
 pool of static sphere geoms on the world body and one free body, the moving sphere. Only
 the sphere in motion is dynamic; settled spheres are kept in a column index
-(`porepack.engines.sphere_index`) and the pool holds, at their minimum image, the settled
+(`porepack.engines.grain_index`) and the pool holds, at their minimum image, the settled
 spheres within reach of the point it was loaded around (the window). The pool is reloaded
 whenever the moving sphere has moved ``_MARGIN`` from that point or was wrapped back
 into ``[0, L)^2``, so spheres across a seam or a corner are met without ghost copies.
@@ -23,39 +23,23 @@ of `MujocoConfig` is dimensionless.
 
 from __future__ import annotations
 
-import heapq
 import math
-import time
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from porepack.checks import check_integer
-from porepack.domain import Box
-from porepack.engines.base import EngineRun
-from porepack.engines.replay import (
-    ReplayInput,
-    ReplayTrace,
-    config_from_params,
-    pop_buried,
-    replay_blocks,
-    warn_unsettled,
-)
-from porepack.engines.sphere_index import SphereIndex, wrap_point
-from porepack.engines.sphere_replay import (
-    SphereReplayConfig,
-    SphereReplayEngine,
-    UnsettledSphereWarning,
-    finish_run,
-)
+from porepack.domain import Box, Strip
+from porepack.engines.grain_index import wrap_coordinate
+from porepack.engines.replay import ReplayScene
+from porepack.engines.replay_config import config_from_params
+from porepack.engines.sphere_replay import SphereReplayConfig, SphereReplayEngine
 from porepack.errors import InputError
 from porepack.optional import require
 
 __all__ = ["CONES", "SOLIMP", "MujocoConfig", "MujocoEngine"]
 
-#: The run records its wall-clock time after every this many spheres (``info["clock"]``).
-_CLOCK_EVERY = 500
 #: The pool is reloaded once the moving sphere is this far (rbar) from where it was loaded.
 _MARGIN = 0.5
 #: Extra reach of the pool beyond ``r + r_j + _MARGIN``: the motion allowed between checks.
@@ -175,7 +159,7 @@ def _model_xml(cfg: MujocoConfig, slots: int) -> str:
 
 
 @dataclass(kw_only=True)
-class _Scene(SphereIndex):
+class _Scene(ReplayScene):
     """The MuJoCo model of one replay and everything that changes while it runs."""
 
     cfg: MujocoConfig
@@ -194,12 +178,14 @@ class _Scene(SphereIndex):
     cand_pos: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     cand_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
     radius: float = 1.0
-    steps: int = 0
-    removed: int = 0
     reloads: int = 0
     window_misses: int = 0
     max_loaded: int = 0
     recompiles: int = 0
+    # the drop: where it is and the anchor of its rest test
+    centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    anchor: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    limit2: float = 0.0
 
     def build(self, slots: int | None = None) -> None:
         """Compile the model with ``slots`` pool slots (all parked; `_FIRST_POOL` if None)."""
@@ -212,6 +198,16 @@ class _Scene(SphereIndex):
         self.first_slot = self.floor_geom + 1
         self.moving_geom = mj.mj_name2id(self.model, mj.mjtObj.mjOBJ_GEOM, "moving")
         self.loaded = 0
+
+    def info(self) -> dict[str, Any]:
+        return {
+            "max_pool": self.max_loaded,
+            "pool_slots": self.slots,
+            "recompiles": self.recompiles,
+            "reloads": self.reloads,
+            "window_misses": self.window_misses,
+            "mujoco_version": str(self.mj.__version__),
+        }
 
     def _grow(self, need: int) -> None:
         """Recompile with ``2 need`` slots, keeping the moving sphere's state and warm start."""
@@ -250,11 +246,12 @@ class _Scene(SphereIndex):
         """The candidates of the next windows: settled spheres whose centre lies within
         ``r + r_max + _MARGIN + _SKIN + _TRAVEL`` of ``centre`` (minimum image in x and
         y), as positions relative to the box of ``centre``, from the 3D cells."""
+        index = self.index
         reach = self.radius + self.rmax + _MARGIN + _SKIN + _TRAVEL
-        h = self.colw
-        n = self.coltop.shape[0]
+        h = index.colw
+        n = index.ncols
         k = math.ceil(reach / h)
-        cx, cy = self._cell(centre[0], centre[1])
+        cx, cy = index.cell(centre)
         lo, hi = math.floor((centre[2] - reach) / h), math.floor((centre[2] + reach) / h)
         keys = {((cx + a) % n, (cy + b) % n) for a in range(-k, k + 1) for b in range(-k, k + 1)}
         found: list[int] = []
@@ -263,14 +260,12 @@ class _Scene(SphereIndex):
             for c in range(lo, hi + 1):
                 found += layers.get((ax, ay, c), ())
         idx = np.asarray(found, dtype=np.int64)
-        w = self.width
-        half = 0.5 * w
-        d = self.pos[idx] - centre
-        d[:, :2] = np.mod(d[:, :2] + half, w) - half
+        d = index.pos[idx] - centre
+        d[:, :2] = np.asarray(self.domain.minimum_image(d[:, :2]))
         keep = np.einsum("ij,ij->i", d, d) < (reach + self.rmax) ** 2
         self.cand_at = (float(centre[0]), float(centre[1]), float(centre[2]))
         self.cand_pos = d[keep] + centre
-        self.cand_rad = self.rad[idx[keep]]
+        self.cand_rad = index.rad[idx[keep]]
 
     def load(self, centre: np.ndarray) -> None:
         """Fill the pool with the settled spheres within reach of ``centre`` (minimum image)."""
@@ -305,61 +300,56 @@ class _Scene(SphereIndex):
 
     # -- one sphere ------------------------------------------------------------------------
 
-    def settle(
-        self, x: float, y: float, r: float
-    ) -> tuple[tuple[float, float, float], int, bool, float]:
-        """Drop one sphere and run it to rest; returns ``(centre, contacts, settled, time)``."""
-        mj, cfg = self.mj, self.cfg
-        z = self.start_height(x, y, r) + cfg.start_gap * r
+    def release(self, i: int, centre: tuple[float, ...], r: float) -> None:
+        """The moving sphere at rest at ``centre``, the pool loaded around it."""
+        x, y, z = centre
         self._set_sphere(r)
-        mj.mj_resetData(self.model, self.data)
+        self.mj.mj_resetData(self.model, self.data)
         qpos = self.data.qpos
         qpos[:3] = (x, y, z)
         qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
         start = np.array((x, y, z))
         self._gather(start)
         self.load(start)
-        w = self.width
-        limit2 = (cfg.rest_move * r) ** 2
-        margin2 = _MARGIN**2
-        ax, ay, az = x, y, z  # the anchor of the rest criterion
-        quiet = 0.0
-        t = 0.0
-        settled = False
-        nstep = int(cfg.substeps)
-        step, model, data = mj.mj_step, self.model, self.data
-        cx, cy, cz = x, y, z
-        while t < cfg.max_time:
-            step(model, data, nstep=nstep)
-            t += cfg.dt
-            self.steps += nstep
-            cx, cy, cz = data.qpos[:3].tolist()
-            if not (0.0 <= cx < w and 0.0 <= cy < w):
-                nx, ny = wrap_point(cx, w), wrap_point(cy, w)
-                ax, ay = ax + nx - cx, ay + ny - cy  # the anchor moves by the same period
-                cx, cy = nx, ny
-                data.qpos[0], data.qpos[1] = cx, cy
+        self.limit2 = (self.cfg.rest_move * r) ** 2
+        self.anchor = self.centre = (x, y, z)
+
+    def advance(self) -> None:
+        """One ``dt``; a sphere that left the box is wrapped (its anchor with it) and the
+        pool reloaded, as it is once the sphere is ``_MARGIN`` from the pool's centre."""
+        nstep = int(self.cfg.substeps)
+        self.mj.mj_step(self.model, self.data, nstep=nstep)
+        self.steps += nstep
+        cx, cy, cz = self.data.qpos[:3].tolist()
+        w = self.domain.width
+        if not (0.0 <= cx < w and 0.0 <= cy < w):
+            nx, ny = wrap_coordinate(self.domain, cx), wrap_coordinate(self.domain, cy)
+            ax, ay, az = self.anchor
+            self.anchor = (ax + nx - cx, ay + ny - cy, az)  # the anchor moves by the same period
+            cx, cy = nx, ny
+            self.data.qpos[0], self.data.qpos[1] = cx, cy
+            self.load(np.array((cx, cy, cz)))
+        else:
+            wx, wy, wz = self.window
+            off2 = (cx - wx) ** 2 + (cy - wy) ** 2 + (cz - wz) ** 2
+            if off2 > _MARGIN**2:
+                if off2 > (_MARGIN + _SKIN) ** 2:
+                    self.window_misses += 1
                 self.load(np.array((cx, cy, cz)))
-                model, data = self.model, self.data  # a grown pool is a new model
-            else:
-                wx, wy, wz = self.window
-                off2 = (cx - wx) ** 2 + (cy - wy) ** 2 + (cz - wz) ** 2
-                if off2 > margin2:
-                    if off2 > (_MARGIN + _SKIN) ** 2:
-                        self.window_misses += 1
-                    self.load(np.array((cx, cy, cz)))
-                    model, data = self.model, self.data
-            if (cx - ax) ** 2 + (cy - ay) ** 2 + (cz - az) ** 2 < limit2:
-                quiet += cfg.dt
-                if quiet >= cfg.rest_time:
-                    settled = True
-                    break
-            else:
-                quiet = 0.0
-                ax, ay, az = cx, cy, cz
-        centre = (cx, cy, cz)
+        self.centre = (cx, cy, cz)
+
+    def still(self) -> bool:
+        """The centre stayed within ``rest_move`` radii of the anchor (else the anchor moves)."""
+        cx, cy, cz = self.centre
+        ax, ay, az = self.anchor
+        if (cx - ax) ** 2 + (cy - ay) ** 2 + (cz - az) ** 2 < self.limit2:
+            return True
+        self.anchor = self.centre
+        return False
+
+    def read(self) -> tuple[float, float, float]:
         self._check_stable()
-        return centre, self._contacts(centre), settled, t
+        return self.centre
 
     def _check_stable(self) -> None:
         """Raise `InputError` if MuJoCo reset the data after a bad acceleration."""
@@ -372,43 +362,27 @@ class _Scene(SphereIndex):
                 "more substeps or a longer contact_time"
             )
 
-    def _contacts(self, centre: tuple[float, float, float]) -> int:
-        """Settled spheres (and the floor) within ``contact_gap`` of the sphere at ``centre``.
+    def contacts(self) -> int:
+        """Settled spheres (and the floor) within ``contact_gap`` of the sphere.
 
         Counted from the geometry (MuJoCo reports only penetrating contacts).
         """
+        centre = self.centre
         r, gap = self.radius, self.cfg.contact_gap
         d = self.cand_pos - np.asarray(centre)
         near = np.sqrt(np.einsum("ij,ij->i", d, d)) - r - self.cand_rad < gap
         return int(near.sum()) + int(centre[2] - r < gap)
 
-    def place(
-        self, i: int, point: tuple[float, ...], r: float
-    ) -> tuple[tuple[float, ...], int, bool, float]:
-        """Drop sphere ``i`` at ``point = (x, y)``, run it to rest and add it to the pack.
-
-        Returns ``(centre, contacts, settled, time)``.
-        """
-        x, y = point
-        centre, contacts, settled, t = self.settle(x, y, r)
-        self.add(i, centre, r)
-        return centre, contacts, settled, t
-
-    def after_drop(self, trace: ReplayTrace) -> None:
-        """Work once the drop is recorded (none: `add` did it all)."""
-        return
-
-    def add(self, i: int, centre: tuple[float, float, float], r: float) -> None:
+    def keep(self, i: int, centre: tuple[float, ...], r: float) -> None:
         """Add settled sphere ``i`` to the 3D cells and to the column index, and drop the
         spheres buried below the band from the column index (which gives the start
         heights); the 3D cells keep every sphere, for a sphere that falls deep."""
-        self.store(i, centre, r)
-        cx, cy = self._cell(centre[0], centre[1])
-        self.layers.setdefault((cx, cy, math.floor(centre[2] / self.colw)), []).append(i)
-        heapq.heappush(self.heap, (centre[2] + r, i))
-        for j in pop_buried(self.heap, self.coltop, self.cfg.band_depth, self.rmax):
-            self.cells[self._cell(self.pos[j, 0], self.pos[j, 1])].discard(j)
-            self.removed += 1
+        index = self.index
+        index.store(i, centre, r)
+        cx, cy = index.cell(centre)
+        self.layers.setdefault((cx, cy, math.floor(centre[2] / index.colw)), []).append(i)
+        index.push(centre[2] + r, i)
+        self.drop_buried(self.cfg.band_depth)
 
 
 @dataclass(frozen=True)
@@ -431,10 +405,6 @@ class MujocoEngine(SphereReplayEngine):
 
     config: MujocoConfig = field(default_factory=MujocoConfig)
 
-    @property
-    def name(self) -> str:
-        return "mujoco"
-
     @classmethod
     def from_params(cls, **params: Any) -> MujocoEngine:
         """An engine whose `MujocoConfig` has the given parameters (the rest default).
@@ -449,28 +419,5 @@ class MujocoEngine(SphereReplayEngine):
             )
         return cls(config_from_params(MujocoConfig, params))
 
-    def _run(self, job: ReplayInput, box: Box) -> EngineRun:
-        mj = require("mujoco")
-        start_clock = time.perf_counter()
-        cfg = self.config
-        unit = job.unit
-        scene = _Scene(cfg=cfg, width=box.width / unit, rmax=job.rmax / unit, mj=mj)
-        scene.setup_columns()
-        scene.build()
-        trace = ReplayTrace(start=start_clock, clock_every=_CLOCK_EVERY, dim=3)
-        stop = replay_blocks(scene, trace, job)
-        warn_unsettled(
-            trace.unsettled, trace.n, cfg.max_time, noun="sphere",
-            category=UnsettledSphereWarning,
-        )  # fmt: skip
-        return finish_run(
-            self.name, cfg, job, box, trace, scene, stop, start_clock,
-            engine_info={
-                "max_pool": scene.max_loaded,
-                "pool_slots": scene.slots,
-                "recompiles": scene.recompiles,
-                "reloads": scene.reloads,
-                "window_misses": scene.window_misses,
-                "mujoco_version": str(mj.__version__),
-            },
-        )  # fmt: skip
+    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+        return _Scene(cfg=self.config, domain=domain, rmax=rmax, mj=require("mujoco"))

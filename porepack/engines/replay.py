@@ -1,164 +1,70 @@
-"""What the physics replays (pymunk for disks, Bullet for spheres) share.
+"""The one base of the physics replays (pymunk in 2D, Bullet and MuJoCo in 3D, and the next).
 
-Both engines drop the particles of a stream one by one into a physics scene, block by
-block, record where each came to rest, warn when some never did, and check their
-parameters the same way. The scene itself (the physics) is each engine's own.
+A physics replay drops the particles of a stream one by one into a physics scene, block by
+block, in units of the mean radius: each grain starts ``start_gap`` radii above its first
+contact under its drop point, is stepped until it rests (or ``max_time`` passes), is read
+back and kept (static, or dynamic in collective settling); the first grain resting above
+the height ends the replay. Settled grains are indexed by column (`GrainIndex`), from
+which come the exact start height, the column tops and the band below which pieces leave
+the scene. The run records where each grain first came to rest (`ReplayTrace`), warns
+when some never did, may hold the finished pile still to measure its creep, and returns
+the pack with what the engine measured (`EngineRun`).
+
+All of that is written here once. An engine writes two classes:
+
+- a `ReplayScene` subclass, its world: `ReplayScene.build` (floor, walls, solver),
+  `ReplayScene.release` (a dynamic grain at rest at its start), `ReplayScene.advance`
+  (one ``dt`` of physics), `ReplayScene.still` (its rest test, checked every ``dt``),
+  `ReplayScene.contacts` and `ReplayScene.read` (the grain's contacts and wrapped centre),
+  `ReplayScene.keep` (the settled grain made static, or left dynamic), and where it
+  needs them `ReplayScene.supported`, `ReplayScene.remove_buried`, `ReplayScene.close`,
+  `ReplayScene.info` and the collective hooks (`ReplayScene.collective`,
+  `ReplayScene.hold_time`, `ReplayScene.dynamic_keys`, `ReplayScene.advance_pack`,
+  `ReplayScene.sync_index`);
+- a `ReplayEngine` subclass, a frozen dataclass with its ``config`` (a `ReplayConfig`
+  dataclass), the dimensions it replays and `ReplayEngine.make_scene`.
 """
 
 from __future__ import annotations
 
-import heapq
-import math
 import time
 import warnings
-from collections.abc import Callable, Iterator
-from dataclasses import asdict, dataclass, field, fields
-from typing import Any, ClassVar, Protocol, TypeVar
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any, ClassVar
 
 import numpy as np
 
-from porepack.checks import check_integer, check_max_grains, check_number, check_positive
+from porepack.checks import check_positive, check_sequence, check_sphere_sequence
+from porepack.domain import DOMAINS, Box, Strip
 from porepack.engines.base import EngineRun
+from porepack.engines.grain_index import GrainIndex, minimum_image_exact
+from porepack.engines.replay_config import ReplayConfig, ReplayInput
 from porepack.errors import InputError
-from porepack.packing import Packing
+from porepack.packing import NONE, Packing
 from porepack.stream import BLOCK_SIZE, ParticleStream
 
 __all__ = [
-    "ReplayConfig",
-    "ReplayInput",
+    "ReplayEngine",
     "ReplayScene",
     "ReplayTrace",
-    "Source",
-    "config_from_params",
-    "engine_run",
-    "pop_buried",
+    "UnsettledGrainWarning",
     "replay_blocks",
-    "warn_unsettled",
 ]
 
-#: ``source(start, count)``: the next ``count`` particles from ``start`` as arrays, the
-#: drop coordinates first, then the radii, then the tie-break (disks: ``x, r, tie``;
-#: spheres: ``x, y, r, theta``).
-Source = Callable[[int, int], tuple[np.ndarray, ...]]
+#: The domain type of each dimension.
+_DOMAIN_OF_DIM: dict[int, type[Strip] | type[Box]] = {cls.dim: cls for cls in DOMAINS.values()}
 
-Config = TypeVar("Config", bound="ReplayConfig")
-
-
-class ReplayConfig:
-    """Checks and serialisation shared by the frozen parameter dataclasses of the replays.
-
-    A subclass names its engine in ``engine`` (the messages say ``"<engine> parameter
-    ..."``) and the parameters that may be infinite and serialise as None in
-    ``inf_as_none``.
-    """
-
-    engine: ClassVar[str]
-    inf_as_none: ClassVar[tuple[str, ...]] = ()
-    __dataclass_fields__: ClassVar[dict[str, Any]]  # a subclass is a dataclass
-    dt: float
-    max_time: float
-
-    def check(self, name: str, ok: Callable[[float], bool], rule: str) -> None:
-        """Raise `InputError` unless parameter ``name`` is a number, not NaN, with ``ok``."""
-        value = getattr(self, name)
-        number = check_number(f"{self.engine} parameter {name}", value)
-        if math.isnan(number) or not ok(number):
-            raise InputError(f"{self.engine} parameter {name} = {value!r} is invalid; {rule}")
-
-    def check_counts(self, *names: str) -> None:
-        """Raise `InputError` unless every named parameter is an integer >= 1."""
-        for name in names:
-            check_integer(f"{self.engine} parameter {name}", getattr(self, name), low=1)
-
-    def check_max_time(self) -> None:
-        """Raise `InputError` if ``max_time`` is shorter than one rest check ``dt``."""
-        if self.max_time < self.dt:
-            raise InputError(
-                f"{self.engine} parameter max_time = {self.max_time!r} is shorter than dt = "
-                f"{self.dt!r}; give max_time >= dt"
-            )
-
-    @classmethod
-    def names(cls) -> tuple[str, ...]:
-        """The parameter names."""
-        return tuple(f.name for f in fields(cls))
-
-    def to_dict(self) -> dict[str, Any]:
-        """The parameters as a JSON-serialisable dict (infinite depths as None)."""
-        d = asdict(self)
-        for name in self.inf_as_none:
-            if math.isinf(d[name]):
-                d[name] = None
-        return d
+#: The check of a given sequence of each dimension: ``(*coordinates, r) -> columns``.
+_SEQUENCE_CHECK: dict[int, Callable[..., tuple[np.ndarray, ...]]] = {
+    2: check_sequence,
+    3: check_sphere_sequence,
+}
 
 
-def config_from_params(config: type[Config], params: dict[str, Any]) -> Config:
-    """A ``config`` with the given parameters (the rest default); unknown names are an error."""
-    unknown = sorted(set(params) - set(config.names()))
-    if unknown:
-        raise InputError(
-            f"unknown {config.engine} parameter(s) {', '.join(unknown)}; known: "
-            f"{', '.join(config.names())}"
-        )
-    return config(**params)
-
-
-@dataclass(frozen=True)
-class ReplayInput:
-    """The particles of one replay, where it stops, and what its pack records of them.
-
-    ``unit`` (the mean radius) is the length unit of the scene; ``rmax`` the largest
-    radius; ``length`` the number of particles of a given sequence (None for a stream).
-    """
-
-    source: Source
-    length: int | None
-    height: float
-    max_grains: int
-    unit: float
-    rmax: float
-    psd: Any = None
-    seed: int | None = None
-
-    @classmethod
-    def of_stream(
-        cls, stream: ParticleStream, *, height: float, max_grains: int | None
-    ) -> ReplayInput:
-        """The particles of ``stream``, in units of its PSD's mean radius."""
-        psd = stream.psd
-        return cls(
-            source=stream.take,
-            length=None,
-            height=check_positive("height", height),
-            max_grains=check_max_grains(max_grains),
-            unit=float(psd.mean()),
-            rmax=float(psd.rmax),
-            psd=psd,
-            seed=stream.seed,
-        )
-
-    @classmethod
-    def of_sequence(
-        cls, *columns: np.ndarray, height: float, max_grains: int | None
-    ) -> ReplayInput:
-        """A checked sequence: the coordinate columns, the radii, the tie-breaks.
-
-        The unit is the sequence's mean radius.
-        """
-        rs = columns[-2]
-
-        def source(start: int, count: int) -> tuple[np.ndarray, ...]:
-            sl = slice(start, start + count)
-            return tuple(c[sl] for c in columns)
-
-        return cls(
-            source=source,
-            length=columns[0].size,
-            height=check_positive("height", height),
-            max_grains=check_max_grains(max_grains),
-            unit=float(rs.mean()),
-            rmax=float(rs.max()),
-        )
+class UnsettledGrainWarning(UserWarning):
+    """Some grains did not come to rest within ``max_time`` and were frozen where they were."""
 
 
 @dataclass
@@ -202,18 +108,175 @@ class ReplayTrace:
         return np.asarray(self.centres, dtype=float).reshape(self.n, self.dim)
 
 
-class ReplayScene(Protocol):
-    """The physics scene a replay drops grains into."""
+@dataclass(kw_only=True)
+class ReplayScene(ABC):
+    """The world of one replay, in scene units (the mean radius, ``g = 1``).
+
+    ``domain`` is the stream's domain in scene units, ``rmax`` the largest radius;
+    ``index`` holds the settled grains; ``steps`` counts the engine's time steps and
+    ``removed`` the grains that left the band. The drop (`place`), the rest loop
+    (`run_to_rest`), the band (`drop_buried`) and the hold (`hold`) are written here; the
+    module docstring lists what an engine writes.
+    """
+
+    cfg: ReplayConfig
+    domain: Strip | Box
+    rmax: float
+    index: GrainIndex = field(init=False)
+    steps: int = 0
+    removed: int = 0
+
+    def __post_init__(self) -> None:
+        self.index = GrainIndex(domain=self.domain, rmax=self.rmax)
+
+    # -- what an engine writes ------------------------------------------------------------
+
+    @abstractmethod
+    def build(self) -> None:
+        """Make the world: floor, side walls if any, solver settings."""
+
+    @abstractmethod
+    def release(self, i: int, centre: tuple[float, ...], r: float) -> None:
+        """Put grain ``i`` at rest at ``centre``, dynamic, and start its rest test."""
+
+    @abstractmethod
+    def advance(self) -> None:
+        """Step the world by one ``dt`` (wrapping what left the domain)."""
+
+    @abstractmethod
+    def still(self) -> bool:
+        """Whether the drop is still this ``dt`` (the engine's rest test)."""
+
+    @abstractmethod
+    def contacts(self) -> int:
+        """Contacts of the dropped grain (floor and walls included)."""
+
+    @abstractmethod
+    def read(self) -> tuple[float, ...]:
+        """The dropped grain's centre, wrapped into the domain."""
+
+    @abstractmethod
+    def keep(self, i: int, centre: tuple[float, ...], r: float) -> None:
+        """Keep settled grain ``i`` at ``centre``: store it in the index and make it static
+        (or leave it dynamic in collective settling)."""
+
+    def supported(self) -> bool:
+        """Whether a still drop may rest (asked once it has been still ``rest_time``)."""
+        return True
+
+    def remove_buried(self, key: int) -> int:
+        """Take the piece ``key`` buried below the band out of the world; returns how many
+        grains it held. By default a key is one grain, taken out of the index only."""
+        self.index.discard(key)
+        return 1
+
+    def close(self) -> None:
+        """Release the world (nothing by default)."""
+        return
+
+    def info(self) -> dict[str, Any]:
+        """The engine's own diagnostics for ``EngineRun.info``."""
+        return {}
+
+    @property
+    def collective(self) -> bool:
+        """Whether settled grains stay dynamic (then they move after they first rested)."""
+        return False
+
+    @property
+    def hold_time(self) -> float:
+        """How long the finished pile is held (0: not held)."""
+        return 0.0
+
+    def dynamic_keys(self) -> list[int]:
+        """Indices of the settled grains still dynamic (none by default)."""
+        return []
+
+    def advance_pack(self) -> None:
+        """Step the world by one ``dt`` with nothing dropped (the hold)."""
+        self.advance()
+
+    def sync_index(self) -> None:
+        """Bring the index's centres of the dynamic grains up to date (nothing by default:
+        an engine that keeps them current, or has none)."""
+        return
+
+    def creep_norm(self, d: np.ndarray) -> np.ndarray:
+        """Lengths of the displacements ``d`` (rows) during the hold."""
+        return np.asarray(np.sqrt((d * d).sum(axis=1)))
+
+    # -- written once -----------------------------------------------------------------------
+
+    def start_height(self, point: Sequence[float], r: float) -> float:
+        """Centre height where a vertical fall at ``point`` first touches the pack."""
+        return self.index.start_height(point, r)
 
     def place(
         self, i: int, point: tuple[float, ...], r: float
     ) -> tuple[tuple[float, ...], int, bool, float]:
-        """Drop grain ``i`` at ``point`` and settle it: ``(centre, contacts, settled, time)``."""
-        ...
+        """Drop grain ``i`` at ``point`` (kept off the walls), run it to rest and keep it.
 
-    def after_drop(self, trace: ReplayTrace) -> None:
-        """Work once the drop is recorded in ``trace``."""
-        ...
+        Returns ``(centre, contacts, settled, time)``.
+        """
+        if not self.domain.periodic:
+            w = self.domain.width
+            point = tuple(min(max(v, r), w - r) for v in point)
+        height = self.start_height(point, r) + self.cfg.start_gap * r
+        self.release(i, (*point, height), r)
+        settled, t = self.run_to_rest()
+        contacts = self.contacts()
+        centre = self.read()
+        self.keep(i, centre, r)
+        return centre, contacts, settled, t
+
+    def run_to_rest(self) -> tuple[bool, float]:
+        """Advance, checking every ``dt``, until the drop rests or ``max_time`` passes.
+
+        The drop rests once it has been `still` for ``rest_time`` and is `supported`.
+        Returns ``(settled, time)``.
+        """
+        cfg = self.cfg
+        quiet = 0.0
+        t = 0.0
+        while t < cfg.max_time:
+            self.advance()
+            t += cfg.dt
+            if self.still():
+                quiet += cfg.dt
+                if quiet >= cfg.rest_time and self.supported():
+                    return True, t
+            else:
+                quiet = 0.0
+        return False, t
+
+    def drop_buried(self, depth: float) -> None:
+        """Take out of the world the pieces buried more than ``depth`` largest diameters
+        below the lowest column top (`GrainIndex.buried`)."""
+        for key in self.index.buried(depth):
+            self.removed += self.remove_buried(key)
+
+    def hold(self) -> np.ndarray | None:
+        """Hold the grains still dynamic for `hold_time`, nothing dropped; returns how far
+        each moved meanwhile, in radii (minimum image), or None if nothing is held."""
+        keys = self.dynamic_keys()
+        if self.hold_time <= 0.0 or not keys:
+            return None
+        index = self.index
+        self.sync_index()
+        before = index.pos[keys].copy()
+        t = 0.0
+        while t < self.hold_time:
+            self.advance_pack()
+            t += self.cfg.dt
+        self.sync_index()
+        d = index.pos[keys] - before
+        h = index.horizontal
+        d[:, :h] = minimum_image_exact(self.domain, d[:, :h])
+        return np.asarray(self.creep_norm(d) / index.rad[keys])
+
+    def replay(self, trace: ReplayTrace, job: ReplayInput) -> str:
+        """Drop the particles of ``job``, recording them in ``trace``; the stop reason."""
+        return replay_blocks(self, trace, job)
 
 
 def replay_blocks(scene: ReplayScene, trace: ReplayTrace, job: ReplayInput) -> str:
@@ -237,75 +300,168 @@ def replay_blocks(scene: ReplayScene, trace: ReplayTrace, job: ReplayInput) -> s
         for *point, r, r_given in zip(*scaled, (rs / unit).tolist(), rs.tolist(), strict=True):
             centre, contacts, settled, t = scene.place(trace.n, tuple(point), r)
             trace.add(centre, r_given, contacts, settled, t)
-            scene.after_drop(trace)
             if centre[-1] > height:
                 return "height"
 
 
-def warn_unsettled(
-    unsettled: list[int], n: int, max_time: float, *, noun: str, category: type[Warning]
-) -> None:
-    """Warn (``category``) when grains (``noun``) were frozen before they came to rest.
+def _dims_text(dims: Sequence[int]) -> str:
+    return " and ".join(f"{d}D" for d in dims)
 
-    Called from an engine's ``_run``, so the warning points at the caller of ``replay``.
+
+class ReplayEngine(ABC):
+    """`replay` and `replay_sequence` of a physics replay, and the run they share.
+
+    A subclass is a frozen dataclass with a ``config`` field and says which dimensions it
+    replays (``dims``), what (``replays``, e.g. ``"disks on a strip"``, and the hint for the
+    other dimension, ``dimension_hint``), which warning says grains did not rest
+    (``unsettled_warning``), how often the run records its clock (``clock_every``), and
+    writes `make_scene`.
     """
+
+    config: ReplayConfig
+    dims: ClassVar[tuple[int, ...]]
+    replays: ClassVar[str]
+    dimension_hint: ClassVar[str]
+    unsettled_warning: ClassVar[type[UserWarning]] = UnsettledGrainWarning
+    clock_every: ClassVar[int] = 1000
+
+    @property
+    def name(self) -> str:
+        """The engine's registry name (its config's ``engine``)."""
+        return self.config.engine
+
+    @abstractmethod
+    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+        """The world of one replay in ``domain`` (scene units), largest radius ``rmax``."""
+
+    def replay(
+        self,
+        stream: ParticleStream,
+        *,
+        height: float,
+        max_grains: int | None = None,
+    ) -> EngineRun:
+        """Replay ``stream`` on its domain until a grain comes to rest above ``height``."""
+        domain = stream.domain
+        if domain.dim not in self.dims:
+            raise InputError(
+                f"{self.name} is a {_dims_text(self.dims)} engine and replays "
+                f"{self.replays}, not the {domain.grains} of a {domain.kind}; "
+                f"{self.dimension_hint}"
+            )
+        domain.check_width(2.0 * stream.psd.rmax)
+        return self._run(
+            ReplayInput.of_stream(stream, height=height, max_grains=max_grains), domain
+        )
+
+    def replay_sequence(
+        self,
+        *columns: np.ndarray,
+        width: float,
+        height: float,
+        boundary: str = "periodic",
+        max_grains: int | None = None,
+    ) -> EngineRun:
+        """Replay given drops: the drop coordinates (``x`` on a strip, ``x, y`` in a box),
+        then the radii, in the sequence's units (the scene's unit is its mean radius)."""
+        dim = len(columns)
+        if dim not in self.dims:
+            wanted = " or ".join(
+                ", ".join(_DOMAIN_OF_DIM[d].axes[:-1]) + " and r" for d in self.dims
+            )
+            raise InputError(
+                f"{self.name} replays {self.replays}: give {wanted} (got {dim} arrays)"
+            )
+        domain = _DOMAIN_OF_DIM[dim](check_positive("width", width), boundary)  # type: ignore[arg-type]
+        checked = _SEQUENCE_CHECK[dim](*columns, width=domain.width)
+        domain.check_width(2.0 * float(checked[-2].max()))
+        job = ReplayInput.of_sequence(*checked, height=height, max_grains=max_grains)
+        return self._run(job, domain)
+
+    def _run(self, job: ReplayInput, domain: Strip | Box) -> EngineRun:
+        """Replay ``job`` on ``domain``: the scene, the drops, the hold, the pack."""
+        start_clock = time.perf_counter()
+        unit = job.unit
+        scene = self.make_scene(replace(domain, width=domain.width / unit), job.rmax / unit)
+        trace = ReplayTrace(start=start_clock, clock_every=self.clock_every, dim=domain.dim)
+        try:
+            scene.build()
+            stop = scene.replay(trace, job)
+            creep = scene.hold()
+            scene.sync_index()
+        finally:
+            scene.close()
+        _warn_unsettled(self, trace, domain.grain)
+        packing = _packing(domain, job, trace, scene.index.pos[: trace.n] * unit, stop)
+        held: dict[str, Any] = {}
+        if creep is not None:
+            held = {
+                "hold_grains": int(creep.size),
+                "hold_creep_median": float(np.median(creep)),
+                "hold_creep_max": float(creep.max()),
+            }
+        rest = None
+        if scene.collective:
+            rest = _wrapped(domain, trace.rest() * unit)
+        return EngineRun(
+            engine=self.name,
+            packing=packing,
+            seconds=time.perf_counter() - start_clock,
+            unsettled=np.asarray(trace.unsettled, dtype=np.int64),
+            contacts=np.asarray(trace.contacts, dtype=np.int64),
+            info={
+                "config": self.config.to_dict(),
+                "unit": unit,
+                "steps": scene.steps,
+                "settle_time": np.asarray(trace.settle_time),
+                "removed_statics": scene.removed,
+                **scene.info(),
+                **held,
+                "clock_every": trace.clock_every,
+                "clock": trace.clock,
+            },
+            rest_centres=rest,
+        )
+
+
+def _warn_unsettled(engine: ReplayEngine, trace: ReplayTrace, noun: str) -> None:
+    """Warn when grains (``noun``) were frozen before they came to rest.
+
+    Called from `ReplayEngine._run`, so the warning points at the caller of ``replay``.
+    """
+    unsettled = trace.unsettled
     if unsettled:
         warnings.warn(
-            f"{len(unsettled)} of {n} {noun}s did not come to rest within max_time = "
-            f"{max_time:g} and were frozen where they were (first: {noun} {unsettled[0]})",
-            category,
+            f"{len(unsettled)} of {trace.n} {noun}s did not come to rest within max_time = "
+            f"{engine.config.max_time:g} and were frozen where they were (first: {noun} "
+            f"{unsettled[0]})",
+            engine.unsettled_warning,
             stacklevel=4,
         )
 
 
-def pop_buried(
-    heap: list[tuple[float, int]], coltop: np.ndarray, depth: float, rmax: float
-) -> Iterator[int]:
-    """Pop, lowest first, the keys of ``(top, key)`` entries buried below the band.
-
-    An entry is buried when its top lies more than ``depth`` largest diameters
-    (``2 rmax``) below the lowest column top; ``depth = inf`` buries none.
-    """
-    if math.isinf(depth):
-        return
-    limit = float(coltop.min()) - depth * 2.0 * rmax
-    while heap and heap[0][0] < limit:
-        yield heapq.heappop(heap)[1]
+def _wrapped(domain: Strip | Box, centres: np.ndarray) -> np.ndarray:
+    """``centres`` (rows, the stream's units) with their horizontal coordinates wrapped."""
+    h = domain.dim - 1
+    centres[:, :h] = np.asarray(domain.wrap(centres[:, :h]))
+    return centres
 
 
-def engine_run(
-    engine: str,
-    trace: ReplayTrace,
-    packing: Packing,
-    seconds: float,
-    *,
-    config: ReplayConfig,
-    unit: float,
-    steps: int,
-    removed: int,
-    engine_info: dict[str, Any],
-    rest_centres: np.ndarray | None,
-    last_info: dict[str, Any] | None = None,
-) -> EngineRun:
-    """The `EngineRun` of a replay; ``info`` holds the parameters, the unit, the physics
-    steps, every grain's settle time, the statics removed below the band, then
-    ``engine_info``, the wall clock of the trace, and ``last_info``."""
-    return EngineRun(
-        engine=engine,
-        packing=packing,
-        seconds=seconds,
-        unsettled=np.asarray(trace.unsettled, dtype=np.int64),
-        contacts=np.asarray(trace.contacts, dtype=np.int64),
-        info={
-            "config": config.to_dict(),
-            "unit": unit,
-            "steps": steps,
-            "settle_time": np.asarray(trace.settle_time),
-            "removed_statics": removed,
-            **engine_info,
-            "clock_every": trace.clock_every,
-            "clock": trace.clock,
-            **(last_info or {}),
-        },
-        rest_centres=rest_centres,
+def _packing(
+    domain: Strip | Box, job: ReplayInput, trace: ReplayTrace, final: np.ndarray, stop: str
+) -> Packing:
+    """The pack of a replay: the grains of ``trace`` at their ``final`` centres (rows, the
+    stream's units), wrapped into the domain; supports ``NONE`` (contacts are measured)."""
+    end = _wrapped(domain, final)
+    n, dim = end.shape
+    return Packing(
+        **dict(zip(domain.axes, end.T, strict=True)),
+        r=np.asarray(trace.r),
+        support=np.full((n, dim), NONE, dtype=np.int32),
+        width=domain.width,
+        height=job.height,
+        boundary=domain.boundary,
+        psd=job.psd,
+        seed=job.seed,
+        stop=stop,  # type: ignore[arg-type]
     )

@@ -1,37 +1,22 @@
-"""What the two 3D replays (Bullet, MuJoCo) share: the parameters common to both, the
-checks of what they replay, and the pack they return.
+"""What the two 3D replays (Bullet, MuJoCo) share: their common parameters and their engine.
 
-An engine subclasses `SphereReplayEngine` and writes ``_run(job, box)``; its parameter
-dataclass subclasses `SphereReplayConfig` and calls `SphereReplayConfig.check_common`.
+An engine subclasses `SphereReplayEngine` (a `porepack.engines.replay.ReplayEngine` for
+spheres in a box) and writes ``make_scene``; its parameter dataclass subclasses
+`SphereReplayConfig` and calls `SphereReplayConfig.check_common`.
 """
 
 from __future__ import annotations
 
 import math
-import time
-from abc import ABC, abstractmethod
-from typing import Any
+from typing import ClassVar
 
-import numpy as np
+from porepack.engines.replay import ReplayEngine, UnsettledGrainWarning
+from porepack.engines.replay_config import ReplayConfig
 
-from porepack.checks import check_positive, check_sphere_sequence
-from porepack.domain import Box
-from porepack.engines.base import EngineRun
-from porepack.engines.replay import ReplayConfig, ReplayInput, ReplayTrace, engine_run
-from porepack.errors import InputError
-from porepack.packing import NONE, Packing
-from porepack.stream import ParticleStream
-
-__all__ = [
-    "SphereReplayConfig",
-    "SphereReplayEngine",
-    "UnsettledSphereWarning",
-    "finish_run",
-    "sphere_packing",
-]
+__all__ = ["SphereReplayConfig", "SphereReplayEngine", "UnsettledSphereWarning"]
 
 
-class UnsettledSphereWarning(UserWarning):
+class UnsettledSphereWarning(UnsettledGrainWarning):
     """Some spheres did not come to rest within ``max_time`` and were frozen where they were."""
 
 
@@ -55,93 +40,11 @@ class SphereReplayConfig(ReplayConfig):
         self.check_counts("substeps")
 
 
-def sphere_packing(
-    box: Box, job: ReplayInput, trace: ReplayTrace, final: np.ndarray, stop: str
-) -> Packing:
-    """The pack of a 3D replay: the ``final`` centres (stream units) of the spheres of
-    ``trace``, wrapped into the box."""
-    n = trace.n
-    return Packing(
-        x=np.asarray(box.wrap(final[:, 0])),
-        y=np.asarray(box.wrap(final[:, 1])),
-        z=final[:, 2].copy(),
-        r=np.asarray(trace.r),
-        support=np.full((n, 3), NONE, dtype=np.int32),
-        width=box.width,
-        height=job.height,
-        psd=job.psd,
-        seed=job.seed,
-        stop=stop,  # type: ignore[arg-type]
-    )
+class SphereReplayEngine(ReplayEngine):
+    """A replay of spheres in a periodic box (Bullet, MuJoCo)."""
 
-
-def finish_run(
-    name: str,
-    config: ReplayConfig,
-    job: ReplayInput,
-    box: Box,
-    trace: ReplayTrace,
-    scene: Any,
-    stop: str,
-    start_clock: float,
-    *,
-    engine_info: dict[str, Any],
-    rest_centres: np.ndarray | None = None,
-) -> EngineRun:
-    """The `EngineRun` of a finished 3D replay: the pack of ``scene.pos`` (scene units),
-    the wall-clock time since ``start_clock`` and what `engine_run` records."""
-    unit = job.unit
-    final = scene.pos[: trace.n] * unit
-    packing = sphere_packing(box, job, trace, final, stop)
-    seconds = time.perf_counter() - start_clock
-    return engine_run(
-        name, trace, packing, seconds, config=config, unit=unit, steps=scene.steps,
-        removed=scene.removed, engine_info=engine_info, rest_centres=rest_centres,
-    )  # fmt: skip
-
-
-class SphereReplayEngine(ABC):
-    """`replay` and `replay_sequence` of a 3D replay; a subclass writes ``_run``."""
-
-    @property
-    @abstractmethod
-    def name(self) -> str:
-        """The engine's name in the registry."""
-
-    @abstractmethod
-    def _run(self, job: ReplayInput, box: Box) -> EngineRun:
-        """Replay ``job`` in ``box``."""
-
-    def replay(
-        self,
-        stream: ParticleStream,
-        *,
-        height: float,
-        max_grains: int | None = None,
-    ) -> EngineRun:
-        """Replay ``stream`` in its box until a sphere comes to rest above ``height``."""
-        box = stream.domain
-        if not isinstance(box, Box):
-            raise InputError(
-                f"{self.name} is a 3D engine and replays spheres in a box, not disks on a "
-                f"{box.kind}; use --engine pymunk for disks"
-            )
-        box.check_width(2.0 * stream.psd.rmax)
-        return self._run(ReplayInput.of_stream(stream, height=height, max_grains=max_grains), box)
-
-    def replay_sequence(
-        self,
-        x: np.ndarray,
-        y: np.ndarray,
-        r: np.ndarray,
-        *,
-        width: float,
-        height: float,
-        max_grains: int | None = None,
-    ) -> EngineRun:
-        """Replay given drop points ``(x, y)`` and radii (unit: the mean radius)."""
-        box = Box(check_positive("width", width))
-        xs, ys, rs, ths = check_sphere_sequence(x, y, r, width=box.width)
-        box.check_width(2.0 * float(rs.max()))
-        job = ReplayInput.of_sequence(xs, ys, rs, ths, height=height, max_grains=max_grains)
-        return self._run(job, box)
+    dims: ClassVar[tuple[int, ...]] = (3,)
+    replays: ClassVar[str] = "spheres in a box"
+    dimension_hint: ClassVar[str] = "use --engine pymunk for disks"
+    unsettled_warning: ClassVar[type[UserWarning]] = UnsettledSphereWarning
+    clock_every: ClassVar[int] = 500
