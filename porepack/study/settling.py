@@ -35,7 +35,6 @@ __all__ = [
     "SettlingComparison",
     "aggregate_settling",
     "bulk_displacements",
-    "centres",
     "displacement_stats",
     "displacements",
     "mean_interval",
@@ -44,12 +43,6 @@ __all__ = [
 
 #: A grain "moved" when its displacement exceeds these fractions of its radius.
 MOVED_LEVELS = (0.01, 0.1)
-
-
-def centres(packing: Packing) -> np.ndarray:
-    """Grain centres, shape ``(n, dim)``: ``(x, y)`` for disks, ``(x, y, z)`` for spheres."""
-    cols = [packing.x, packing.y] if packing.z is None else [packing.x, packing.y, packing.z]
-    return np.column_stack(cols).reshape(packing.n, len(cols))
 
 
 def displacements(run: EngineRun) -> np.ndarray:
@@ -71,7 +64,7 @@ def displacements(run: EngineRun) -> np.ndarray:
     p = run.packing
     if run.rest_centres is None:
         return np.zeros(p.n)
-    final = centres(p)
+    final = p.centres
     rest = np.asarray(run.rest_centres, dtype=float)
     if rest.shape != final.shape:
         raise InputError(
@@ -91,7 +84,7 @@ def bulk_displacements(run: EngineRun, window: tuple[float, float]) -> np.ndarra
     of spheres), so the floor layer and the rough top are left out as in the porosity.
     """
     d = displacements(run)
-    rest = centres(run.packing) if run.rest_centres is None else np.asarray(run.rest_centres)
+    rest = run.packing.centres if run.rest_centres is None else np.asarray(run.rest_centres)
     height = rest[:, -1]
     return d[(height >= window[0]) & (height <= window[1])]
 
