@@ -3,8 +3,8 @@
 - `porepack.engines.base`: the `Engine` protocol and the `EngineRun` an engine returns;
 - `porepack.engines.registry`: engines by name (`get_engine`); optional engines load on
   demand;
-- `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver, pack
-  invariants), the product;
+- `porepack.engines.native`: the geometric rule (compiled kernel, deposition driver), the
+  product;
 - `porepack.engines.replay`: the one base of the physics replays (the drop loop, the rest
   loop, the band, the hold, the pack and its info), with `porepack.engines.replay_config`
   (parameter checks, the particles of a replay) and `porepack.engines.grain_index` (the
