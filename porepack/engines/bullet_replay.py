@@ -46,7 +46,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from porepack.domain import Box, Strip
+from porepack.domain import Domain
 from porepack.engines.grain_index import image_shifts, wrap_coordinate
 from porepack.engines.replay import ReplayScene
 from porepack.engines.replay_config import config_from_params
@@ -332,8 +332,7 @@ class _Scene(ReplayScene):
         """The sphere (and every dynamic sphere) stayed within its limit of its anchor; if
         not, the anchors move to where they are now."""
         index = self.index
-        moved = index.distance(np.array([self.centre]), np.array([self.anchor]))
-        still = bool(moved[0] < self.limit)
+        still = index.point_distance(self.centre, self.anchor) < self.limit
         if self.dyn:
             dyn = self.dyn
             moved = index.distance(index.pos[dyn], self.anchors)
@@ -417,8 +416,6 @@ class _Scene(ReplayScene):
             (offsets,) = self._shifts([i], 3.0 * self.rmax)
             ids = [body] + [self._body(r, x + ox, y + oy, z, 0.0) for ox, oy in offsets[1:]]
             self.dynamic[i] = _Body(ids, offsets)
-            for j in self.dynamic:
-                index.rebin(j)
             self._freeze_deep()
         else:
             self._make_static(i, body)
@@ -531,5 +528,5 @@ class BulletEngine(SphereReplayEngine):
         """An engine whose `BulletConfig` has the given parameters (the rest default)."""
         return cls(config_from_params(BulletConfig, params))
 
-    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+    def make_scene(self, domain: Domain, rmax: float) -> ReplayScene:
         return _Scene(cfg=self.config, domain=domain, rmax=rmax, pb=require("pybullet"))

@@ -1,11 +1,12 @@
 """The settled grains of a physics replay, indexed by column, in 2D and 3D alike.
 
-A replay keeps the settled grains of its band in scene units: centres and radii (grown by
-doubling), a map from columns (at least one largest diameter wide; intervals of the strip
-in 2D, squares of the box in 3D) to the grains whose centre lies in them, the highest top
-of every column and of the whole pack, and a heap of ``(top, key)`` entries from which the
-pieces buried below the band are popped (`GrainIndex.buried`). From these come the exact
-start height of a drop (`GrainIndex.start_height`) and the grains near a point.
+A replay keeps its settled grains in scene units: centres and radii (grown by doubling),
+which of them are still in the band, the highest top of every column (columns at least one
+largest diameter wide: intervals of the strip in 2D, squares of the box in 3D) and of the
+whole pack, and a heap of ``(top, key)`` entries from which the pieces buried below the
+band are popped (`GrainIndex.buried`). The exact start height of a drop
+(`GrainIndex.start_height`) comes from the band's grains near the drop point, found by
+the one neighbour search (`porepack.neighbours.neighbours_of`).
 
 Every periodic image goes through the domain (`porepack.domain`): differences through its
 ``minimum_image``, ghosts through its ``ghost_copies``, coordinates through ``wrap``. The
@@ -23,7 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from porepack.domain import Box, Strip, minimum_image, wrap
+from porepack.domain import Domain, minimum_image, minimum_image_mod, wrap
+from porepack.neighbours import neighbours_of
 
 __all__ = ["GrainIndex", "Point", "image_shifts", "minimum_image_exact", "wrap_coordinate"]
 
@@ -31,13 +33,13 @@ __all__ = ["GrainIndex", "Point", "image_shifts", "minimum_image_exact", "wrap_c
 Point = Sequence[float] | np.ndarray
 
 
-def wrap_coordinate(domain: Strip | Box, v: float) -> float:
+def wrap_coordinate(domain: Domain, v: float) -> float:
     """Horizontal coordinate ``v`` moved into ``[0, L)`` of a periodic domain (unchanged
     with walls), by the domain's scalar `porepack.domain.wrap`."""
     return float(wrap(float(v), domain.width, domain.periodic))
 
 
-def minimum_image_exact(domain: Strip | Box, d: np.ndarray) -> np.ndarray:
+def minimum_image_exact(domain: Domain, d: np.ndarray) -> np.ndarray:
     """Horizontal differences ``d`` (any shape) as minimum images, element by element with
     the domain's scalar `porepack.domain.minimum_image` (a difference within half a period
     comes back unchanged, to the bit)."""
@@ -47,7 +49,7 @@ def minimum_image_exact(domain: Strip | Box, d: np.ndarray) -> np.ndarray:
 
 
 def image_shifts(
-    domain: Strip | Box, points: np.ndarray, reach: np.ndarray
+    domain: Domain, points: np.ndarray, reach: np.ndarray
 ) -> list[list[tuple[float, ...]]]:
     """For each horizontal point (rows of ``points``, shape ``(n, dim - 1)``) the shifts of
     its periodic images within ``reach`` of a seam, from the domain's ``ghost_copies``.
@@ -80,11 +82,11 @@ class GrainIndex:
         The largest radius (scene units); a column is at least ``2 rmax`` wide.
     """
 
-    domain: Strip | Box
+    domain: Domain
     rmax: float
     pos: np.ndarray = field(init=False)
     rad: np.ndarray = field(default_factory=lambda: np.zeros(64))
-    cells: dict[tuple[int, ...], set[int]] = field(default_factory=dict)
+    in_band: np.ndarray = field(default_factory=lambda: np.zeros(64, dtype=bool))
     heap: list[tuple[float, int]] = field(default_factory=list)
     coltop: np.ndarray = field(init=False)
     colw: float = field(init=False)
@@ -106,20 +108,17 @@ class GrainIndex:
 
     def store(self, i: int, centre: Point, r: float) -> None:
         """Record settled grain ``i`` (grains come in order) at ``centre``, or move it there
-        if it is stored already: its centre, radius, column, column tops and top."""
-        if i < self.count:
-            self.pos[i] = centre
-            self.rebin(i)
-            self.raise_columns(centre, r)
-            return
-        if i >= self.rad.size:
-            grow = max(2 * self.rad.size, i + 1)
-            self.pos = np.resize(self.pos, (grow, self.domain.dim))
-            self.rad = np.resize(self.rad, grow)
+        if it is stored already: its centre, radius, column tops and the pack top."""
+        if i >= self.count:
+            if i >= self.rad.size:
+                grow = max(2 * self.rad.size, i + 1)
+                self.pos = np.resize(self.pos, (grow, self.domain.dim))
+                self.rad = np.resize(self.rad, grow)
+                self.in_band = np.resize(self.in_band, grow)
+            self.rad[i] = r
+            self.in_band[i] = True
+            self.count = i + 1
         self.pos[i] = centre
-        self.rad[i] = r
-        self.count = i + 1
-        self.cells.setdefault(self.cell(centre), set()).add(i)
         self.raise_columns(centre, r)
 
     def cell(self, centre: Point) -> tuple[int, ...]:
@@ -127,17 +126,9 @@ class GrainIndex:
         n, h = self.ncols, self.colw
         return tuple(int(centre[k] // h) % n for k in range(self.horizontal))
 
-    def rebin(self, i: int) -> None:
-        """Move grain ``i`` to the column its (moved) centre ``pos[i]`` now lies in."""
-        new = self.cell(self.pos[i])
-        if i not in self.cells.get(new, ()):
-            for members in self.cells.values():
-                members.discard(i)
-            self.cells.setdefault(new, set()).add(i)
-
     def discard(self, i: int) -> None:
-        """Take grain ``i`` out of its column (it left the band); its centre is kept."""
-        self.cells[self.cell(self.pos[i])].discard(i)
+        """Grain ``i`` left the band: no start height meets it any more (its centre is kept)."""
+        self.in_band[i] = False
 
     def _axis(self, lo: int, hi: int) -> list[int]:
         """Columns ``lo..hi`` of one axis: wrapped on periodic sides, clipped at walls."""
@@ -159,23 +150,21 @@ class GrainIndex:
             if self.coltop[col] < top:
                 self.coltop[col] = top
 
-    def near(self, point: Point, reach: float = 0.0) -> Iterator[int]:
-        """Grains whose column lies within ``reach`` of the column of ``point`` (its
-        horizontal coordinates), at least one column around it."""
-        k = max(1, math.ceil(reach / self.colw))
-        home = self.cell(point)
-        axes = [self._axis(c - k, c + k) for c in home]
-        seen: set[tuple[int, ...]] = set()
-        for key in itertools.product(*axes):
-            if key in seen:
-                continue
-            seen.add(key)
-            yield from self.cells.get(key, ())
+    def near(self, point: Point, r: float) -> np.ndarray:
+        """The grains of the band a grain of radius ``r`` falling at ``point`` (its
+        horizontal coordinates) can meet: horizontal distance at most ``r + rmax``."""
+        band = np.flatnonzero(self.in_band[: self.count])
+        if band.size == 0:
+            return band
+        where = np.zeros((1, self.domain.dim))
+        where[0, : self.horizontal] = point[: self.horizontal]
+        found = neighbours_of(where, self.pos[band], self.domain, r + self.rmax, horizontal=True)
+        return band[found[0]]
 
     def start_height(self, point: Point, r: float) -> float:
         """Centre height where a vertical fall at ``point`` first touches the pack or the
         floor (a grain beside a smaller one never starts below the floor)."""
-        idx = np.fromiter(self.near(point), dtype=np.int64)
+        idx = self.near(point, r)
         if idx.size == 0:
             return r
         h = self.horizontal
@@ -207,6 +196,19 @@ class GrainIndex:
     def below_surface(self, depth: float) -> float:
         """The height ``depth`` largest diameters below the lowest column top."""
         return float(self.coltop.min()) - depth * 2.0 * self.rmax
+
+    def point_distance(self, a: Point, b: Point) -> float:
+        """Distance between two centres, minimum image across periodic sides: `distance`
+        of one pair, to the bit, without arrays."""
+        h = self.horizontal
+        w, periodic = self.domain.width, self.domain.periodic
+        total = 0.0
+        for k in range(h):
+            d = float(a[k]) - float(b[k])
+            if periodic:
+                d = minimum_image_mod(d, w)
+            total += d * d
+        return math.sqrt(total + (float(a[h]) - float(b[h])) ** 2)
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Distances between centres ``a`` and ``b`` (rows, shape ``(n, dim)``), minimum

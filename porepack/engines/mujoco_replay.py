@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from porepack.checks import check_integer
-from porepack.domain import Box, Strip
+from porepack.domain import Domain
 from porepack.engines.grain_index import wrap_coordinate
 from porepack.engines.replay import ReplayScene
 from porepack.engines.replay_config import config_from_params
@@ -419,5 +419,5 @@ class MujocoEngine(SphereReplayEngine):
             )
         return cls(config_from_params(MujocoConfig, params))
 
-    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+    def make_scene(self, domain: Domain, rmax: float) -> ReplayScene:
         return _Scene(cfg=self.config, domain=domain, rmax=rmax, mj=require("mujoco"))

@@ -139,6 +139,8 @@ class PymunkScene(ReplayScene):
     def wrap(self, body: Any) -> None:
         """Move a disk whose centre left ``[0, L)`` back by one period (not with walls)."""
         px, py = body.position
+        if 0.0 <= px < self.domain.width:
+            return
         x = wrap_coordinate(self.domain, px)
         if x != px:
             body.position = (x, py)

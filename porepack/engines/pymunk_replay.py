@@ -45,7 +45,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from porepack.domain import Box, Strip
+from porepack.domain import Domain
 from porepack.engines.pymunk_collective import CollectiveScene
 from porepack.engines.pymunk_config import SETTLE_MODES, SOLVER_DEFAULTS, PymunkConfig
 from porepack.engines.pymunk_frozen import PymunkScene
@@ -97,7 +97,7 @@ class PymunkEngine(ReplayEngine):
         """An engine whose `PymunkConfig` has the given parameters (the rest default)."""
         return cls(config_from_params(PymunkConfig, params))
 
-    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+    def make_scene(self, domain: Domain, rmax: float) -> ReplayScene:
         pm = require("pymunk")
         scene = CollectiveScene if self.config.settle == "collective" else PymunkScene
         return scene(cfg=self.config, domain=domain, rmax=rmax, pm=pm)

@@ -37,7 +37,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from porepack.checks import check_positive, check_sequence, check_sphere_sequence
-from porepack.domain import DOMAINS, Box, Strip
+from porepack.domain import Domain
 from porepack.engines.base import EngineRun
 from porepack.engines.grain_index import GrainIndex, minimum_image_exact
 from porepack.engines.replay_config import ReplayConfig, ReplayInput
@@ -52,9 +52,6 @@ __all__ = [
     "UnsettledGrainWarning",
     "replay_blocks",
 ]
-
-#: The domain type of each dimension.
-_DOMAIN_OF_DIM: dict[int, type[Strip] | type[Box]] = {cls.dim: cls for cls in DOMAINS.values()}
 
 #: The check of a given sequence of each dimension: ``(*coordinates, r) -> columns``.
 _SEQUENCE_CHECK: dict[int, Callable[..., tuple[np.ndarray, ...]]] = {
@@ -120,7 +117,7 @@ class ReplayScene(ABC):
     """
 
     cfg: ReplayConfig
-    domain: Strip | Box
+    domain: Domain
     rmax: float
     index: GrainIndex = field(init=False)
     steps: int = 0
@@ -331,7 +328,7 @@ class ReplayEngine(ABC):
         return self.config.engine
 
     @abstractmethod
-    def make_scene(self, domain: Strip | Box, rmax: float) -> ReplayScene:
+    def make_scene(self, domain: Domain, rmax: float) -> ReplayScene:
         """The world of one replay in ``domain`` (scene units), largest radius ``rmax``."""
 
     def replay(
@@ -366,19 +363,17 @@ class ReplayEngine(ABC):
         then the radii, in the sequence's units (the scene's unit is its mean radius)."""
         dim = len(columns)
         if dim not in self.dims:
-            wanted = " or ".join(
-                ", ".join(_DOMAIN_OF_DIM[d].axes[:-1]) + " and r" for d in self.dims
-            )
+            wanted = " or ".join(", ".join(Domain.case(d).axes[:-1]) + " and r" for d in self.dims)
             raise InputError(
                 f"{self.name} replays {self.replays}: give {wanted} (got {dim} arrays)"
             )
-        domain = _DOMAIN_OF_DIM[dim](check_positive("width", width), boundary)  # type: ignore[arg-type]
+        domain = Domain.of(dim, check_positive("width", width), boundary)  # type: ignore[arg-type]
         checked = _SEQUENCE_CHECK[dim](*columns, width=domain.width)
         domain.check_width(2.0 * float(checked[-2].max()))
         job = ReplayInput.of_sequence(*checked, height=height, max_grains=max_grains)
         return self._run(job, domain)
 
-    def _run(self, job: ReplayInput, domain: Strip | Box) -> EngineRun:
+    def _run(self, job: ReplayInput, domain: Domain) -> EngineRun:
         """Replay ``job`` on ``domain``: the scene, the drops, the hold, the pack."""
         start_clock = time.perf_counter()
         unit = job.unit
@@ -440,7 +435,7 @@ def _warn_unsettled(engine: ReplayEngine, trace: ReplayTrace, noun: str) -> None
         )
 
 
-def _wrapped(domain: Strip | Box, centres: np.ndarray) -> np.ndarray:
+def _wrapped(domain: Domain, centres: np.ndarray) -> np.ndarray:
     """``centres`` (rows, the stream's units) with their horizontal coordinates wrapped."""
     h = domain.dim - 1
     centres[:, :h] = np.asarray(domain.wrap(centres[:, :h]))
@@ -448,7 +443,7 @@ def _wrapped(domain: Strip | Box, centres: np.ndarray) -> np.ndarray:
 
 
 def _packing(
-    domain: Strip | Box, job: ReplayInput, trace: ReplayTrace, final: np.ndarray, stop: str
+    domain: Domain, job: ReplayInput, trace: ReplayTrace, final: np.ndarray, stop: str
 ) -> Packing:
     """The pack of a replay: the grains of ``trace`` at their ``final`` centres (rows, the
     stream's units), wrapped into the domain; supports ``NONE`` (contacts are measured)."""
