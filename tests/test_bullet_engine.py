@@ -149,3 +149,19 @@ def test_registry_and_parameters() -> None:
     with pytest.raises(InputError, match="3D engine"):
         BulletEngine().replay(disks, height=3.0)
     assert BulletConfig(band_depth=math.inf).to_dict()["band_depth"] is None
+
+
+@pytest.mark.parametrize(
+    ("settle", "own", "other"), [("frozen", "rest_move", "pack_rest_move"),
+                                 ("collective", "pack_rest_move", "rest_move")],
+)  # fmt: skip
+def test_each_settle_mode_rests_by_its_own_threshold(settle: str, own: str, other: str) -> None:
+    """A sphere dropped off-centre onto another rolls off; with its own mode's threshold
+    wide open it is declared at rest after rest_time, still on top, and the other mode's
+    threshold (so tight nothing ever rests by it) is not consulted."""
+    cfg = {"settle": settle, own: 50.0, other: 1e-9, "rest_time": 0.5, "max_time": 20.0}
+    run = _seq([6.0, 6.4], [6.0, 6.0], [1.0, 1.0], **cfg)
+    p = run.packing
+    assert run.unsettled.size == 0
+    assert run.info["settle_time"].tolist() == pytest.approx([0.5, 0.5], abs=0.11)
+    assert p.z[1] > 2.5  # caught on top of the first sphere, not rolled off to the floor
