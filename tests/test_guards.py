@@ -13,8 +13,9 @@ import warnings
 import numpy as np
 import pytest
 
+from porepack.domain import Box
+from porepack.engines.grain_index import GrainIndex
 from porepack.engines.native.spheres import deposit_sphere_sequence, record_sphere_sequence
-from porepack.engines.sphere_index import SphereIndex
 from porepack.packing import FLOOR, NONE, Packing
 from porepack.study.fit import mu_dependence
 
@@ -187,24 +188,22 @@ def test_the_start_height_of_a_replay_is_the_first_contact_and_never_below_the_f
     exactly. Dropped 1 from it, the small sphere comes first, at ``0.5 + sqrt(3.5^2 -
     1)``; across the seam the same.
 
-    Guards against: ``SphereIndex.start_height`` returning the highest sphere contact
-    even below the floor (porepack/engines/sphere_index.py:105, ``return max(r,
+    Guards against: ``GrainIndex.start_height`` (then ``SphereIndex``) returning the
+    highest sphere contact even below the floor (porepack/engines/sphere_index.py:105, ``return max(r,
     float(np.max(...)))`` -> ``return float(np.max(...))``): "assert 1.330662386291806 ==
     3.0" (the large sphere released 1.67 into the floor).
     """
-    index = SphereIndex(width=10.0, rmax=3.0)
-    index.setup_columns()
+    index = GrainIndex(domain=Box(10.0), rmax=3.0)
     index.store(0, (5.0, 5.0, 0.5), 0.5)
-    assert index.start_height(8.4, 5.0, 3.0) == 3.0
-    assert index.start_height(5.0, 8.4, 3.0) == 3.0
+    assert index.start_height((8.4, 5.0), 3.0) == 3.0
+    assert index.start_height((5.0, 8.4), 3.0) == 3.0
     contact = 0.5 + math.sqrt(3.5**2 - 1.0)
-    assert index.start_height(6.0, 5.0, 3.0) == pytest.approx(contact, abs=1e-12)
-    assert index.start_height(1.0, 1.0, 1.0) == 1.0  # nothing within reach: the floor
-    seam = SphereIndex(width=10.0, rmax=3.0)
-    seam.setup_columns()
+    assert index.start_height((6.0, 5.0), 3.0) == pytest.approx(contact, abs=1e-12)
+    assert index.start_height((1.0, 1.0), 1.0) == 1.0  # nothing within reach: the floor
+    seam = GrainIndex(domain=Box(10.0), rmax=3.0)
     seam.store(0, (0.2, 5.0, 0.5), 0.5)
-    assert seam.start_height(9.2, 5.0, 3.0) == pytest.approx(contact, abs=1e-12)
-    assert seam.start_height(6.8, 5.0, 3.0) == 3.0  # 3.4 away across the seam
+    assert seam.start_height((9.2, 5.0), 3.0) == pytest.approx(contact, abs=1e-12)
+    assert seam.start_height((6.8, 5.0), 3.0) == 3.0  # 3.4 away across the seam
 
 
 # ------------------------------------------------ 5. Bullet: each mode's rest threshold
