@@ -189,9 +189,9 @@ def test_the_start_height_of_a_replay_is_the_first_contact_and_never_below_the_f
     1)``; across the seam the same.
 
     Guards against: ``GrainIndex.start_height`` (then ``SphereIndex``) returning the
-    highest sphere contact even below the floor (porepack/engines/sphere_index.py:105, ``return max(r,
-    float(np.max(...)))`` -> ``return float(np.max(...))``): "assert 1.330662386291806 ==
-    3.0" (the large sphere released 1.67 into the floor).
+    highest sphere contact even below the floor (porepack/engines/sphere_index.py:105,
+    ``return max(r, float(np.max(...)))`` -> ``return float(np.max(...))``):
+    "assert 1.330662386291806 == 3.0" (the large sphere released 1.67 into the floor).
     """
     index = GrainIndex(domain=Box(10.0), rmax=3.0)
     index.store(0, (5.0, 5.0, 0.5), 0.5)
