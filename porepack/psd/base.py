@@ -42,6 +42,7 @@ __all__ = [
     "MeanSigmaLaw",
     "check_weight_exponent",
     "libm_map",
+    "mass_ppf_by_quadrature",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -271,6 +272,49 @@ def phi(z: FloatArray) -> FloatArray:
     return INV_SQRT_2PI * np.exp(-0.5 * z * z)
 
 
+def mass_fraction(q: object) -> float:
+    """``q`` as a fraction in [0, 1] (of the mass), or raise :class:`InputError`."""
+    x = real_parameter("q", q)
+    if not 0.0 <= x <= 1.0:
+        raise InputError(f"q must lie in [0, 1] (got q={fmt(x)}); pass a fraction of the mass")
+    return x
+
+
+def mass_ppf_by_quadrature(psd: PSD, q: float, dim: int) -> float:
+    """Radius below which a fraction ``q`` of the mass lies, by quadrature of the density.
+
+    The mass of a grain of radius ``r`` is taken as ``r**dim`` (2: disks, 3: spheres), so
+    the mass distribution is ``r**dim pdf(r)``, normalised. Its CDF is integrated by
+    :func:`scipy.integrate.quad` (in units of ``rmax``, so that ``r**dim`` cannot overflow)
+    and inverted by Brent's method to about 1e-15 of ``rmax``. For laws without a closed
+    form; a point mass (``rmin == rmax``) gives ``rmin``.
+
+    Examples
+    --------
+    >>> from porepack.psd import TruncatedNormalPSD
+    >>> psd = TruncatedNormalPSD(20.0, 4.0)
+    >>> mass_ppf_by_quadrature(psd, 0.5, 3) > psd.ppf(0.5)  # mass sits in the large grains
+    True
+    """
+    from scipy import integrate, optimize  # deferred: keeps `import porepack` light
+
+    lo, hi = float(psd.rmin), float(psd.rmax)
+    if not lo < hi or q <= 0.0:
+        return lo
+    if q >= 1.0:
+        return hi
+
+    def density(r: float) -> float:
+        return float((r / hi) ** dim * psd.pdf(r))
+
+    total = float(integrate.quad(density, lo, hi, **QUAD_OPTS)[0])
+
+    def excess(r: float) -> float:
+        return float(integrate.quad(density, lo, r, **QUAD_OPTS)[0]) / total - q
+
+    return float(optimize.brentq(excess, lo, hi, xtol=1e-15 * hi, rtol=1e-15))
+
+
 # --------------------------------------------------------------------------- base classes
 
 
@@ -286,6 +330,7 @@ class LawBase(abc.ABC):
 
     _law: ClassVar[str] = ""
     _record_fields: ClassVar[tuple[str, ...]] = ()
+    weight_exponent: int
 
     def __getstate__(self) -> dict[str, Any]:
         # Pickle the dataclass fields only; cached derived values are rebuilt on demand.
@@ -396,6 +441,34 @@ class LawBase(abc.ABC):
         out = self.ppf(rng.random(n))
         assert isinstance(out, np.ndarray)
         return out
+
+    # -- mass -----------------------------------------------------------------------------
+
+    def mass_ppf(self, q: float, dim: int | None = None) -> float:
+        """Radius below which a fraction ``q`` of the grains' mass lies.
+
+        The mass of a grain of radius ``r`` is ``r**dim`` (times a constant): ``dim`` is 2
+        for disks, 3 for spheres, the PSD's ``weight_exponent`` by default, and then the
+        mass distribution is the law's underlying sieve distribution. ``2 * mass_ppf(q)``
+        is the sieve diameter that a fraction ``q`` of the mass passes.
+
+        Raises
+        ------
+        porepack.errors.InputError
+            If ``q`` is not in [0, 1] or ``dim`` is not 2 or 3.
+        """
+        fraction = mass_fraction(q)
+        power = check_weight_exponent(self.weight_exponent if dim is None else dim)
+        if self.rmin == self.rmax or fraction == 0.0:
+            return float(self.rmin)
+        if fraction == 1.0:
+            return float(self.rmax)
+        return self._mass_ppf(fraction, power)
+
+    def _mass_ppf(self, q: float, dim: int) -> float:
+        """``mass_ppf`` for ``0 < q < 1`` and a non-degenerate law: by quadrature here; a
+        law with a closed form overrides it."""
+        return mass_ppf_by_quadrature(self, q, dim)  # type: ignore[arg-type]  # a LawBase is a PSD
 
 
 @dataclasses.dataclass(frozen=True)

@@ -2,6 +2,11 @@
 
 Its inverse CDF is closed form (a lognormal times a power of ``r`` is a lognormal), so it
 needs no numerical inversion.
+
+The *phi-normal* law of sedimentology (the mass distribution normal in Krumbein phi,
+``phi = -log2(d / 1 mm)``) is this law in other parameters: ``log d`` normal is ``phi``
+normal, with phi sorting ``s_ln / ln 2`` and median diameter ``2 exp(m)``.
+:meth:`WeightedLognormalPSD.from_phi` builds it from the median and the sorting.
 """
 
 from __future__ import annotations
@@ -10,7 +15,7 @@ import dataclasses
 import math
 import sys
 from functools import cached_property
-from typing import ClassVar
+from typing import Any, ClassVar, Final
 
 import numpy as np
 
@@ -21,14 +26,18 @@ from porepack.psd.base import (
     QUAD_OPTS,
     FloatArray,
     MeanSigmaLaw,
+    check_weight_exponent,
     fmt,
     libm_map,
     phi,
+    real_parameter,
 )
 
-__all__ = ["WeightedLognormalPSD"]
+__all__ = ["MAX_TRUNCATION", "WeightedLognormalPSD"]
 
 _LOG_FLOAT_MAX = math.log(sys.float_info.max)
+#: Largest truncation accepted, in units of s_ln: the normal's mass beyond 8 sd is 1.2e-15.
+MAX_TRUNCATION: Final[float] = 8.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,6 +56,7 @@ class WeightedLognormalPSD(MeanSigmaLaw):
     lognormal, so the number law is ``log r ~ N(m - k s_ln**2, s_ln)`` truncated to the same
     interval, and ``pdf``, ``cdf``,
     ``ppf``, ``mean`` are closed form (``var`` by quadrature, to avoid cancellation).
+    The truncation ``+-T s_ln`` is an option (``truncation``, ``T = 2`` by default).
 
     Parameters
     ----------
@@ -56,6 +66,10 @@ class WeightedLognormalPSD(MeanSigmaLaw):
         Its standard deviation, >= 0. ``sigma = 0`` makes every radius equal to ``mu``.
     weight_exponent : int, keyword-only
         ``k`` of the weight ``1/r**k``: 2 (disks, the default) or 3 (spheres).
+    truncation : float, keyword-only
+        ``T`` of the support ``m +- T s_ln`` in ``log r``, with ``0 < T <= 8``; 2 by
+        default (recorded by :meth:`to_dict` only when it is not 2, so older records
+        read unchanged).
 
     Raises
     ------
@@ -86,15 +100,93 @@ class WeightedLognormalPSD(MeanSigmaLaw):
     array([20., 20.])
     """
 
+    truncation: float = dataclasses.field(default=HALF_WIDTH, kw_only=True)
     _law: ClassVar[str] = "lognormal"
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not self.m + HALF_WIDTH * self.s_ln < _LOG_FLOAT_MAX:
+        t = real_parameter("truncation", self.truncation)
+        if not 0.0 < t <= MAX_TRUNCATION:
             raise InputError(
-                f"the largest radius exp(m + 2 s_ln) must be finite (got mu={fmt(self.mu)}, "
-                f"sigma={fmt(self.sigma)}); pass a smaller sigma/mu"
+                f"truncation must satisfy 0 < truncation <= {fmt(MAX_TRUNCATION)} (got "
+                f"{fmt(t)}); it is the half-width of the support in units of s_ln (2 by "
+                "default)"
             )
+        object.__setattr__(self, "truncation", t)
+        if not self.m + t * self.s_ln < _LOG_FLOAT_MAX:
+            raise InputError(
+                f"the largest radius exp(m + {fmt(t)} s_ln) must be finite (got "
+                f"mu={fmt(self.mu)}, sigma={fmt(self.sigma)}); pass a smaller sigma/mu"
+            )
+
+    @classmethod
+    def from_phi(
+        cls,
+        d50: float | None,
+        sorting: float | None,
+        *,
+        truncation: float = HALF_WIDTH,
+        weight_exponent: int = 2,
+    ) -> WeightedLognormalPSD:
+        """The phi-normal law: the mass distribution normal in Krumbein phi.
+
+        ``phi = -log2(d / 1 mm)`` normal with standard deviation ``sorting`` (phi units) is
+        ``log d`` normal with ``s_ln = sorting ln 2``; the median of the mass is ``d50``
+        (a diameter). This is the lognormal law with ``m = log(d50 / 2)`` and that
+        ``s_ln``, i.e. ``mu = exp(m + s_ln**2 / 2)``, ``sigma = mu sqrt(exp(s_ln**2) - 1)``
+        (the record is the lognormal's). Radii are in the length unit of ``d50``.
+
+        Parameters
+        ----------
+        d50 : float
+            Mass-median diameter ``d50`` (> 0), in the length unit of the radii.
+        sorting : float
+            Standard deviation of phi of the mass distribution before truncation, >= 0.
+            Folk & Ward's graphic sorting of the truncated law is smaller (0.9125 of it at
+            ``truncation=2``, 0.996 untruncated): :func:`porepack.psd.describe` gives it.
+        truncation : float, keyword-only
+            Half-width of the support in units of the sorting (``+-2`` by default).
+        weight_exponent : int, keyword-only
+            2 (disks, the default) or 3 (spheres).
+
+        Examples
+        --------
+        >>> from porepack.psd import WeightedLognormalPSD
+        >>> psd = WeightedLognormalPSD.from_phi(0.25, 1.0, weight_exponent=3)
+        >>> round(2 * psd.mass_ppf(0.5), 12), round(psd.phi_sorting, 12)
+        (0.25, 1.0)
+        >>> round(psd.rmax / psd.rmin, 12)  # 2**(2 * 2 * sorting)
+        16.0
+        """
+        median = real_parameter("d50", d50)
+        spread = real_parameter("sorting", sorting)
+        if not median > 0.0:
+            raise InputError(
+                f"d50 must be > 0 (got d50={fmt(median)}); pass the mass-median diameter"
+            )
+        if spread < 0.0:
+            raise InputError(
+                f"sorting must be >= 0 (got sorting={fmt(spread)}); pass the phi sorting (0 "
+                "gives equal grains)"
+            )
+        s_ln = spread * math.log(2.0)
+        check_weight_exponent(weight_exponent)
+        mu = 0.5 * median * math.exp(0.5 * s_ln * s_ln)
+        if not math.isfinite(mu):
+            raise InputError(
+                f"the mean radius of d50={fmt(median)} and sorting={fmt(spread)} overflows; "
+                "pass a smaller d50 or sorting"
+            )
+        sigma = mu * math.sqrt(math.expm1(s_ln * s_ln))
+        return cls(mu, sigma, weight_exponent=weight_exponent, truncation=truncation)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record: ``law``, ``mu``, ``sigma``, ``weight_exponent`` and, when it is not
+        2, ``truncation``."""
+        record = super().to_dict()
+        if self.truncation != HALF_WIDTH:
+            record["truncation"] = self.truncation
+        return record
 
     # -- parameters in log space ----------------------------------------------------------
 
@@ -109,6 +201,11 @@ class WeightedLognormalPSD(MeanSigmaLaw):
         """Mean of ``log r`` of the underlying area distribution: ``log(mu) - s_ln**2/2``."""
         return math.log(self.mu) - 0.5 * self.s_ln**2
 
+    @property
+    def phi_sorting(self) -> float:
+        """Standard deviation of Krumbein phi of the mass before truncation, ``s_ln / ln 2``."""
+        return self.s_ln / math.log(2.0)
+
     @cached_property
     def _log_law(self) -> tuple[float, float, float, float, float, float]:
         """``(m', s_ln, za, zb, Q(za), Q(za) - Q(zb))`` of the number law in log space.
@@ -119,7 +216,7 @@ class WeightedLognormalPSD(MeanSigmaLaw):
         from scipy import special  # deferred: keeps `import porepack` light
 
         s_ln, k = self.s_ln, self.weight_exponent
-        za, zb = k * s_ln - HALF_WIDTH, k * s_ln + HALF_WIDTH
+        za, zb = k * s_ln - self.truncation, k * s_ln + self.truncation
         qa, qb = float(special.ndtr(-za)), float(special.ndtr(-zb))
         return self.m - k * s_ln * s_ln, s_ln, za, zb, qa, qa - qb
 
@@ -127,17 +224,17 @@ class WeightedLognormalPSD(MeanSigmaLaw):
 
     @property
     def rmin(self) -> float:
-        """Smallest radius, ``exp(m - 2 s_ln)`` (``mu`` when ``sigma = 0``)."""
+        """Smallest radius, ``exp(m - T s_ln)`` (``mu`` when ``sigma = 0``)."""
         if self.sigma == 0.0:
             return self.mu
-        return math.exp(self.m - HALF_WIDTH * self.s_ln)
+        return math.exp(self.m - self.truncation * self.s_ln)
 
     @property
     def rmax(self) -> float:
-        """Largest radius, ``exp(m + 2 s_ln)`` (``mu`` when ``sigma = 0``)."""
+        """Largest radius, ``exp(m + T s_ln)`` (``mu`` when ``sigma = 0``)."""
         if self.sigma == 0.0:
             return self.mu
-        return math.exp(self.m + HALF_WIDTH * self.s_ln)
+        return math.exp(self.m + self.truncation * self.s_ln)
 
     # -- MeanSigmaLaw hooks ----------------------------------------------------------------
 
@@ -162,6 +259,22 @@ class WeightedLognormalPSD(MeanSigmaLaw):
         z = -special.ndtri(qa - u * mass)
         np.clip(z, za, zb, out=z)
         return libm_map(math.exp, m1 + s_ln * z)
+
+    def _mass_ppf(self, q: float, dim: int) -> float:
+        """Closed form: the mass ``r**dim`` times the number law is again a lognormal.
+
+        ``log r ~ N(m + (dim - k) s_ln**2, s_ln)`` on the same interval; for ``dim = k``
+        it is the underlying sieve law, ``log r = m + s_ln z`` with ``z`` the standard
+        normal truncated to ``[-T, T]``.
+        """
+        from scipy import special
+
+        s_ln, t = self.s_ln, self.truncation
+        shift = (dim - self.weight_exponent) * s_ln
+        za, zb = -t - shift, t - shift
+        qa, qb = float(special.ndtr(-za)), float(special.ndtr(-zb))
+        z = min(max(-float(special.ndtri(qa - q * (qa - qb))), za), zb)
+        return math.exp(self.m + s_ln * (shift + z))
 
     # -- moments --------------------------------------------------------------------------
 

@@ -365,6 +365,12 @@ class WeightedNormalPSD(_NormalFamilyPSD):
         y = pinv_generator(self._ratio, self.weight_exponent).ppf(u)
         return self.mu * libm_map(math.exp, y)
 
+    def _mass_ppf(self, q: float, dim: int) -> float:
+        """The underlying sieve law, the truncated normal, in closed form when ``dim = k``."""
+        if dim != self.weight_exponent:
+            return super()._mass_ppf(q, dim)
+        return float(TruncatedNormalPSD(self.mu, self.sigma).ppf(q))
+
 
 @dataclasses.dataclass(frozen=True)
 class TruncatedNormalPSD(_NormalFamilyPSD):
