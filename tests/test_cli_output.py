@@ -57,6 +57,7 @@ COMMANDS: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         "figures",
     ),
     "stress": (lambda t: ["stress", "--streams", "2", "--disks", "40"], "disks"),
+    "psd": (lambda t: ["psd", "describe", "--mu", "1", "--sigma", "0.2"], "sorting"),
     "export": (
         lambda t: ["export", str(pack(t)), "--to", "npz", "--out", str(t / "p.npz")],
         "disks",

@@ -30,6 +30,7 @@ from porepack.cli.common import (
     add_common_options,
 )
 from porepack.cli.export import add_export
+from porepack.cli.psd import add_psd
 from porepack.cli.simulate import add_simulate
 from porepack.cli.stress import add_stress
 from porepack.cli.study import add_fit, add_plot, add_sweep
@@ -53,6 +54,7 @@ SUBCOMMANDS: tuple[Callable[[argparse._SubParsersAction[Parser]], None], ...] = 
     add_export,
     add_animate,
     add_analyze,
+    add_psd,
 )
 
 
