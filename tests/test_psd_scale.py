@@ -4,6 +4,7 @@ power-of-two scaling in the native kernels, on which the scaled units rely."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -12,7 +13,7 @@ from porepack.domain import Box, Strip
 from porepack.engines.native.deposit import deposit_sequence
 from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import InputError
-from porepack.psd import make_psd
+from porepack.psd import SievePSD, describe, make_psd
 from porepack.psd.scale import SAFE_EXPONENT, length_exponent
 from porepack.stream import ParticleStream
 
@@ -72,3 +73,46 @@ def test_power_of_two_scaling_is_exact_in_the_kernels(dim):
     reference = _deposit(parts, dim, width, 0)
     for e in (-100, -1, 1, 37, 100):
         assert np.array_equal(_deposit(parts, dim, width, e), reference), e
+
+
+# ------------------------------------------------------------ the laws at the extremes
+
+
+@pytest.mark.parametrize("e", [-1000, -900, -200, 200, 900, 1000])
+@pytest.mark.parametrize("k", [2, 3])
+def test_laws_scale_with_a_power_of_two(e, k):
+    """Radii of a law whose parameters are times 2**e are its radii times 2**e: exactly for
+    the normal laws and for a sieve table of disks, to rounding otherwise; no warning."""
+    u = np.random.default_rng(0).random(20_000)
+    openings = (0.25, 0.5, 1.0, 2.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for law in ("weighted-normal", "truncated-normal", "lognormal"):
+            ref = make_psd(law, 20.0, 4.0, weight_exponent=k)
+            big = make_psd(law, math.ldexp(20.0, e), math.ldexp(4.0, e), weight_exponent=k)
+            got = np.ldexp(big.ppf(u), -e)
+            if law == "lognormal":
+                np.testing.assert_allclose(got, ref.ppf(u), rtol=2e-13, atol=0)
+            else:
+                assert np.array_equal(got, ref.ppf(u)), law
+        ref = SievePSD(openings, (0.2, 0.5, 0.3), weight_exponent=k)
+        big = SievePSD(
+            tuple(math.ldexp(v, e) for v in openings), (0.2, 0.5, 0.3), weight_exponent=k
+        )
+        got = np.ldexp(big.ppf(u), -e)
+        if k == 2:
+            assert np.array_equal(got, ref.ppf(u))
+        else:
+            np.testing.assert_allclose(got, ref.ppf(u), rtol=1e-14, atol=0)
+        assert math.ldexp(big.mu, -e) == pytest.approx(ref.mu, rel=1e-15)
+        assert math.ldexp(big.sigma, -e) == pytest.approx(ref.sigma, rel=1e-14)
+        assert math.ldexp(big.mean(), -e) == pytest.approx(ref.mean(), rel=1e-14)
+        r = ref.ppf(u[:50])
+        np.testing.assert_allclose(big.cdf(np.ldexp(r, e)), ref.cdf(r), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(
+            np.ldexp(big.pdf(np.ldexp(r, e)), e), ref.pdf(r), rtol=1e-14, atol=0
+        )
+        stats, scaled = describe(ref, k), describe(big, k)
+    assert scaled["phi50"] == pytest.approx(stats["phi50"] - e, abs=1e-9)
+    for key in ("sorting", "skewness", "kurtosis", "trask_so", "cu"):
+        assert scaled[key] == pytest.approx(stats[key], rel=1e-12, abs=1e-12), key

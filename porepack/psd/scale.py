@@ -33,13 +33,28 @@ from typing import Final
 from porepack.errors import InputError
 from porepack.psd.base import fmt
 
-__all__ = ["SAFE_EXPONENT", "length_exponent"]
+__all__ = ["SAFE_EXPONENT", "length_exponent", "unit_exponent"]
 
 #: Lengths in [2**-SAFE_EXPONENT, 2**SAFE_EXPONENT] are used as they are. The kernels were
 #: measured exact under power-of-two scaling for radii up to 2**+-400 (disks) and 2**+-200
 #: (spheres, which cube lengths) with packs 2**30 radii high; 128 leaves a margin.
 SAFE_EXPONENT: Final[int] = 128
 _LOW, _HIGH = math.ldexp(1.0, -SAFE_EXPONENT), math.ldexp(1.0, SAFE_EXPONENT)
+
+
+def unit_exponent(smallest: float, largest: float) -> int:
+    """0 when ``[smallest, largest]`` lies in ``[2**-128, 2**128]``, else the ``e`` that
+    brings ``largest`` into ``[0.5, 1)``: the units ``2**-e`` of a computation that squares
+    or cubes lengths (both > 0 and finite).
+
+    Examples
+    --------
+    >>> unit_exponent(0.125, 2.0), unit_exponent(2.0**-900, 2.0**-899)
+    (0, 898)
+    """
+    if smallest >= _LOW and largest <= _HIGH:
+        return 0
+    return -math.frexp(largest)[1]
 
 
 def length_exponent(rmin: float, rmax: float, *lengths: float) -> int:
@@ -85,7 +100,8 @@ def length_exponent(rmin: float, rmax: float, *lengths: float) -> int:
             f"the smallest radius {fmt(rmin)} is below {sys.float_info.min:.4g}, where "
             "floats lose precision; give the sizes in a smaller length unit"
         )
-    if all(_LOW <= v <= _HIGH for v in values):
+    e = unit_exponent(min(values), max(values))
+    if e == 0:
         return 0
     e = -math.frexp(rmax)[1]
     if math.ldexp(rmin, e) < _LOW:

@@ -74,6 +74,7 @@ from porepack.psd.base import (
     fmt,
     libm_map,
 )
+from porepack.psd.scale import unit_exponent
 
 __all__ = [
     "LENGTH_UNITS",
@@ -234,6 +235,28 @@ class SievePSD(LawBase):
             raise InputError(f"{name} must be finite numbers (got {arr.tolist()!r})")
         return arr
 
+    # -- scaled units -----------------------------------------------------------------------
+
+    @cached_property
+    def _exponent(self) -> int:
+        """0, or the ``e`` of :func:`porepack.psd.scale.unit_exponent` for openings beyond
+        ``2**+-128``: the class weights ``r**-k`` would over- or underflow there."""
+        return unit_exponent(self.openings[0] / 2.0, self.openings[-1] / 2.0)
+
+    @cached_property
+    def _twin(self) -> SievePSD:
+        """The same table with openings times ``2**_exponent``: it computes, this scales.
+
+        A power of two scales the formulas exactly, so the twin's radii, scaled back, are
+        the radii of the table; inside ``2**+-128`` there is no twin (no change at all).
+        """
+        return SievePSD(
+            tuple(math.ldexp(v, self._exponent) for v in self.openings),
+            self.retained,
+            unit=self.unit,
+            weight_exponent=self.weight_exponent,
+        )
+
     # -- the non-empty classes --------------------------------------------------------------
 
     @cached_property
@@ -304,22 +327,28 @@ class SievePSD(LawBase):
     @property
     def mu(self) -> float:
         """Mean radius of the sieve (area-weighted) distribution."""
+        if self._exponent:
+            return math.ldexp(self._twin.mu, -self._exponent)
         return self._area_moments[0]
 
     @property
     def sigma(self) -> float:
         """Standard deviation of the radius in the sieve (area-weighted) distribution."""
+        if self._exponent:
+            return math.ldexp(self._twin.sigma, -self._exponent)
         return math.sqrt(self._area_moments[1])
 
     @property
     def rmin(self) -> float:
         """Smallest radius: half the lower opening of the finest non-empty class."""
-        return float(self._classes[0][0])
+        m = np.asarray(self.retained)
+        return 0.5 * self.openings[int(np.argmax(m > 0.0))]
 
     @property
     def rmax(self) -> float:
         """Largest radius: half the upper opening of the coarsest non-empty class."""
-        return float(self._classes[1][-1])
+        m = np.asarray(self.retained)
+        return 0.5 * self.openings[m.size - int(np.argmax(m[::-1] > 0.0))]
 
     def summary(self) -> dict[str, Any]:
         """Summary statistics, to place the measured PSD on the porosity-sigma/mu curve.
@@ -354,7 +383,7 @@ class SievePSD(LawBase):
             keep = np.concatenate(([True], np.diff(passing) > 0.0))
             return float(np.interp(q, passing[keep], d[keep]))
 
-        mean, var = self._number_moments
+        mean, std = self.mean(), self._std()
         d10, d60 = diameter(0.1), diameter(0.6)
         sorting = self.sigma / self.mu
         return {
@@ -364,7 +393,7 @@ class SievePSD(LawBase):
             "sorting": sorting,
             "equivalent_normal_s": sorting / TRUNCATED_NORMAL_STD,
             "mean_radius": mean,
-            "std_radius": math.sqrt(var),
+            "std_radius": std,
             "d10": d10,
             "d50": diameter(0.5),
             "d60": d60,
@@ -379,6 +408,9 @@ class SievePSD(LawBase):
 
         Classes are closed on the left, ``[a_i, b_i)``; ``rmax`` belongs to the last one.
         """
+        if self._exponent:
+            e = self._exponent
+            return np.ldexp(self._twin._pdf(np.ldexp(r, e)), e)
         a, _, w, _, _ = self._classes
         k = np.clip(np.searchsorted(a, r, side="right") - 1, 0, a.size - 1)
         inside = (r >= self.rmin) & (r <= self.rmax) & (r < self._upper(k, r))
@@ -398,6 +430,8 @@ class SievePSD(LawBase):
 
     def _cdf(self, r: FloatArray) -> FloatArray:
         """Fraction of disks with radius <= ``r``, closed form."""
+        if self._exponent:
+            return self._twin._cdf(np.ldexp(r, self._exponent))
         a, b, _, p_lo, p = self._classes
         k = np.clip(np.searchsorted(a, r, side="right") - 1, 0, a.size - 1)
         ak, bk = a[k], b[k]
@@ -412,6 +446,8 @@ class SievePSD(LawBase):
         Within a class the CDF of ``1/r**k`` inverts to ``a b / (b - t (b - a))`` for
         ``k = 2`` and to ``(a**q - t (a**q - b**q))**(1/q)``, ``q = 1 - k``, in general.
         """
+        if self._exponent:
+            return np.ldexp(self._twin._ppf(u), -self._exponent)
         a, b, _, p_lo, p = self._classes
         k = np.clip(np.searchsorted(p_lo, u, side="right") - 1, 0, a.size - 1)
         ak, bk = a[k], b[k]
@@ -431,6 +467,8 @@ class SievePSD(LawBase):
         ``i``; for ``dim = k`` (the table's own weighting) it is uniform in ``r``, so the
         passing curve is linear in the diameter between two sieves.
         """
+        if self._exponent:
+            return math.ldexp(self._twin._mass_ppf(q, dim), -self._exponent)
         a, b, w, _, _ = self._classes
         power = dim - self.weight_exponent
         masses = w * _power_integral(a, b, power)
@@ -458,7 +496,15 @@ class SievePSD(LawBase):
         >>> round(SievePSD((1.0, 2.0, 4.0), (0.5, 0.5), unit="mm").mean(), 6)
         0.831777
         """
+        if self._exponent:
+            return math.ldexp(self._twin.mean(), -self._exponent)
         return self._number_moments[0]
+
+    def _std(self) -> float:
+        """Standard deviation of the radius of the grains (finite where ``var`` is not)."""
+        if self._exponent:
+            return math.ldexp(self._twin._std(), -self._exponent)
+        return math.sqrt(self._number_moments[1])
 
     def var(self) -> float:
         """Variance of the radius of the disks, closed form, without cancellation.
@@ -469,6 +515,8 @@ class SievePSD(LawBase):
         >>> round(SievePSD((1.0, 2.0, 4.0), (0.5, 0.5), unit="mm").var(), 6)
         0.108148
         """
+        if self._exponent:
+            return self._std() ** 2  # over- or underflows where the variance is not a float
         return self._number_moments[1]
 
 
