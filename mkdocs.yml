@@ -18,6 +18,7 @@ nav:
       - "The method, rule by rule": guide/rules.md
       - "The PSD and why 1/r²": guide/psd.md
       - Measured PSDs (sieve tables): guide/sieve.md
+      - "Sands: phi units and graphic statistics": guide/sands.md
       - The porosity window: guide/porosity.md
       - Export to PoreSpy and ParaView: guide/export.md
       - "Spheres in 3D": guide/spheres.md
@@ -38,6 +39,7 @@ nav:
       - "Spheres through MuJoCo (design)": engine3d-mujoco.md
       - "Films: paths and pores (design)": films.md
       - "Flow: permeability (design)": flow-design.md
+      - "Broad size distributions (design)": broad-psd-design.md
   - Reference:
       - Command line: reference/cli.md
       - Python API: reference/api.md

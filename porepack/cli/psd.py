@@ -125,6 +125,11 @@ def _law_of(args: argparse.Namespace) -> tuple[PSD, str, str]:
     return psd, unit, f"{law}, {shown} ({unit})"
 
 
+def _fixed(value: float) -> str:
+    """``value`` with three decimals, never ``-0.000``."""
+    return f"{round(value, 3) + 0.0:.3f}"
+
+
 def _table(stats: dict[str, Any], what: str) -> str:
     """The statistics as the text table ``psd describe`` prints."""
     unit = stats["unit"]
@@ -137,17 +142,17 @@ def _table(stats: dict[str, Any], what: str) -> str:
     ]
     for p in PHI_PERCENTILES:
         phi = stats[f"phi{p}"]
-        lines.append(f"  {p:>21}  {phi:>7.3f}   {diameter_of_phi(phi, unit):.4g}")
+        lines.append(f"  {p:>21}  {_fixed(phi):>7}   {diameter_of_phi(phi, unit):.4g}")
 
     def cls(name: str) -> str:
         return "" if stats[name] is None else stats[name]
 
-    kurtosis = "n/a" if stats["kurtosis"] is None else f"{stats['kurtosis']:.3f}"
+    kurtosis = "n/a" if stats["kurtosis"] is None else _fixed(stats["kurtosis"])
     rows = [
-        ("  graphic mean M_z", f"{stats['mean']:.3f}", "phi",
+        ("  graphic mean M_z", _fixed(stats["mean"]), "phi",
          f"{stats['mean_diameter']:.4g} {unit}, {stats['grade']}"),
-        ("  sorting sigma_I", f"{stats['sorting']:.3f}", "phi", stats["sorting_class"]),
-        ("  skewness Sk_I", f"{stats['skewness']:.3f}", "", stats["skewness_class"]),
+        ("  sorting sigma_I", _fixed(stats["sorting"]), "phi", stats["sorting_class"]),
+        ("  skewness Sk_I", _fixed(stats["skewness"]), "", stats["skewness_class"]),
         ("  kurtosis K_G", kurtosis, "", cls("kurtosis_class")),
         ("Trask sorting So", f"{stats['trask_so']:.3f}", "", "sqrt(d75 / d25)"),
         ("uniformity Cu", f"{stats['cu']:.3f}", "", "d60 / d10"),
