@@ -465,10 +465,10 @@ class LawBase(abc.ABC):
             return float(self.rmax)
         return self._mass_ppf(fraction, power)
 
-    def _mass_ppf(self, q: float, dim: int) -> float:
+    def _mass_ppf(self, q: float, power: int) -> float:
         """``mass_ppf`` for ``0 < q < 1`` and a non-degenerate law: by quadrature here; a
         law with a closed form overrides it."""
-        return mass_ppf_by_quadrature(self, q, dim)  # type: ignore[arg-type]  # a LawBase is a PSD
+        return mass_ppf_by_quadrature(self, q, power)  # type: ignore[arg-type]  # a LawBase is a PSD
 
 
 @dataclasses.dataclass(frozen=True)

@@ -260,17 +260,17 @@ class WeightedLognormalPSD(MeanSigmaLaw):
         np.clip(z, za, zb, out=z)
         return libm_map(math.exp, m1 + s_ln * z)
 
-    def _mass_ppf(self, q: float, dim: int) -> float:
-        """Closed form: the mass ``r**dim`` times the number law is again a lognormal.
+    def _mass_ppf(self, q: float, power: int) -> float:
+        """Closed form: the mass ``r**power`` times the number law is again a lognormal.
 
-        ``log r ~ N(m + (dim - k) s_ln**2, s_ln)`` on the same interval; for ``dim = k``
+        ``log r ~ N(m + (power - k) s_ln**2, s_ln)`` on the same interval; for ``power = k``
         it is the underlying sieve law, ``log r = m + s_ln z`` with ``z`` the standard
         normal truncated to ``[-T, T]``.
         """
         from scipy import special
 
         s_ln, t = self.s_ln, self.truncation
-        shift = (dim - self.weight_exponent) * s_ln
+        shift = (power - self.weight_exponent) * s_ln
         za, zb = -t - shift, t - shift
         qa, qb = float(special.ndtr(-za)), float(special.ndtr(-zb))
         z = min(max(-float(special.ndtri(qa - q * (qa - qb))), za), zb)

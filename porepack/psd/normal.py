@@ -365,10 +365,10 @@ class WeightedNormalPSD(_NormalFamilyPSD):
         y = pinv_generator(self._ratio, self.weight_exponent).ppf(u)
         return self.mu * libm_map(math.exp, y)
 
-    def _mass_ppf(self, q: float, dim: int) -> float:
+    def _mass_ppf(self, q: float, power: int) -> float:
         """The underlying sieve law, the truncated normal, in closed form when ``dim = k``."""
-        if dim != self.weight_exponent:
-            return super()._mass_ppf(q, dim)
+        if power != self.weight_exponent:
+            return super()._mass_ppf(q, power)
         return float(TruncatedNormalPSD(self.mu, self.sigma).ppf(q))
 
 

@@ -460,28 +460,28 @@ class SievePSD(LawBase):
             inverse = libm_map(lambda v: v ** (1.0 / q), power[0] - t * (power[0] - power[1]))
         return np.asarray(np.clip(inverse, ak, bk), dtype=np.float64)
 
-    def _mass_ppf(self, q: float, dim: int) -> float:
+    def _mass_ppf(self, q: float, power: int) -> float:
         """Closed form: the class from the cumulative class masses, then invert within it.
 
-        The mass density of grains of dimension ``dim`` is ``w_i r**(dim - k)`` in class
-        ``i``; for ``dim = k`` (the table's own weighting) it is uniform in ``r``, so the
+        The mass density of grains of mass ``r**power`` is ``w_i r**(power - k)`` in class
+        ``i``; for ``power = k`` (the table's own weighting) it is uniform in ``r``, so the
         passing curve is linear in the diameter between two sieves.
         """
         if self._exponent:
-            return math.ldexp(self._twin._mass_ppf(q, dim), -self._exponent)
+            return math.ldexp(self._twin._mass_ppf(q, power), -self._exponent)
         a, b, w, _, _ = self._classes
-        power = dim - self.weight_exponent
-        masses = w * _power_integral(a, b, power)
+        excess = power - self.weight_exponent
+        masses = w * _power_integral(a, b, excess)
         cumulative = np.concatenate(([0.0], np.cumsum(masses))) / masses.sum()
         i = int(np.clip(np.searchsorted(cumulative, q, side="right") - 1, 0, a.size - 1))
         lo, hi = float(a[i]), float(b[i])
         t = float(np.clip((q - cumulative[i]) / (cumulative[i + 1] - cumulative[i]), 0.0, 1.0))
-        if power == 0:
+        if excess == 0:
             inverse = lo + t * (hi - lo)
-        elif power == -1:
+        elif excess == -1:
             inverse = lo * (hi / lo) ** t
         else:
-            e = power + 1
+            e = excess + 1
             inverse = (lo**e + t * (hi**e - lo**e)) ** (1.0 / e)
         return float(min(max(inverse, lo), hi))
 
