@@ -283,3 +283,24 @@ def test_bad_phi_normal_and_truncation_input(build, message):
     with pytest.raises(InputError, match=message) as info:
         build()
     assert "\n" not in str(info.value)
+
+
+class _Protocol:
+    """A PSD that is not one of porepack's laws: only the protocol, by delegation."""
+
+    def __init__(self, law):
+        self._law = law
+
+    def __getattr__(self, name):
+        return getattr(self._law, name)
+
+
+def test_any_psd_object_is_described_by_quadrature():
+    law = WeightedNormalPSD(0.2, 0.05, weight_exponent=3)
+    other = _Protocol(law)
+    assert not hasattr(type(other), "mass_ppf")
+    for percent in (10, 50, 84):
+        assert mass_diameter(other, percent, 3) == pytest.approx(
+            mass_diameter(law, percent, 3), rel=1e-9
+        )
+    assert describe(other, 3)["sorting"] == pytest.approx(describe(law, 3)["sorting"], rel=1e-8)
