@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from porepack.engines.native.deposit import deposit_stream
+from porepack.engines.native.deposition import deposit_stream
 from porepack.engines.pymunk_replay import PymunkEngine
 from porepack.measure import porosity
 from porepack.measure.union import union_porosity

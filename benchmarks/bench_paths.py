@@ -12,7 +12,7 @@ timed three ways on the same particles, interleaved, best of ``--repeat``:
 Kernel times are CPU times of this process (``time.process_time``; the kernels run on
 one thread), which other jobs on the machine disturb far less than wall-clock times;
 compilation is excluded (a warm-up call compiles each kernel first). Then the whole
-deposition with and without recording (`deposit_stream` against `record_stream`, which
+deposition with and without recording (`deposit_stream` against `trace_stream`, which
 also builds the `Paths`), and the rendering: the frames of the default film of a
 10^4-disk pack (200 grains/s, 25 fps, 640 px wide) without and with MP4 encoding.
 
@@ -40,8 +40,11 @@ import numpy as np
 
 import porepack
 from porepack.domain import Box, Strip
-from porepack.engines.native import kernel, sphere_kernel, spheres
-from porepack.engines.native.deposit import _State, deposit_stream, record_stream
+from porepack.engines.native import disk_kernel as kernel
+from porepack.engines.native import sphere_kernel
+from porepack.engines.native.codes import STATUS_GRID
+from porepack.engines.native.deposition import deposit_stream, trace_stream
+from porepack.engines.native.dimensions import SPLIT, DiskState, SphereGrid, SphereState
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.bench import machine
@@ -74,8 +77,8 @@ def disk_seconds(
     """Seconds of one kernel pass over ``x, r, t`` on an empty periodic strip."""
     n = x.size
     ncols = int(width // (2.0 * rmax))
-    state = _State.empty(n, ncols, 64)
-    rec = kernel.no_record() if mode != "on" else np.empty((8 * n, kernel.REC_COLUMNS))
+    state = DiskState.empty(n, ncols, 64)
+    rec = kernel.no_path_rows() if mode != "on" else np.empty((8 * n, kernel.PATH_COLUMNS))
     start = time.process_time()
     count = taken = 0
     while taken < n:
@@ -89,7 +92,7 @@ def disk_seconds(
         else:
             count, status, consumed, rows, _ = module.deposit_chunk(*common, rec, 0)
         taken += consumed
-        if status == kernel.STATUS_GRID:
+        if status == STATUS_GRID:
             state.grow_rows(rows)
     seconds = time.process_time() - start
     assert count == n
@@ -101,12 +104,12 @@ def sphere_seconds(
     width: float, rmax: float, mode: str,
 ) -> float:  # fmt: skip
     """Seconds of one sphere kernel pass on an empty box (two size classes, as
-    `porepack.engines.native.spheres` sets them up)."""
+    `porepack.engines.native.dimensions` sets them up)."""
     n = xs.size
-    small = spheres._Grid.empty(width, 2.0 * spheres.SPLIT * rmax, spheres.SPLIT * rmax, 64)
-    large = spheres._Grid.empty(width, 2.0 * rmax, rmax, 64)
-    state = spheres._State.empty(n, small, large)
-    rec = sphere_kernel.no_record() if mode != "on" else np.empty((12 * n, 22))
+    small = SphereGrid.empty(width, 2.0 * SPLIT * rmax, SPLIT * rmax, 64)
+    large = SphereGrid.empty(width, 2.0 * rmax, rmax, 64)
+    state = SphereState.empty(n, small, large)
+    rec = sphere_kernel.no_path_rows() if mode != "on" else np.empty((12 * n, 22))
     start = time.process_time()
     count = taken = 0
     while taken < n:
@@ -114,14 +117,14 @@ def sphere_seconds(
         common = (
             xs[taken:], ys[taken:], rs[taken:], ths[taken:], state.pos, state.support,
             state.events, state.link, g0.head, g0.coltop, g1.head, g1.coltop, count, width,
-            g0.cw, g0.rmax, g1.cw, g1.rmax, np.inf, n + 1,
+            g0.cell_width, g0.rmax, g1.cell_width, g1.rmax, np.inf, n + 1,
         )  # fmt: skip
         if mode == "baseline":
             count, status, consumed, need = module.deposit_spheres_chunk(*common)
         else:
             count, status, consumed, need, _ = module.deposit_spheres_chunk(*common, rec, 0)
         taken += consumed
-        if status == sphere_kernel.STATUS_GRID:
+        if status == STATUS_GRID:
             (g1 if rs[taken] > g0.rmax else g0).grow(need)
     seconds = time.process_time() - start
     assert count == n
@@ -187,13 +190,13 @@ def main() -> None:
 
     stream = ParticleStream(seed=1, psd=psd, domain=Strip(4000.0))
     deposit_stream(stream, height=20000.0)
-    record_stream(stream, height=20000.0)
+    trace_stream(stream, height=20000.0)
     whole = best_of(
         max(1, args.repeat // 2),
         {"deposit_stream": lambda: _timed(lambda: deposit_stream(stream, height=20000.0)),
-         "record_stream": lambda: _timed(lambda: record_stream(stream, height=20000.0))},
+         "trace_stream": lambda: _timed(lambda: trace_stream(stream, height=20000.0))},
     )  # fmt: skip
-    pack, paths = record_stream(stream, height=20000.0)
+    pack, paths = trace_stream(stream, height=20000.0)
     film = film_seconds(args.film_disks)
 
     results.update(disks=disks, spheres=sph, whole=whole, whole_grains=pack.n, film=film)
@@ -216,8 +219,8 @@ def main() -> None:
     print()
     print(
         f"whole deposition, {pack.n:,} disks (mu 30, sigma 6, 4000 x 20000): deposit_stream "
-        f"{whole['deposit_stream']:.3f} s, record_stream {whole['record_stream']:.3f} s "
-        f"({100 * (whole['record_stream'] / whole['deposit_stream'] - 1):+.0f}%), "
+        f"{whole['deposit_stream']:.3f} s, trace_stream {whole['trace_stream']:.3f} s "
+        f"({100 * (whole['trace_stream'] / whole['deposit_stream'] - 1):+.0f}%), "
         f"{paths.kind.size:,} segments"
     )
     print(
@@ -244,7 +247,7 @@ def film_seconds(n: int) -> dict[str, object]:
     psd = make_psd("weighted-normal", 30.0, 6.0)
     width = 6000.0  # a pack about as tall as wide
     stream = ParticleStream(seed=1, psd=psd, domain=Strip(width))
-    pack, paths = record_stream(stream, height=1e9, max_grains=n)
+    pack, paths = trace_stream(stream, height=1e9, max_grains=n)
     window = default_window(pack)
     settings = FilmSettings()
     start = time.perf_counter()

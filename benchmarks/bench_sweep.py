@@ -51,7 +51,7 @@ from porepack.study.bench import paper_sweep_seconds, simulate_seconds
 _SCENES = """
 import time
 from porepack.cli.study import _warm_up
-from porepack.engines.native.deposit import deposit_sequence
+from porepack.engines.native.deposition import deposit_sequence
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.sweep import PAPER, run_scene
@@ -80,7 +80,7 @@ print("kernel", time.process_time() - start)
 _SCENES_3D = """
 import time
 from porepack.cli.study import _warm_up
-from porepack.engines.native.deposit import deposit_stream
+from porepack.engines.native.deposition import deposit_stream
 from porepack.measure import default_window, porosity
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream

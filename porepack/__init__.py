@@ -10,7 +10,7 @@ do no I/O and draw nothing; the layering is checked by import-linter.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from porepack.engines.native.deposit import (
+from porepack.engines.native.deposition import (
     deposit_sequence,
     deposit_sphere_sequence,
     deposit_stream,

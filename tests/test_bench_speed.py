@@ -11,10 +11,10 @@ from porepack.viz.bench import plot_result
 #: (the scalar ones inline; the grid grows outside the kernel) and the envelope of the
 #: default window.
 _COMPILED = {
-    "porepack.engines.native.kernel._column",
-    "porepack.engines.native.kernel.fall",
-    "porepack.engines.native.kernel.roll",
-    "porepack.engines.native.kernel.deposit_chunk",
+    "porepack.engines.native.disk_kernel._column",
+    "porepack.engines.native.disk_kernel.fall",
+    "porepack.engines.native.disk_kernel.roll",
+    "porepack.engines.native.disk_kernel.deposit_chunk",
     "porepack.measure.exact._upper_envelope",
 }
 

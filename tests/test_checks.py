@@ -74,7 +74,7 @@ def test_the_study_configs_use_the_shared_checks() -> None:
     ],
 )
 def test_both_engines_refuse_a_bad_sequence_with_one_message(x, r, message: str) -> None:
-    from porepack.engines.native.deposit import deposit_sequence
+    from porepack.engines.native.deposition import deposit_sequence
 
     with pytest.raises(InputError, match=re.escape(message)):
         deposit_sequence(np.array(x), np.array(r), width=20.0, height=5.0)

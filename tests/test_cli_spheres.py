@@ -12,7 +12,7 @@ import pytest
 
 import porepack
 from porepack.cli import app as cli
-from porepack.engines.native.spheres import deposit_sphere_sequence
+from porepack.engines.native.deposition import deposit_sphere_sequence
 from porepack.io import packfiles as pio
 from porepack.measure import default_window, porosity
 from porepack.packing import FLOOR, NONE

@@ -9,7 +9,7 @@ from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from porepack.engines.native.deposit import simulate
+from porepack.engines.native.deposition import simulate
 from porepack.errors import InputError
 from porepack.measure.closing import closing_order
 from porepack.packing import NONE, Packing

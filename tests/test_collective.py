@@ -17,7 +17,7 @@ pytest.importorskip("shapely")
 from porepack.cli import app as cli
 from porepack.domain import Box
 from porepack.engines.base import EngineRun
-from porepack.engines.native.deposit import deposit_sequence
+from porepack.engines.native.deposition import deposit_sequence
 from porepack.engines.pymunk_replay import PymunkConfig, PymunkEngine
 from porepack.errors import InputError
 from porepack.packing import NONE, Packing

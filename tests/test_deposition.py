@@ -89,7 +89,7 @@ def test_the_pure_python_twin_gives_the_same_pack():
 def test_the_kernel_really_is_compiled():
     from numba.core.dispatcher import Dispatcher
 
-    from porepack.engines.native import kernel as kernel
+    from porepack.engines.native import disk_kernel as kernel
 
     assert isinstance(kernel.deposit_chunk, Dispatcher)  # not the plain-Python twin
     # a deposition compiles the kernel (or loads it from numba's cache), whatever ran before

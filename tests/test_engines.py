@@ -11,7 +11,7 @@ import pytest
 
 from porepack.domain import Strip
 from porepack.engines import ENGINES, Engine, EngineRun, NativeEngine, engine_names, get_engine
-from porepack.engines.native.deposit import deposit_sequence, deposit_stream
+from porepack.engines.native.deposition import deposit_sequence, deposit_stream
 from porepack.errors import InputError
 from porepack.optional import require
 from porepack.psd import WeightedNormalPSD

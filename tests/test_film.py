@@ -14,7 +14,7 @@ import pytest
 
 from porepack.cli import app as cli
 from porepack.domain import Strip
-from porepack.engines.native.deposit import record_sequence, record_stream
+from porepack.engines.native.deposition import trace_sequence, trace_stream
 from porepack.errors import InputError
 from porepack.io.film import check_film_path, write_film
 from porepack.io.packfiles import read_packing
@@ -67,7 +67,7 @@ def test_a_short_film_has_its_frames_grains_in_flight_then_at_rest():
     """Three disks: 0 and 1 on the floor, 2 lands on 0 and rolls to rest on 0 and 1; at 1
     grain per second and 4 fps, frame k shows grain floor((k + 1) / 4) in flight."""
     x = np.array([10.0, 12.0, 10.6])
-    pack, paths = record_sequence(x, np.ones(3), width=40.0, height=9.0)
+    pack, paths = trace_sequence(x, np.ones(3), width=40.0, height=9.0)
     settings = FilmSettings(speed=1.0, fps=4.0, hold=0.5, width_px=200, pores=False)
     size, count, frames = disk_film(pack, paths, settings)
     got = list(frames)
@@ -98,7 +98,7 @@ def test_a_short_film_has_its_frames_grains_in_flight_then_at_rest():
 
 def test_pores_are_shaded_only_once_closed():
     stream = ParticleStream(seed=2, psd=make_psd("weighted-normal", 1.0, 0.2), domain=Strip(14.0))
-    pack, paths = record_stream(stream, height=12.0)
+    pack, paths = trace_stream(stream, height=12.0)
     window = (5.6, 8.0)
     settings = FilmSettings(speed=pack.n / 2.0, fps=4.0, hold=0.0, width_px=280)
     got = list(disk_film(pack, paths, settings, window=window)[2])
@@ -199,7 +199,7 @@ def test_record_paths_writes_the_paths_animate_uses(tmp_path, capsys):
 def test_paths_of_another_pack_are_refused(tmp_path):
     folder = simulate_folder(tmp_path)
     pack = read_packing(folder)
-    _, short = record_sequence(np.array([3.0]), np.ones(1), width=14.0, height=9.0)
+    _, short = trace_sequence(np.array([3.0]), np.ones(1), width=14.0, height=9.0)
     write_paths(folder / PATHS_NAME, short)
     with pytest.raises(InputError, match="does not end at the grains of the pack"):
         folder_paths(folder, pack)

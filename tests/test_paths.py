@@ -12,17 +12,17 @@ import numpy as np
 import pytest
 
 from porepack.domain import Box, Strip
-from porepack.engines.native import deposit, spheres
-from porepack.engines.native.deposit import (
+from porepack.engines.native import driver
+from porepack.engines.native.deposition import (
     deposit_sequence,
     deposit_stream,
-    record_sequence,
-    record_sphere_sequence,
-    record_stream,
+    trace_sequence,
+    trace_sphere_sequence,
+    trace_stream,
 )
-from porepack.engines.native.paths import ARC, LINE, Paths, drop_heights
 from porepack.errors import InputError
 from porepack.packing import Packing
+from porepack.paths import ARC, LINE, Paths, drop_heights
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 
@@ -107,7 +107,7 @@ def check_paths(pack: Packing, paths: Paths, *, drops: np.ndarray) -> None:
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_disk_paths_on_a_periodic_strip(seed):
     stream = disk_stream(seed)
-    pack, paths = record_stream(stream, height=10.0)
+    pack, paths = trace_stream(stream, height=10.0)
     assert same_pack(pack, deposit_stream(stream, height=10.0))
     assert pack.n > 30 and np.any(paths.kind == ARC)
     x, _, _ = stream.take(0, pack.n)
@@ -117,7 +117,7 @@ def test_disk_paths_on_a_periodic_strip(seed):
 @pytest.mark.parametrize("seed", [3, 4])
 def test_disk_paths_between_walls(seed):
     stream = disk_stream(seed, "walls")
-    pack, paths = record_stream(stream, height=10.0)
+    pack, paths = trace_stream(stream, height=10.0)
     assert same_pack(pack, deposit_stream(stream, height=10.0))
     x, r, _ = stream.take(0, pack.n)
     check_paths(pack, paths, drops=np.clip(x, r, 14.0 - r)[:, None])
@@ -126,7 +126,7 @@ def test_disk_paths_between_walls(seed):
 @pytest.mark.parametrize("seed", [0, 5])
 def test_sphere_paths_in_a_periodic_box(seed):
     stream = sphere_stream(seed)
-    pack, paths = record_stream(stream, height=3.0)
+    pack, paths = trace_stream(stream, height=3.0)
     assert same_pack(pack, deposit_stream(stream, height=3.0))
     assert pack.dim == 3 and pack.n > 40 and np.any(paths.kind == ARC)
     x, y, _, _ = stream.take(0, pack.n)
@@ -136,7 +136,7 @@ def test_sphere_paths_in_a_periodic_box(seed):
 def test_a_roll_over_one_disk_is_a_fall_an_arc_and_a_fall():
     """Disk 1 lands on disk 0 at (11, 1 + sqrt 3), rolls to the floor at x = 12: the arc
     of radius 2 about (10, 1) from 60 degrees to 0."""
-    p, paths = record_sequence(np.array([10.0, 11.0]), np.ones(2), width=40, height=9)
+    p, paths = trace_sequence(np.array([10.0, 11.0]), np.ones(2), width=40, height=9)
     assert paths.kind.tolist() == [LINE, LINE, ARC]
     assert paths.offsets.tolist() == [0, 1, 3]
     assert paths.start[0].tolist() == [10.0, 2.0] and paths.end[0].tolist() == [10.0, 1.0]
@@ -154,7 +154,7 @@ def test_a_sphere_rolling_into_a_groove_and_off_it():
     """Sphere 2 lands on sphere 0, rolls into the groove with sphere 1, leaves it at the
     groove's equator and falls to the floor (the scene of the sphere event bound)."""
     x, y = np.array([10.0, 12.5, 11.55]), np.array([10.0, 10.0, 10.2])
-    p, paths = record_sphere_sequence(x, y, np.ones(3), width=20.0, height=1e9)
+    p, paths = trace_sphere_sequence(x, y, np.ones(3), width=20.0, height=1e9)
     rows = paths.segments(2)
     assert paths.kind[rows].tolist()[0] == LINE and ARC in paths.kind[rows].tolist()
     check_paths(p, paths, drops=np.column_stack([x, y]))
@@ -162,21 +162,21 @@ def test_a_sphere_rolling_into_a_groove_and_off_it():
 
 def test_a_full_record_buffer_grows_and_the_paths_are_the_same(monkeypatch):
     stream = disk_stream(7)
-    want_pack, want = record_stream(stream, height=5.0)
-    monkeypatch.setattr(deposit, "RECORD_ROWS_PER_GRAIN", 0)  # one row at first
-    pack, got = record_stream(stream, height=5.0)
+    want_pack, want = trace_stream(stream, height=5.0)
+    monkeypatch.setattr(driver, "PATH_ROWS_PER_GRAIN", 0)  # one row at first
+    pack, got = trace_stream(stream, height=5.0)
     assert same_pack(pack, want_pack)
     for name in ("offsets", "kind", "start", "end", "centre", "radius", "t0", "t1"):
         assert np.array_equal(getattr(got, name), getattr(want, name)), name
     sphere = sphere_stream(1)
-    want_pack, want = record_stream(sphere, height=2.0)
-    monkeypatch.setattr(spheres, "RECORD_ROWS_PER_GRAIN", 0)
-    pack, got = record_stream(sphere, height=2.0)
+    want_pack, want = trace_stream(sphere, height=2.0)
+    monkeypatch.setattr(driver, "PATH_ROWS_PER_GRAIN", 0)
+    pack, got = trace_stream(sphere, height=2.0)
     assert same_pack(pack, want_pack) and np.array_equal(got.end, want.end)
 
 
 def test_paths_round_trip_through_arrays_and_refuse_a_bad_field():
-    _, paths = record_sequence(np.array([10.0, 11.0, 10.4]), np.ones(3), width=40, height=9)
+    _, paths = trace_sequence(np.array([10.0, 11.0, 10.4]), np.ones(3), width=40, height=9)
     back = Paths.from_arrays(paths.to_arrays())
     assert back.dim == 2 and back.periodic and back.width == 40.0
     assert np.array_equal(back.end, paths.end) and np.array_equal(back.t1, paths.t1)
@@ -191,5 +191,5 @@ def test_paths_round_trip_through_arrays_and_refuse_a_bad_field():
 def test_recording_off_leaves_the_plain_deposition_alone():
     x = np.array([10.0, 11.0, 10.4, 30.0])
     plain = deposit_sequence(x, np.ones(4), width=40, height=9)
-    recorded, _ = record_sequence(x, np.ones(4), width=40, height=9)
+    recorded, _ = trace_sequence(x, np.ones(4), width=40, height=9)
     assert same_pack(plain, recorded)

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from porepack import deposit_sequence, deposit_stream, simulate
 from porepack.domain import Strip
-from porepack.engines.native import kernel as kernel
+from porepack.engines.native import disk_kernel as kernel
 from porepack.engines.native.invariants import check_packing
 from porepack.errors import DepositionError
 from porepack.packing import FLOOR, NONE, WALL, Packing

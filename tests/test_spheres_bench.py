@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from porepack.cli.app import main
-from porepack.engines.native.spheres import deposit_sphere_stream
+from porepack.engines.native.deposition import deposit_stream
 from porepack.study.bench import (
     CELL_FACTORS,
     PARTS,
@@ -31,7 +31,7 @@ def test_the_timed_deposition_is_the_streams_deposition():
     stream = _sphere_stream(0.4)
     x, y, r, theta = stream.take(0, 3000)
     _, events, xyz = sphere_kernel_seconds(x, y, r, theta, SPHERE_BOX)
-    p = deposit_sphere_stream(stream, height=1e15, max_grains=3000)
+    p = deposit_stream(stream, height=1e15, max_grains=3000)
     assert np.array_equal(xyz, np.c_[p.x, p.y, p.z])
     assert np.array_equal(events, p.events)
 
@@ -85,5 +85,5 @@ def test_first_run3d_compiles_each_needed_function_once(tmp_path):
     assert row["compile_seconds"] == pytest.approx(row["cold_seconds"] - row["warm_seconds"])
     assert plot_result(res, tmp_path / "first-run3d.png").read_bytes()[:4] == b"\x89PNG"
     names = [r["function"] for r in res.tables["compile"]]
-    assert "porepack.engines.native.sphere_kernel.deposit_spheres_chunk" in names
+    assert "porepack.engines.native.sphere_kernel.chunk.deposit_spheres_chunk" in names
     assert sorted(names) == sorted(set(names)), "a function was compiled more than once"

@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from porepack import simulate
+from porepack.engines.native.deposition import deposit_sphere_sequence
 from porepack.engines.native.invariants import check_packing
-from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.packing import Packing
 
 KINDS = ("equal", "two-size", "uniform")

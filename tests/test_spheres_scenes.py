@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from porepack.engines.native import sphere_kernel as kernel
+from porepack.engines.native.deposition import deposit_sphere_sequence
 from porepack.engines.native.invariants import check_packing
-from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError
 from porepack.packing import FLOOR, NONE, Packing
 
@@ -267,7 +267,7 @@ def test_the_square_pocket_of_four_equal_spheres_holds_a_sphere_above_its_centre
 def test_a_sphere_past_the_event_bound_is_an_error_naming_it(monkeypatch):
     # the kernel reads MAX_EVENTS as a compile-time constant; its plain-Python twin reads
     # the module global at run time, so the bound is forced small on the twin
-    monkeypatch.setattr(kernel, "MAX_EVENTS", 1)
+    monkeypatch.setattr(kernel.chunk, "MAX_EVENTS", 1)
     monkeypatch.setattr(kernel, "deposit_spheres_chunk", kernel.deposit_spheres_chunk.py_func)
     # sphere 2 lands on sphere 0, rolls into the groove with sphere 1, leaves it at the
     # groove's equator and falls to the floor: two events (a fall and the roll that

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from porepack.cli.app import main
+from porepack.engines.native.deposition import deposit_sphere_sequence
 from porepack.engines.native.invariants import check_packing
-from porepack.engines.native.spheres import deposit_sphere_sequence
 from porepack.errors import DepositionError, InputError
 from porepack.packing import FLOOR, NONE, Packing
 from porepack.study.stress import (

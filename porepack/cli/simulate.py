@@ -29,8 +29,8 @@ from porepack.errors import InputError
 if TYPE_CHECKING:
     import numpy as np
 
-    from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
+    from porepack.paths import Paths
     from porepack.psd import PSD
 
 __all__ = ["add_simulate", "cmd_simulate"]
@@ -260,7 +260,7 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
 def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float, Paths | None]:
     """Deposit the pack (a progress bar on a terminal); returns it, the run time and, with
     --record-paths, the paths."""
-    from porepack.engines.native.deposit import (
+    from porepack.engines.native.deposition import (
         deposit_sequence,
         deposit_sphere_sequence,
         simulate_psd,
@@ -303,19 +303,19 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
 def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
     """Deposit the pack with every grain's path recorded."""
     from porepack.domain import Box, Strip
-    from porepack.engines.native.deposit import (
-        record_sequence,
-        record_sphere_sequence,
-        record_stream,
+    from porepack.engines.native.deposition import (
+        trace_sequence,
+        trace_sphere_sequence,
+        trace_stream,
     )
     from porepack.stream import ParticleStream
 
     if inputs.sequence is not None and args.dim == 3:
-        return record_sphere_sequence(
+        return trace_sphere_sequence(
             *inputs.sequence, width=args.width, height=args.height, max_grains=args.max_grains
         )
     if inputs.sequence is not None:
-        return record_sequence(
+        return trace_sequence(
             *inputs.sequence, width=args.width, height=args.height, boundary=args.boundary,
             max_grains=args.max_grains,
         )  # fmt: skip
@@ -328,7 +328,7 @@ def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
         def progress(n: int) -> None:
             bar.update(n - bar.n)
 
-        return record_stream(
+        return trace_stream(
             stream, height=args.height, max_grains=args.max_grains, progress=progress
         )
 

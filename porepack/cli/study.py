@@ -207,7 +207,7 @@ def _exit_without_final_collection() -> None:
 def _warm_up(dim: int = 2) -> None:
     """Load the compiled kernel and porosity functions from numba's cache once, here
     (for spheres also the top surface of the bulk window)."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
     from porepack.measure import default_window, porosity
 
     if dim == 3:

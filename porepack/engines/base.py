@@ -29,7 +29,7 @@ class EngineRun:
         Name of the engine that built the pack.
     packing : Packing
         The pack, in stream order, of the same kind
-        `porepack.engines.native.deposit.deposit_stream`
+        `porepack.engines.native.deposition.deposit_stream`
         returns. Physics engines store ``NONE`` supports (what holds a disk is measured
         as ``contacts`` instead).
     seconds : float

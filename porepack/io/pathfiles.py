@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 
 from porepack.domain import Box
-from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes
 from porepack.io.jsonfiles import read_json
 from porepack.packing import Packing
+from porepack.paths import Paths
 
 __all__ = ["PATHS_NAME", "folder_paths", "read_paths", "write_paths"]
 
@@ -72,10 +72,10 @@ def _same(a: Packing, b: Packing) -> bool:
 
 def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | None) -> Paths:
     """Deposit the pack's stream again with recording on."""
-    from porepack.engines.native.deposit import (
-        record_sequence,
-        record_sphere_sequence,
-        record_stream,
+    from porepack.engines.native.deposition import (
+        trace_sequence,
+        trace_sphere_sequence,
+        trace_stream,
     )
     from porepack.io.packfiles import JSON_NAME, read_sphere_stream_csv, read_stream_csv
     from porepack.stream import ParticleStream
@@ -84,7 +84,7 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
     if packing.psd is not None and packing.seed is not None:
         domain = Box(packing.width) if packing.dim == 3 else packing.strip
         stream = ParticleStream(seed=packing.seed, psd=packing.psd, domain=domain)
-        replayed, paths = record_stream(
+        replayed, paths = trace_stream(
             stream, height=packing.height, max_grains=max(1, packing.n), progress=progress
         )
     else:
@@ -107,12 +107,12 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
         n = max(1, packing.n)
         if packing.dim == 3:
             x, y, r, theta = read_sphere_stream_csv(source)
-            replayed, paths = record_sphere_sequence(
+            replayed, paths = trace_sphere_sequence(
                 x, y, r, theta, width=packing.width, height=packing.height, max_grains=n
             )
         else:
             x, r, tie = read_stream_csv(source)
-            replayed, paths = record_sequence(
+            replayed, paths = trace_sequence(
                 x, r, tie, width=packing.width, height=packing.height,
                 boundary=packing.boundary, max_grains=n,
             )  # fmt: skip
@@ -133,7 +133,7 @@ def folder_paths(
     """The paths of the pack of an output folder, and whether they were replayed.
 
     ``paths.npz`` when the folder has it (checked against the pack), else a replay of the
-    stream (`porepack.engines.native.deposit.record_stream`) that must give the stored
+    stream (`porepack.engines.native.deposition.trace_stream`) that must give the stored
     pack bit for bit.
     """
     where = Path(folder)

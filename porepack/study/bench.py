@@ -122,22 +122,23 @@ def kernel_seconds(
 ) -> tuple[float, np.ndarray]:
     """Seconds and per-disk events of one kernel call depositing ``x, r, t`` on an empty
     periodic strip (the compiled kernel alone: no stream, no Packing)."""
-    from porepack.engines.native import kernel as kernel
-    from porepack.engines.native.deposit import _State
+    from porepack.engines.native import disk_kernel as kernel
+    from porepack.engines.native.codes import STATUS_GRID
+    from porepack.engines.native.dimensions import DiskState
 
     n = x.size
     ncols = int(width // (2.0 * rmax))
-    state = _State.empty(n, ncols, 64)
+    state = DiskState.empty(n, ncols, 64)
     start = time.perf_counter()
     count = taken = 0
     while taken < n:  # the grid grows (rarely) between calls
         count, status, consumed, rows, _ = kernel.deposit_chunk(
             x[taken:], r[taken:], t[taken:], state.X, state.Y, state.R, state.support,
             state.events, state.link, state.head, state.coltop, count, width, True,
-            width / ncols, rmax, np.inf, n + 1, state.rec, 0,
+            width / ncols, rmax, np.inf, n + 1, state.path_rows, 0,
         )  # fmt: skip
         taken += consumed
-        if status == kernel.STATUS_GRID:
+        if status == STATUS_GRID:
             state.grow_rows(rows)
     seconds = time.perf_counter() - start
     assert count == n, f"the kernel deposited {count} of {n} disks"
@@ -148,7 +149,7 @@ def working_bytes(stream: Any, n: int) -> float:
     """Peak bytes per grain of depositing ``n`` grains of ``stream`` beyond the output
     arrays (tracemalloc, which sees numpy's allocations); disks on a strip, spheres in a
     box (the outputs then include z)."""
-    from porepack.engines.native.deposit import deposit_stream
+    from porepack.engines.native.deposition import deposit_stream
 
     tracemalloc.start()
     p = deposit_stream(stream, height=1e15, max_grains=n)
@@ -210,7 +211,7 @@ def native(size: str) -> BenchResult:
 
 def error(size: str) -> BenchResult:
     """Standard deviation of bulk porosity over seeds against the domain size."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
 
     mu = 30.0
     d = 2.0 * mu
@@ -280,7 +281,7 @@ def error(size: str) -> BenchResult:
 
 def window(size: str) -> BenchResult:
     """Mean porosity against the window's floor offset and top offset."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
 
     mu, s = 30.0, 0.2
     d = 2.0 * mu
@@ -461,7 +462,7 @@ def pareto_front(
 
 def polygon(size: str) -> BenchResult:
     """shapely union porosity against the exact porosity, by polygon resolution."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
     from porepack.measure.union import (
         DEFAULT_AREA_TOL,
         area_factor,
@@ -558,7 +559,7 @@ FIRST_RUN_ARGS: tuple[str, ...] = (
 #: how long (seconds including the functions each one calls), one "name seconds" a line.
 _COMPILE_PROBE = """
 from numba.core import event
-from porepack.engines.native.deposit import simulate
+from porepack.engines.native.deposition import simulate
 from porepack.measure import porosity
 with event.install_recorder("numba:compile") as recorder:
     porosity(simulate(mu=30.0, sigma=6.0, width=4000.0, height=600.0, seed=0))
@@ -642,7 +643,7 @@ def sphere_kernel_seconds(
     stream sampling; the input check and the output copies are a few nanoseconds a
     sphere), so the timing follows whatever grid set-up the engine uses.
     """
-    from porepack.engines.native.spheres import deposit_sphere_sequence
+    from porepack.engines.native.deposition import deposit_sphere_sequence
 
     start = time.perf_counter()
     p = deposit_sphere_sequence(x, y, r, theta, width=width, height=1e300, cell_width=cell_width)

@@ -95,7 +95,7 @@ def prefix_agreement(a: Packing, b: Packing, tol: float = PREFIX_TOL) -> tuple[i
     Examples
     --------
     >>> import numpy as np
-    >>> from porepack.engines.native.deposit import deposit_sequence
+    >>> from porepack.engines.native.deposition import deposit_sequence
     >>> a = deposit_sequence(np.array([5.0, 9.0]), np.ones(2), width=20, height=9)
     >>> prefix_agreement(a, a)
     (2, 0.0, 0.0)
@@ -212,7 +212,7 @@ def compare_seed(
     """Replay ``stream`` natively and with ``engine``; return the comparison and both runs.
 
     Both replay on the stream's domain; the native side is
-    `porepack.engines.native.deposit.deposit_stream` of the same stream.
+    `porepack.engines.native.deposition.deposit_stream` of the same stream.
     """
     native = NativeEngine().replay(stream, height=height)
     other = engine.replay(stream, height=height)

@@ -73,7 +73,7 @@ def spread_against_size(
         One row per (s, side, height): the porosity's mean and std, the window's
         thickness (in d) and size (d^2 or d^3), the particles and seconds per pack.
     """
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
 
     seeds = check_integer("seeds", seeds, low=2)
     d = 2.0 * mu

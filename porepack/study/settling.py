@@ -62,7 +62,7 @@ def displacements(run: EngineRun) -> np.ndarray:
     --------
     >>> import numpy as np
     >>> from porepack.engines.base import EngineRun
-    >>> from porepack.engines.native.deposit import deposit_sequence
+    >>> from porepack.engines.native.deposition import deposit_sequence
     >>> p = deposit_sequence(np.array([1.0, 9.0]), np.ones(2), width=20, height=9)
     >>> rest = np.column_stack((p.x, p.y)) + [[19.5, 0.0], [0.0, 0.2]]
     >>> displacements(EngineRun("demo", p, 0.0, rest_centres=rest)).round(6).tolist()

@@ -37,9 +37,12 @@ import numpy as np
 
 from porepack.checks import check_integer, check_positive, check_seed
 from porepack.domain import Box, Strip
-from porepack.engines.native.deposit import deposit_sequence, deposit_stream
+from porepack.engines.native.deposition import (
+    deposit_sequence,
+    deposit_sphere_sequence,
+    deposit_stream,
+)
 from porepack.engines.native.invariants import check_packing
-from porepack.engines.native.spheres import deposit_sphere_sequence, deposit_sphere_stream
 from porepack.errors import InputError
 from porepack.packing import Packing
 from porepack.psd import PSD, make_psd
@@ -88,7 +91,7 @@ FAMILIES_3D: tuple[str, ...] = (
 #: sigma/mu of the lognormal family (no positivity limit; the tails are truncated).
 LOGNORMAL_S: tuple[float, ...] = (0.05, 0.2, 0.5, 1.0)
 #: Largest number of fall and roll events a disk's descent may take in a stress pack.
-#: (The kernel's own hard limit, `porepack.engines.native.kernel.MAX_EVENTS`, is far
+#: (The kernel's own hard limit, `porepack.engines.native.disk_kernel.MAX_EVENTS`, is far
 #: larger; a descent
 #: above this bound is reported as a failure long before that.)
 EVENT_BOUND = 1000
@@ -205,7 +208,7 @@ class Scenario:
         """Deposit the stream."""
         if self.dim == 3:
             if self.stream is not None:
-                return deposit_sphere_stream(
+                return deposit_stream(
                     self.stream, height=self.height, max_grains=self.disks
                 )
             assert self.x is not None and self.y is not None and self.r is not None

@@ -485,7 +485,7 @@ def preset(name: str, *, dim: int = 2) -> SweepConfig:
 def run_scene(scene: Scene) -> SceneResult:
     """Deposit one scene and measure its bulk porosity (for spheres: ``y0, y1`` are the
     window's heights z0, z1 and ``disks`` counts spheres)."""
-    from porepack.engines.native.deposit import deposit_stream
+    from porepack.engines.native.deposition import deposit_stream
 
     start = time.perf_counter()
     psd = make_psd(scene.law, scene.mu, scene.sigma, weight_exponent=scene.dim)

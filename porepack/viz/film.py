@@ -17,10 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
 from porepack.measure.closing import closing_order
 from porepack.packing import Packing
+from porepack.paths import Paths
 
 __all__ = [
     "DEFAULT_SPEED",
@@ -233,7 +233,7 @@ def disk_film(
     packing : Packing
         The pack of disks.
     paths : Paths, optional
-        Its recorded paths (`porepack.engines.native.paths`); without them grains appear
+        Its recorded paths (`porepack.paths`); without them grains appear
         at their resting places.
     settings : FilmSettings
         Speed, frame rate, hold and size.

@@ -14,10 +14,10 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
 from porepack.optional import require
 from porepack.packing import Packing
+from porepack.paths import Paths
 from porepack.viz.film import FilmSettings, film_frame_count
 
 __all__ = ["TURNTABLE_SECONDS", "sphere_film"]

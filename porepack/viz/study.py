@@ -168,7 +168,7 @@ def boundary_effect(
     """The same stream with walls and with periodic boundaries, and the porosity near
     the walls: porosity in vertical slices of the bulk window against x."""
     from porepack.domain import Strip
-    from porepack.engines.native.deposit import deposit_stream
+    from porepack.engines.native.deposition import deposit_stream
     from porepack.measure.exact import column_profile
     from porepack.psd import make_psd
     from porepack.stream import ParticleStream
@@ -220,7 +220,7 @@ def porosity_profiles(
     """Porosity in horizontal slices against height for a few PSDs: floor layer, bulk,
     rough top, with each pack's default window marked (disks, or spheres with
     ``dim=3`` in the box of side ``width``)."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
 
     fig = new_figure(8.0, 6.0)
     ax = fig.add_subplot()

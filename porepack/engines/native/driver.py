@@ -1,130 +1,129 @@
-"""The chunk loop of the native drivers: a stream fed block by block to a compiled kernel.
+"""The native driver: a stream fed block by block to the kernel of its dimension.
 
-The disk driver (`porepack.engines.native.deposit`) and the sphere driver
-(`porepack.engines.native.spheres`) hand their kernel one stream block at a time, grow the
-grain arrays, the neighbour grid or the path record when the kernel asks for room, and
-stop by the kernel's status. What differs, the kernel call, how the grid grows and the
-message of a failed grain, each driver passes in.
+One loop for disks and spheres: it hands the kernel of the spec
+(`porepack.engines.native.dimensions`) one stream block at a time, grows the grain arrays,
+the neighbour grid or the path rows when the kernel asks for room, stops by the kernel's
+status (`porepack.engines.native.codes`) and builds the pack and its paths.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from types import ModuleType
-from typing import ClassVar
 
-import numpy as np
-
-from porepack.errors import DepositionError
-from porepack.packing import StopReason
+from porepack.checks import check_positive
+from porepack.domain import Box, Strip
+from porepack.engines.native import codes
+from porepack.engines.native.dimensions import (
+    Chunk,
+    GrowableState,
+    Spec,
+    read_only_copy,
+)
+from porepack.packing import Packing, StopReason
+from porepack.paths import Paths
+from porepack.psd import PSD
 from porepack.stream import BLOCK_SIZE
 
-__all__ = [
-    "CHUNK",
-    "ChunkSource",
-    "GrowableState",
-    "Progress",
-    "frozen",
-    "run_chunks",
-]
+__all__ = ["CHUNK", "PATH_ROWS_PER_GRAIN", "ChunkSource", "Progress", "Run", "run"]
+
+#: First size of the path rows, in rows per grain of the first allocation (they grow when
+#: full).
+PATH_ROWS_PER_GRAIN = 8
 
 #: Particles handed to the kernel per call: one stream block.
 CHUNK = BLOCK_SIZE
 
-ChunkSource = Callable[[int, int], tuple[np.ndarray, ...]]
+#: ``source(start, count)``: the stream's particles ``start`` to ``start + count``.
+ChunkSource = Callable[[int, int], Chunk]
 #: Called with the number of grains deposited so far after every chunk (for progress bars).
 Progress = Callable[[int], None]
-#: ``deposit(chunk, n) -> (n, status, consumed, need)``: one kernel call on a chunk, with
-#: ``n`` grains deposited before it (``need``: the grid rows or layers asked for).
-Deposit = Callable[[tuple[np.ndarray, ...], int], tuple[int, int, int, int]]
-#: ``grow_grid(chunk, consumed, need)``: make room in the grid for grain ``consumed``.
-GrowGrid = Callable[[tuple[np.ndarray, ...], int, int], None]
-#: ``failure(status, i, chunk, j)``: the error of stream particle ``i`` (``chunk`` row ``j``).
-Failure = Callable[[int, int, tuple[np.ndarray, ...], int], DepositionError]
 
 
-class GrowableState:
-    """Grain arrays that grow keeping their first rows, and a path record that grows.
+class Run:
+    """A finished deposition: its spec, state, grain count and stop reason."""
 
-    A subclass (a dataclass) names its per-grain arrays in ``ARRAYS`` (the first one's
-    length is the capacity) and has the fields ``rec`` and ``nrec``.
-    """
+    def __init__(self, spec: Spec, state: GrowableState, n: int, stop: StopReason) -> None:
+        self.spec = spec
+        self.state = state
+        self.n = n
+        self.stop = stop
 
-    ARRAYS: ClassVar[tuple[str, ...]]
-    rec: np.ndarray
-    nrec: int
+    def packing(
+        self, domain: Strip | Box, height: float, psd: PSD | None, seed: int | None
+    ) -> Packing:
+        """The pack of the deposited grains."""
+        state, n = self.state, self.n
+        columns = {name: read_only_copy(a) for name, a in self.spec.columns(state, n).items()}
+        return Packing(
+            **columns,
+            support=read_only_copy(state.support[:n]),
+            events=read_only_copy(state.events[:n]),
+            width=domain.width,
+            height=height,
+            boundary=domain.boundary,
+            psd=psd,
+            seed=seed,
+            stop=self.stop,
+        )
 
-    @property
-    def capacity(self) -> int:
-        """Rows of the grain arrays."""
-        return int(getattr(self, self.ARRAYS[0]).shape[0])
-
-    def reserve(self, n: int, capacity: int) -> None:
-        """Grow the grain arrays to ``capacity`` keeping the first ``n`` entries."""
-        if capacity <= self.capacity:
-            return
-        for name in self.ARRAYS:
-            old = getattr(self, name)
-            new = np.empty((capacity, *old.shape[1:]), dtype=old.dtype)
-            new[:n] = old[:n]
-            setattr(self, name, new)
-
-    def grow_record(self, rows: int) -> None:
-        """Give the path record at least ``rows`` rows (twice as many as now, or more)."""
-        grown = np.empty((max(2 * self.rec.shape[0], rows), self.rec.shape[1]))
-        grown[: self.nrec] = self.rec[: self.nrec]
-        self.rec = grown
-
-
-def frozen(a: np.ndarray) -> np.ndarray:
-    """A read-only copy of ``a``."""
-    out = np.array(a, copy=True)
-    out.setflags(write=False)
-    return out
+    def paths(self, packing: Packing) -> Paths:
+        """The recorded paths of ``packing`` (a run with ``paths=True``)."""
+        return self.spec.paths(self.state, packing)
 
 
-def run_chunks(
+def run(
+    spec: Spec,
     source: ChunkSource,
-    state: GrowableState,
-    kernel: ModuleType,
-    deposit: Deposit,
-    grow_grid: GrowGrid,
-    failure: Failure,
     *,
+    domain: Strip | Box,
     length: int | None,
-    limit: int,
+    rmin: float,
+    rmax: float,
+    mean_size: float,
+    height: float,
     max_grains: int,
-    progress: Progress | None,
-) -> tuple[int, StopReason]:
-    """Feed ``source`` to the kernel chunk by chunk; returns ``(n, stop reason)``.
+    cell_width: float | None,
+    progress: Progress | None = None,
+    paths: bool = False,
+) -> Run:
+    """Deposit ``source`` (``length`` particles, None: endless) on ``domain``.
 
-    ``kernel`` is the kernel module (its ``STATUS_*`` codes); the loop grows ``state``
-    (up to ``limit`` grains) and the path record when the kernel asks for room and raises
-    ``failure(...)`` on a failed grain.
+    ``rmin``, ``rmax`` and ``mean_size`` (area or volume) size the first allocation and the
+    grid; ``paths`` records every grain's path. Stops at the first grain above ``height``,
+    after ``max_grains`` grains or at the end of the source.
     """
+    if cell_width is not None:
+        cell_width = check_positive("cell_width", cell_width)
+    limit = max_grains if length is None else min(max_grains, length)
+    state = spec.new_state(
+        domain, rmin=rmin, rmax=rmax, mean_size=mean_size, height=height,
+        capacity_limit=limit, cell_width=cell_width,
+    )  # fmt: skip
+    if paths:
+        state.grow_path_rows(max(1, PATH_ROWS_PER_GRAIN * state.capacity))
     n = 0
     taken = 0
     while True:
         count = CHUNK if length is None else min(CHUNK, length - taken)
         count = min(count, max_grains - n)
         if count <= 0:
-            return n, ("stream_end" if taken == length else "max_grains")
+            return Run(spec, state, n, "stream_end" if taken == length else "max_grains")
         chunk = source(taken, count)
         if n + count > state.capacity:
             state.reserve(n, min(limit, max(2 * state.capacity, n + count)))
-        n, status, consumed, need = deposit(chunk, n)
+        n, status, consumed, need = spec.deposit(state, chunk, n, domain, height, max_grains)
         taken += consumed
-        if status == kernel.STATUS_GRID:  # rare: a grain above its grid; it goes again
-            grow_grid(chunk, consumed, need)
+        if status == codes.STATUS_GRID:  # rare: a grain above its grid; it goes again
+            spec.grow_grid(state, chunk, consumed, need)
             continue
-        if status == kernel.STATUS_PATHS:  # the path record is full; the grain goes again
-            state.grow_record(2 * state.rec.shape[0])
+        if status == codes.STATUS_PATHS:  # the path rows are full; the grain goes again
+            state.grow_path_rows(2 * state.path_rows.shape[0])
             continue
         if progress is not None:
             progress(n)
-        if status == kernel.STATUS_HEIGHT:
-            return n, "height"
-        if status == kernel.STATUS_MAX_GRAINS:
-            return n, "max_grains"
+        if status == codes.STATUS_HEIGHT:
+            return Run(spec, state, n, "height")
+        if status == codes.STATUS_MAX_GRAINS:
+            return Run(spec, state, n, "max_grains")
         if status < 0:
-            raise failure(status, taken - 1, chunk, consumed - 1)
+            raise spec.failure(status, taken - 1, chunk, consumed - 1)

@@ -6,7 +6,7 @@ import time
 from dataclasses import dataclass
 
 from porepack.engines.base import EngineRun
-from porepack.engines.native.deposit import deposit_stream
+from porepack.engines.native.deposition import deposit_stream
 from porepack.stream import ParticleStream
 
 __all__ = ["NativeEngine"]
@@ -14,7 +14,7 @@ __all__ = ["NativeEngine"]
 
 @dataclass(frozen=True)
 class NativeEngine:
-    """The geometric fall-and-roll rule (`porepack.engines.native.deposit.deposit_stream`)."""
+    """The geometric fall-and-roll rule (`porepack.engines.native.deposition.deposit_stream`)."""
 
     @property
     def name(self) -> str:

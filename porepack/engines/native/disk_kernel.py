@@ -4,7 +4,7 @@ The rule is stated in docs/method.md ("The deposition rule").
 
 One compiled function, `deposit_chunk`, settles a chunk of stream particles onto the pack
 held in preallocated state arrays. Neighbour search uses a uniform grid of square cells at
-least one largest diameter wide, stored as per-cell linked lists (``head``/``link``) with
+least one largest diameter wide, stored as per-cell_width linked lists (``head``/``link``) with
 the highest occupied row of each column (``coltop``): a fall scans its three columns from
 the top down and stops as soon as no lower row can hold a higher contact, and a roll scans
 only the cells around its arc. Cost per disk does not grow with the pack.
@@ -21,29 +21,34 @@ import numpy as np
 from numba import njit
 
 from porepack.domain import minimum_image, wrap
+from porepack.engines.native.codes import (
+    EVENT_CONTACT,
+    EVENT_FLOOR,
+    EVENT_RELEASE,
+    EVENT_WALL,
+    FLOOR,
+    MAX_EVENTS,
+    NONE,
+    STATUS_CONTINUE,
+    STATUS_EVENTS,
+    STATUS_GRID,
+    STATUS_HEIGHT,
+    STATUS_MAX_GRAINS,
+    STATUS_NAN,
+    STATUS_PATHS,
+    WALL,
+)
+from porepack.paths import ARC, LINE
 
 __all__ = [
-    "EV_DISK",
-    "EV_EQUATOR",
-    "EV_FLOOR",
-    "EV_WALL",
-    "MAX_EVENTS",
-    "REC_COLUMNS",
-    "STATUS_CONTINUE",
-    "STATUS_EVENTS",
-    "STATUS_GRID",
-    "STATUS_HEIGHT",
-    "STATUS_MAX_GRAINS",
-    "STATUS_NAN",
-    "STATUS_PATHS",
+    "PATH_COLUMNS",
     "deposit_chunk",
     "fall",
-    "no_record",
+    "no_path_rows",
+    "on_top",
     "roll",
 ]
 
-#: A disk whose descent takes more fall and roll events than this is an error.
-MAX_EVENTS = 10_000
 #: Tolerance (in arc-key units, about radians) for a contact right where the arc starts.
 ANGLE_TOL = 1e-9
 #: Relative height tolerance for a contact at the current height of a falling disk.
@@ -59,39 +64,21 @@ GRAZE_TOL = 1e-12
 TOP_TOL = 1e-10
 _EPS = 2.220446049250313e-16
 
-EV_EQUATOR = 0
-EV_DISK = 1
-EV_FLOOR = 2
-EV_WALL = 3
-
-STATUS_CONTINUE = 0
-STATUS_HEIGHT = 1
-STATUS_MAX_GRAINS = 2
-STATUS_GRID = 3
-STATUS_PATHS = 4
-STATUS_EVENTS = -1
-STATUS_NAN = -2
-
-_FLOOR = -1
-_WALL = -2
-_NONE = -3
 _SQRT2 = math.sqrt(2.0)
 
-#: Columns of a path record row: grain, kind, start (x, y), end (x, y), pivot centre (x,
+#: Columns of a path row: grain, kind, start (x, y), end (x, y), pivot centre (x,
 #: y), roll side (see docs/films.md); kinds as in `porepack.engines.native.paths`.
-REC_COLUMNS = 9
-_REC_LINE = 0.0
-_REC_ARC = 1.0
+PATH_COLUMNS = 9
 
 
-def no_record() -> np.ndarray:
-    """The record buffer of a deposition that records no paths: zero rows."""
-    return np.empty((0, REC_COLUMNS))
+def no_path_rows() -> np.ndarray:
+    """The path rows of a deposition that traces no paths: zero rows."""
+    return np.empty((0, PATH_COLUMNS))
 
 
 @njit(cache=True, error_model="numpy")
-def _column(x: float, cw: float, ncols: int) -> int:
-    c = int(x // cw)
+def _column(x: float, cell_width: float, ncols: int) -> int:
+    c = int(x // cell_width)
     if c < 0:
         return 0
     if c >= ncols:
@@ -120,7 +107,7 @@ def fall(
     coltop: np.ndarray,
     width: float,
     periodic: bool,
-    cw: float,
+    cell_width: float,
     rmax: float,
 ) -> tuple[int, float]:
     """First contact of a disk falling vertically from ``(px, py)``.
@@ -130,7 +117,7 @@ def fall(
     just left at its equator).
     """
     ncols = coltop.shape[0]
-    c = _column(px, cw, ncols)
+    c = _column(px, cell_width, ncols)
     top = -1
     for dc in range(-1, 2):
         col = c + dc
@@ -142,13 +129,13 @@ def fall(
             top = coltop[col]
     if top < 0:
         return -1, r
-    if py < (top + 1) * cw:
-        top = int(py // cw)
+    if py < (top + 1) * cell_width:
+        top = int(py // cell_width)
     limit = py + HEIGHT_TOL * r
     best = -np.inf
     bj = -1
     for k in range(top, -1, -1):
-        if best >= (k + 1) * cw + r + rmax:
+        if best >= (k + 1) * cell_width + r + rmax:
             break
         for dc in range(-1, 2):
             col = c + dc
@@ -205,14 +192,14 @@ def roll(
     toprow: int,
     width: float,
     periodic: bool,
-    cw: float,
+    cell_width: float,
     rmax: float,
 ) -> tuple[int, int, float, float]:
     """Roll a disk at ``(px, py)`` on pivot ``a`` in direction ``side`` to the first event.
 
     The centre moves on the circle of radius ``r + R[a]`` about the pivot, downhill towards
-    ``side`` (+1: larger x). Returns ``(kind, b, x, y)``: the event (`EV_DISK` with the disk
-    ``b`` touched, `EV_FLOOR`, `EV_WALL` or `EV_EQUATOR`) and the centre
+    ``side`` (+1: larger x). Returns ``(kind, b, x, y)``: the event (`EVENT_CONTACT` with the disk
+    ``b`` touched, `EVENT_FLOOR`, `EVENT_WALL` or `EVENT_RELEASE`) and the centre
     there. Ties go to a wall, then the floor, then a disk, then the equator (see
     docs/method.md).
     """
@@ -224,7 +211,7 @@ def roll(
     u0 = side * minimum_image(px - ax, width, periodic)
     v0 = py - ay
     if v0 <= 0.0:
-        return EV_EQUATOR, -1, wrap(ax + side * R1, width, periodic), ay
+        return EVENT_RELEASE, -1, wrap(ax + side * R1, width, periodic), ay
     key0 = arc_key(u0, v0, R1)
 
     # the floor, reachable before the equator when the pivot centre is below y = r
@@ -263,10 +250,10 @@ def roll(
         xhi = ax - u0 + reach
     ylo = ay + v_low - reach
     yhi = py + reach
-    klo = max(0, int(ylo // cw))
-    khi = min(nrows - 1, toprow, int(yhi // cw))
-    clo = int(xlo // cw)
-    chi = int(xhi // cw)
+    klo = max(0, int(ylo // cell_width))
+    khi = min(nrows - 1, toprow, int(yhi // cell_width))
+    clo = int(xlo // cell_width)
+    chi = int(xhi // cell_width)
     if periodic:
         if chi - clo + 1 > ncols:
             chi = clo + ncols - 1
@@ -275,7 +262,7 @@ def roll(
         chi = min(ncols - 1, chi)
 
     best = _SQRT2
-    kind = EV_EQUATOR
+    kind = EVENT_RELEASE
     bb = -1
     bx = 0.0
     by = 0.0
@@ -303,24 +290,24 @@ def roll(
                         key = arc_key(side * qx, qy, R1)
                         if key >= lower and key <= best:
                             best = key
-                            kind = EV_DISK
+                            kind = EVENT_CONTACT
                             bb = j
                             bx = qx
                             by = qy
                 j = link[j]
 
     if key_wall <= best and key_wall <= key_floor:
-        return EV_WALL, -1, xw, ay + v_wall
+        return EVENT_WALL, -1, xw, ay + v_wall
     if key_floor <= best:
-        return EV_FLOOR, -1, wrap(ax + side * u_floor, width, periodic), r
-    if kind == EV_DISK:
-        return EV_DISK, bb, wrap(ax + bx, width, periodic), ay + by
-    return EV_EQUATOR, -1, wrap(ax + side * R1, width, periodic), ay
+        return EVENT_FLOOR, -1, wrap(ax + side * u_floor, width, periodic), r
+    if kind == EVENT_CONTACT:
+        return EVENT_CONTACT, bb, wrap(ax + bx, width, periodic), ay + by
+    return EVENT_RELEASE, -1, wrap(ax + side * R1, width, periodic), ay
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _write(
-    rec: np.ndarray,
+    path_rows: np.ndarray,
     row: int,
     grain: int,
     kind: float,
@@ -332,16 +319,16 @@ def _write(
     cy: float,
     side: float,
 ) -> None:
-    """Write one path segment into row ``row`` of the record buffer."""
-    rec[row, 0] = grain
-    rec[row, 1] = kind
-    rec[row, 2] = x0
-    rec[row, 3] = y0
-    rec[row, 4] = x1
-    rec[row, 5] = y1
-    rec[row, 6] = cx
-    rec[row, 7] = cy
-    rec[row, 8] = side
+    """Write one path segment into row ``row`` of the path rows."""
+    path_rows[row, 0] = grain
+    path_rows[row, 1] = kind
+    path_rows[row, 2] = x0
+    path_rows[row, 3] = y0
+    path_rows[row, 4] = x1
+    path_rows[row, 5] = y1
+    path_rows[row, 6] = cx
+    path_rows[row, 7] = cy
+    path_rows[row, 8] = side
 
 
 @njit(cache=True, error_model="numpy")
@@ -360,34 +347,34 @@ def deposit_chunk(
     n: int,
     width: float,
     periodic: bool,
-    cw: float,
+    cell_width: float,
     rmax: float,
     height: float,
     max_grains: int,
-    rec: np.ndarray,
-    nrec: int,
+    path_rows: np.ndarray,
+    n_path_rows: int,
 ) -> tuple[int, int, int, int, int]:
     """Deposit stream particles ``(xs, rs, ties)`` one by one onto a pack of ``n`` disks.
 
     The state arrays ``X, Y, R, support, events, link`` must have room for
-    ``n + len(xs)`` disks. Returns ``(n, status, consumed, rows, nrec)``: the new disk
+    ``n + len(xs)`` disks. Returns ``(n, status, consumed, rows, n_path_rows)``: the new disk
     count, why it returned (`STATUS_CONTINUE` when the chunk is used up, `STATUS_HEIGHT`,
     `STATUS_MAX_GRAINS`, `STATUS_GRID` when particle ``consumed`` comes to rest above the
     grid, which must then grow to at least ``rows`` rows before the call is repeated from
-    that particle, `STATUS_PATHS` when the record buffer is full at particle ``consumed``,
+    that particle, `STATUS_PATHS` when the path rows are full at particle ``consumed``,
     which must then grow before the call is repeated from it, or an error
     `STATUS_EVENTS` / `STATUS_NAN` for particle ``consumed - 1``), how many particles it
-    took and the number of rows of ``rec`` written so far.
+    took and the number of rows of ``path_rows`` written so far.
 
-    ``rec`` records the path of every disk, one row of `REC_COLUMNS` per fall and roll,
-    from row ``nrec`` on; a buffer of zero rows (`no_record`) records nothing. Recording
+    ``path_rows`` receives the path of every disk, one row of `PATH_COLUMNS` per fall and roll,
+    from row ``n_path_rows`` on; a buffer of zero rows (`no_path_rows`) traces nothing. Tracing
     changes no result.
     """
     # int(np.int64(-1)), not -1: a literal would type the first calls of `fall` and `roll`
     # with Literal[int] arguments and compile each of them twice
     toprow = int(np.int64(-1))
     ncols = coltop.shape[0]
-    recording = rec.shape[0] > 0
+    tracing = path_rows.shape[0] > 0
     for c in range(ncols):
         if coltop[c] > toprow:
             toprow = coltop[c]
@@ -399,43 +386,59 @@ def deposit_chunk(
         py = np.inf
         exclude = int(np.int64(-1))
         nev = 0
-        rec_start = nrec
-        s1 = _NONE
-        s2 = _NONE
+        rows_before = n_path_rows
+        s1 = NONE
+        s2 = NONE
         settled = False
         while not settled:
             nev += 1
             if nev > MAX_EVENTS:
-                return n, STATUS_EVENTS, p + 1, 0, nrec
+                return n, STATUS_EVENTS, p + 1, 0, n_path_rows
             a, yc = fall(
-                px, py, r, exclude, X, Y, R, link, head, coltop, width, periodic, cw, rmax
+                px, py, r, exclude, X, Y, R, link, head, coltop, width, periodic, cell_width, rmax
             )
-            if recording:
-                if nrec >= rec.shape[0]:
-                    return n, STATUS_PATHS, p, 0, rec_start
-                _write(rec, nrec, n, _REC_LINE, px, py, px, yc, 0.0, 0.0, 0.0)
-                nrec += 1
+            if tracing:
+                if n_path_rows >= path_rows.shape[0]:
+                    return n, STATUS_PATHS, p, 0, rows_before
+                _write(path_rows, n_path_rows, n, LINE, px, py, px, yc, 0.0, 0.0, 0.0)
+                n_path_rows += 1
             py = yc
             if a < 0:
-                s1 = _FLOOR
+                s1 = FLOOR
                 break
             ux = minimum_image(px - X[a], width, periodic)
             side = int(ties[p]) if on_top(ux, r, px, X[a]) else (1 if ux > 0.0 else -1)
             while True:
                 nev += 1
                 if nev > MAX_EVENTS:
-                    return n, STATUS_EVENTS, p + 1, 0, nrec
+                    return n, STATUS_EVENTS, p + 1, 0, n_path_rows
                 qx0 = px
                 qy0 = py
                 kind, b, px, py = roll(
-                    a, side, px, py, r, X, Y, R, link, head, toprow, width, periodic, cw, rmax
+                    a,
+                    side,
+                    px,
+                    py,
+                    r,
+                    X,
+                    Y,
+                    R,
+                    link,
+                    head,
+                    toprow,
+                    width,
+                    periodic,
+                    cell_width,
+                    rmax,
                 )
-                if recording:
-                    if nrec >= rec.shape[0]:
-                        return n, STATUS_PATHS, p, 0, rec_start
-                    _write(rec, nrec, n, _REC_ARC, qx0, qy0, px, py, X[a], Y[a], float(side))
-                    nrec += 1
-                if kind == EV_DISK:
+                if tracing:
+                    if n_path_rows >= path_rows.shape[0]:
+                        return n, STATUS_PATHS, p, 0, rows_before
+                    _write(
+                        path_rows, n_path_rows, n, ARC, qx0, qy0, px, py, X[a], Y[a], float(side)
+                    )
+                    n_path_rows += 1
+                if kind == EVENT_CONTACT:
                     vx = minimum_image(X[b] - X[a], width, periodic)
                     qx = minimum_image(px - X[a], width, periodic)
                     ux = minimum_image(px - X[b], width, periodic)
@@ -457,32 +460,32 @@ def deposit_chunk(
                         settled = True
                         break
                     a = b
-                elif kind == EV_FLOOR:
-                    s1 = _FLOOR
+                elif kind == EVENT_FLOOR:
+                    s1 = FLOOR
                     settled = True
                     break
-                elif kind == EV_WALL:
+                elif kind == EVENT_WALL:
                     s1 = a
-                    s2 = _WALL
+                    s2 = WALL
                     settled = True
                     break
                 else:
                     exclude = a
                     break
         if not (math.isfinite(px) and math.isfinite(py)):
-            return n, STATUS_NAN, p + 1, 0, nrec
-        row = int(py // cw)
+            return n, STATUS_NAN, p + 1, 0, n_path_rows
+        row = int(py // cell_width)
         if row >= head.shape[0]:
             # the grid is too low: the caller grows it and calls again from this particle
             # (settling it once more costs nothing next to compiling a grid copy here)
-            return n, STATUS_GRID, p, row + 1, rec_start
+            return n, STATUS_GRID, p, row + 1, rows_before
         X[n] = px
         Y[n] = py
         R[n] = r
         support[n, 0] = s1
         support[n, 1] = s2
         events[n] = nev
-        col = _column(px, cw, ncols)
+        col = _column(px, cell_width, ncols)
         link[n] = head[row, col]
         head[row, col] = n
         if row > coltop[col]:
@@ -491,7 +494,7 @@ def deposit_chunk(
             toprow = row
         n += 1
         if py > height:
-            return n, STATUS_HEIGHT, p + 1, 0, nrec
+            return n, STATUS_HEIGHT, p + 1, 0, n_path_rows
         if n >= max_grains:
-            return n, STATUS_MAX_GRAINS, p + 1, 0, nrec
-    return n, STATUS_CONTINUE, xs.shape[0], 0, nrec
+            return n, STATUS_MAX_GRAINS, p + 1, 0, n_path_rows
+    return n, STATUS_CONTINUE, xs.shape[0], 0, n_path_rows

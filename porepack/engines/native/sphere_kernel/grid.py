@@ -1,0 +1,346 @@
+"""The neighbour grid of settled spheres: contact searches of a fall and of an arc, and
+filing a sphere at rest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from porepack.engines.native.codes import NONE
+from porepack.engines.native.sphere_kernel.tolerances import (
+    _EPS,
+    ANGLE_TOL,
+    GRAZE_TOL,
+    HEIGHT_TOL,
+    TIE_TOL,
+)
+
+__all__ = ["arc_contact", "arc_extent", "arc_key", "cell_range", "fall", "file_at_rest"]
+
+
+@njit(cache=True, error_model="numpy")
+def cell_range(lo: float, hi: float, cell_width: float, n: int) -> tuple[int, int]:
+    """Cell index range ``[c0, c1]`` (unwrapped) covering ``[lo, hi]``, at most ``n`` cells."""
+    c0 = math.floor(lo / cell_width)
+    c1 = math.floor(hi / cell_width)
+    if c1 - c0 + 1 > n:
+        c1 = c0 + n - 1
+    return c0, c1
+
+
+@njit(cache=True, error_model="numpy")
+def fall(
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    skip: np.ndarray,
+    nskip: int,
+    pos: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    coltop: np.ndarray,
+    width: float,
+    cell_width: float,
+    rmax: float,
+    best: float,
+    bj: int,
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+    ntie: int,
+) -> tuple[int, float, int]:
+    """First contact of a sphere falling vertically from ``(px, py, pz)`` in one size class.
+
+    ``head``, ``coltop``, ``cell_width`` and ``rmax`` are the grid of one class of settled spheres
+    and its largest radius; ``(bj, best)`` is the highest contact found so far (``(-1,
+    -inf)`` at first). Returns the highest contact ``(j, z)`` with this class included: the
+    sphere it lands on and the height of its centre then, and the number of spheres met
+    within `TIE_TOL` of the radius below the highest so far (recorded in ``tie_k`` with
+    their heights in ``tie_key``). Spheres ``skip[:nskip]`` are ignored (those it just
+    left).
+    """
+    ncols = coltop.shape[0]
+    reach = r + rmax
+    cx0, cx1 = cell_range(px - reach, px + reach, cell_width, ncols)
+    cy0, cy1 = cell_range(py - reach, py + reach, cell_width, ncols)
+    top = -1
+    for cy in range(cy0, cy1 + 1):
+        for cx in range(cx0, cx1 + 1):
+            t = coltop[cy % ncols, cx % ncols]
+            if t > top:
+                top = t
+    if top < 0:
+        return bj, best, ntie
+    if pz < (top + 1) * cell_width:
+        top = math.floor(pz / cell_width)
+    limit = pz + HEIGHT_TOL * r
+    for k in range(top, -1, -1):
+        if best >= (k + 1) * cell_width + reach:
+            break
+        for cy in range(cy0, cy1 + 1):
+            cyw = cy % ncols
+            sy = py - (cy - cyw) // ncols * width
+            for cx in range(cx0, cx1 + 1):
+                cxw = cx % ncols
+                sx = px - (cx - cxw) // ncols * width
+                j = head[k, cyw, cxw]
+                while j >= 0:
+                    dx = sx - pos[j, 0]
+                    dy = sy - pos[j, 1]
+                    contact = r + pos[j, 3]
+                    q = contact * contact - dx * dx - dy * dy
+                    small = min(r, pos[j, 3])
+                    if q > 2.0 * contact * GRAZE_TOL * small + 16.0 * _EPS * contact * contact:
+                        zc = pos[j, 2] + math.sqrt(q)
+                        # ties go to the lower index, so the cell layout never matters
+                        if zc <= limit and zc >= best - TIE_TOL * r:
+                            passed = False
+                            for s in range(nskip):
+                                if skip[s] == j:
+                                    passed = True
+                            if not passed and ntie < tie_k.shape[0]:
+                                tie_k[ntie] = j
+                                tie_key[ntie] = zc
+                                ntie += 1
+                            if not passed and (zc > best or (zc == best and j < bj)):
+                                best = zc
+                                bj = j
+                    j = link[j]
+    return bj, best, ntie
+
+
+@njit(cache=True, error_model="numpy")
+def arc_extent(
+    p: float, a1: float, a2: float, c0: float, s0: float, c1: float, s1: float
+) -> tuple[float, float]:
+    """Range of ``p + a1 cos t + a2 sin t`` over an arc of at most ``pi`` from ``t0`` to
+    ``t1``, given by their cosines and sines: the end values, and the amplitude where the
+    derivative changes sign inside (at most once on such an arc)."""
+    v0 = p + a1 * c0 + a2 * s0
+    v1 = p + a1 * c1 + a2 * s1
+    lo = min(v0, v1)
+    hi = max(v0, v1)
+    g0 = a2 * c0 - a1 * s0
+    g1 = a2 * c1 - a1 * s1
+    if g0 > 0.0 >= g1:
+        hi = p + math.sqrt(a1 * a1 + a2 * a2)
+    elif g0 < 0.0 <= g1:
+        lo = p - math.sqrt(a1 * a1 + a2 * a2)
+    return lo, hi
+
+
+@njit(cache=True, error_model="numpy")
+def arc_key(cd: float, sd: float) -> float:
+    """Monotone stand-in for the angle ``d`` in ``[0, pi]`` from ``(cos d, sin d)``.
+
+    ``sin d`` up to a right angle, ``2 - sin d`` beyond: exact near 0, where ties between
+    contacts need it, and free of trigonometry.
+    """
+    return sd if cd >= 0.0 else 2.0 - sd
+
+
+@njit(cache=True, error_model="numpy")
+def arc_contact(
+    ox: float,
+    oy: float,
+    oz: float,
+    offset: np.ndarray,
+    arc_radius: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
+    r: float,
+    skip: np.ndarray,
+    nskip: int,
+    late: np.ndarray,
+    nlate: int,
+    pos: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    toplayer: int,
+    width: float,
+    cell_width: float,
+    rmax: float,
+    bk: int,
+    bc: float,
+    bs: float,
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+    ntie: int,
+) -> tuple[int, float, float, int]:
+    """First sphere the arc ``o + offset + arc_radius (cos t e1 + sin t e2)`` enters.
+
+    ``t0 <= t <= t1``; ``o = (ox, oy, oz)`` is the centre of the first support.
+
+    The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
+    ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
+    when no sphere is entered before ``t1``, searching one size class (its grid ``head``,
+    ``cell_width`` and largest radius ``rmax``) on top of the earliest entry ``(bk, bc, bs)`` found
+    so far (``(-1, c1, s1)`` at first). Every sphere entered up to `TIE_TOL` after the
+    earliest entry so far is recorded in ``tie_k, tie_key`` (``ntie`` of them, returned
+    updated), so that the caller can take all spheres touched at the event. Spheres
+    ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
+    tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
+    entered again strictly later.
+    """
+    ncols = head.shape[1]
+    nlay = head.shape[0]
+    reach = r + rmax
+    if toplayer < 0:
+        return bk, bc, bs, ntie
+    xlo, xhi = arc_extent(ox + offset[0], arc_radius * e1[0], arc_radius * e2[0], c0, s0, c1, s1)
+    ylo, yhi = arc_extent(oy + offset[1], arc_radius * e1[1], arc_radius * e2[1], c0, s0, c1, s1)
+    zlo, zhi = arc_extent(oz + offset[2], arc_radius * e1[2], arc_radius * e2[2], c0, s0, c1, s1)
+    cx0, cx1 = cell_range(xlo - reach, xhi + reach, cell_width, ncols)
+    cy0, cy1 = cell_range(ylo - reach, yhi + reach, cell_width, ncols)
+    k0 = max(0, math.floor((zlo - reach) / cell_width))
+    k1 = min(nlay - 1, toplayer, math.floor((zhi + reach) / cell_width))
+    # the arc's bounding box relative to o
+    bx0 = xlo - ox
+    bx1 = xhi - ox
+    by0 = ylo - oy
+    by1 = yhi - oy
+    bz0 = zlo - oz
+    bz1 = zhi - oz
+    pz_rel = offset[2] + oz
+    # the normal of the circle's plane
+    nx = e1[1] * e2[2] - e1[2] * e2[1]
+    ny = e1[2] * e2[0] - e1[0] * e2[2]
+    nz = e1[0] * e2[1] - e1[1] * e2[0]
+    best = arc_key(bc * c0 + bs * s0, bs * c0 - bc * s0)
+    for cy in range(cy0, cy1 + 1):
+        cyw = cy % ncols
+        # the periodic image of a cell's spheres the arc can reach: shifted by whole widths
+        sy = offset[1] - ((cy - cyw) // ncols * width - oy)
+        for cx in range(cx0, cx1 + 1):
+            cxw = cx % ncols
+            sx = offset[0] - ((cx - cxw) // ncols * width - ox)
+            for lay in range(k0, k1 + 1):
+                k = head[lay, cyw, cxw]
+                while k >= 0:
+                    # c_k - o must lie within Rk of the arc's bounding box, and the sphere
+                    # must straddle the circle's plane: all tests in one branch (each of
+                    # them alone is a coin flip for the branch predictor)
+                    nxt = link[k]
+                    Rk = r + pos[k, 3]
+                    wx = sx - pos[k, 0]
+                    wy = sy - pos[k, 1]
+                    wz = pz_rel - pos[k, 2]
+                    qx = offset[0] - wx
+                    qy = offset[1] - wy
+                    qz = offset[2] - wz
+                    wn = wx * nx + wy * ny + wz * nz
+                    inside = (
+                        (qx >= bx0 - Rk)
+                        & (qx <= bx1 + Rk)
+                        & (qy >= by0 - Rk)
+                        & (qy <= by1 + Rk)
+                        & (qz >= bz0 - Rk)
+                        & (qz <= bz1 + Rk)
+                        & (wn * wn < Rk * Rk)
+                    )
+                    if not inside:
+                        k = nxt
+                        continue
+                    # w = offset - c_k, relative to the origin o
+                    w2 = wx * wx + wy * wy + wz * wz
+                    A = 2.0 * arc_radius * (wx * e1[0] + wy * e1[1] + wz * e1[2])
+                    B = 2.0 * arc_radius * (wx * e2[0] + wy * e2[1] + wz * e2[2])
+                    C = w2 + arc_radius * arc_radius - Rk * Rk
+                    M2 = A * A + B * B
+                    # an entering root needs the circle to cross the sphere: |C| < M, and
+                    # min f = C - M below minus the graze
+                    g = 2.0 * Rk * GRAZE_TOL * min(r, pos[k, 3])
+                    if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
+                        sq = math.sqrt(M2 - C * C)
+                        # the point of the circle where f = A cos + B sin + C turns < 0
+                        inv = 1.0 / M2
+                        ce = (-C * A - B * sq) * inv
+                        se = (-C * B + A * sq) * inv
+                        cd = ce * c0 + se * s0
+                        sd = se * c0 - ce * s0
+                        use = True
+                        if sd < 0.0:
+                            # behind the start: only a contact right at it counts
+                            if sd >= -ANGLE_TOL and cd > 0.0:
+                                sd = 0.0
+                                ce = c0
+                                se = s0
+                            else:
+                                use = False
+                        key = arc_key(cd, sd)
+                        if use:
+                            for s in range(nskip):
+                                if skip[s] == k:
+                                    use = False
+                        if use:
+                            for s in range(nlate):
+                                if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
+                                    use = False
+                        if use and key <= best + TIE_TOL and ntie < tie_k.shape[0]:
+                            tie_k[ntie] = k
+                            tie_key[ntie] = key
+                            ntie += 1
+                        if use and (key < best or (key == best and (bk < 0 or k < bk))):
+                            best = key
+                            bc = ce
+                            bs = se
+                            bk = k
+                    k = link[k]
+    return bk, bc, bs, ntie
+
+
+@njit(cache=True, error_model="numpy")
+def file_at_rest(
+    n: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    s0: int,
+    s1: int,
+    s2: int,
+    nev: int,
+    pos: np.ndarray,
+    support: np.ndarray,
+    events: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    coltop: np.ndarray,
+    cell_width: float,
+) -> int:
+    """Record sphere ``n`` at rest and file it in its grid; returns its layer, or minus the
+    number of layers the grid needs when it is too low (nothing is written then)."""
+    lay = math.floor(pz / cell_width)
+    if lay >= head.shape[0]:
+        return -(lay + 1)
+    pos[n, 0] = px
+    pos[n, 1] = py
+    pos[n, 2] = pz
+    pos[n, 3] = r
+    # supports in increasing index order, NONE last
+    if s1 != NONE and s0 > s1:
+        s0, s1 = s1, s0
+    if s2 != NONE:
+        if s1 > s2:
+            s1, s2 = s2, s1
+        if s0 > s1:
+            s0, s1 = s1, s0
+    support[n, 0] = s0
+    support[n, 1] = s1
+    support[n, 2] = s2
+    events[n] = nev
+    ncols = coltop.shape[0]
+    cx = min(math.floor(px / cell_width), ncols - 1)
+    cy = min(math.floor(py / cell_width), ncols - 1)
+    link[n] = head[lay, cy, cx]
+    head[lay, cy, cx] = n
+    if lay > coltop[cy, cx]:
+        coltop[cy, cx] = lay
+    return lay
