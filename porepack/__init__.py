@@ -27,7 +27,7 @@ from porepack.measure import (
     porosity,
     porosity_profile,
 )
-from porepack.packing import Packing, set_summary_hook
+from porepack.packing import Packing
 from porepack.psd import (
     SievePSD,
     TruncatedNormalPSD,
@@ -36,20 +36,6 @@ from porepack.psd import (
     make_psd,
 )
 from porepack.stream import ParticleStream
-
-
-def _bulk_porosity(packing: Packing) -> tuple[float, tuple[float, float]] | None:
-    """The bulk porosity and window a notebook shows for a pack (None if too shallow)."""
-    try:
-        window = default_window(packing)
-    except InputError:
-        return None
-    return porosity(packing, window), window
-
-
-# the one registration at import: a Packing in a notebook shows its porosity (the
-# measurements sit above porepack.packing, see docs/films.md section 7)
-set_summary_hook(_bulk_porosity)
 
 try:
     __version__ = version("porepack")

@@ -1,9 +1,11 @@
-"""The result of a deposition: a frozen pack of disks or spheres (see `porepack.measure`)."""
+"""The result of a deposition: a frozen pack of disks or spheres, data only.
+
+Measured by `porepack.measure`, drawn by `porepack.viz` (in a notebook:
+`porepack.viz.notebook.show`).
+"""
 
 from __future__ import annotations
 
-import html
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -22,7 +24,6 @@ __all__ = [
     "WALL",
     "Packing",
     "StopReason",
-    "set_summary_hook",
 ]
 
 #: Support code: the disk rests on the floor.
@@ -34,23 +35,6 @@ NONE = -3
 
 StopReason = Literal["height", "max_grains", "stream_end"]
 STOP_REASONS: tuple[str, ...] = ("height", "max_grains", "stream_end")
-
-
-#: How a pack's notebook summary gets its bulk porosity and window: a function of the
-#: pack returning ``(porosity, (h0, h1))``, or None when it has no bulk window. The
-#: measurements sit above this layer, so `porepack` (the package root) registers it.
-SummaryHook = Callable[["Packing"], "tuple[float, tuple[float, float]] | None"]
-_summary_hook: list[SummaryHook] = []
-
-#: Most grains a notebook picture draws (the first ones, from the floor up).
-HTML_GRAINS = 4000
-
-
-def set_summary_hook(hook: SummaryHook | None) -> None:
-    """Register (or, with None, remove) the measurement a notebook summary shows."""
-    _summary_hook.clear()
-    if hook is not None:
-        _summary_hook.append(hook)
 
 
 def _frozen_array(a: np.ndarray, dtype: type, name: str, shape: tuple[int, ...]) -> np.ndarray:
@@ -186,66 +170,3 @@ class Packing:
     def top(self) -> float:
         """Height of the highest grain top."""
         return float(np.max(self.heights + self.r)) if self.n else 0.0
-
-    def _repr_html_(self) -> str:
-        """A notebook's view of the pack: a small SVG picture and a summary table."""
-        return packing_html(self)
-
-
-def _svg(p: Packing) -> str:
-    """The pack as a small SVG: disks, or spheres seen from the side (``x`` across,
-    height up, the nearest in front), coloured by radius from blue to green."""
-    width = float(p.width)
-    top = max(p.top, 1e-12)
-    k = min(p.n, HTML_GRAINS)
-    order = np.arange(k)
-    if p.z is not None:
-        order = order[np.argsort(-p.y[:k], kind="stable")]  # far (large y) first
-    r = p.r[:k]
-    lo, hi = (float(r.min()), float(r.max())) if k else (0.0, 0.0)
-    t = (r - lo) / (hi - lo) if hi > lo else np.full(k, 0.5)
-    rgb = np.array([59, 82, 139]) + t[:, None] * (np.array([94, 201, 98]) - [59, 82, 139])
-    h = p.heights
-    circles = "".join(
-        f'<circle cx="{p.x[i]:.6g}" cy="{top - h[i]:.6g}" r="{p.r[i]:.6g}" '
-        f'fill="rgb({int(rgb[i, 0])},{int(rgb[i, 1])},{int(rgb[i, 2])})"/>'
-        for i in order
-    )
-    return (
-        f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {width:.6g} {top:.6g}" '
-        f'width="320" preserveAspectRatio="xMidYMax meet" style="background:#fff;'
-        f'border:1px solid #999">{circles}</svg>'
-    )
-
-
-def packing_html(p: Packing) -> str:
-    """The HTML a notebook shows for a pack: `_svg` beside a table of what it is."""
-    grains = "spheres" if p.dim == 3 else "disks"
-    domain = (
-        f"box {p.width:g} x {p.width:g}, periodic in x and y"
-        if p.dim == 3
-        else f"strip {p.width:g} wide, {p.boundary}"
-    )
-    rows = [
-        (grains, f"{p.n:,}"),
-        ("domain", domain),
-        ("height", f"{p.height:g} (top {p.top:.4g})"),
-        ("stop", p.stop),
-        ("PSD", "a given sequence" if p.psd is None else repr(p.psd)),
-        ("seed", "-" if p.seed is None else str(p.seed)),
-    ]
-    measured = _summary_hook[0](p) if _summary_hook and p.n else None
-    if measured is not None:
-        phi, (h0, h1) = measured
-        rows.insert(1, ("porosity", f"{phi:.5f} (bulk window [{h0:.4g}, {h1:.4g}])"))
-    if p.n > HTML_GRAINS:
-        rows.append(("picture", f"the first {HTML_GRAINS:,} {grains}"))
-    table = "".join(
-        f"<tr><th style='text-align:left'>{html.escape(a)}</th><td style='text-align:left'>"
-        f"{html.escape(b)}</td></tr>"
-        for a, b in rows
-    )
-    return (
-        "<div style='display:flex;gap:1em;align-items:flex-start'>"
-        f"{_svg(p)}<table>{table}</table></div>"
-    )
