@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from porepack.domain import BOUNDARIES, Box, Strip
+from porepack.domain import BOUNDARIES, DOMAINS, Box, Strip, domain_from_dict
 from porepack.errors import InputError
 
 if TYPE_CHECKING:
@@ -97,8 +97,10 @@ class Packing:
         object.__setattr__(self, "x", _frozen_array(self.x, np.float64, "x", (n,)))
         object.__setattr__(self, "y", _frozen_array(self.y, np.float64, "y", (n,)))
         object.__setattr__(self, "r", _frozen_array(self.r, np.float64, "r", (n,)))
-        if self.z is not None:
-            object.__setattr__(self, "z", _frozen_array(self.z, np.float64, "z", (n,)))
+        for axis in self._domain_type.axes[2:]:
+            object.__setattr__(
+                self, axis, _frozen_array(getattr(self, axis), np.float64, axis, (n,))
+            )
             if self.boundary != "periodic":
                 raise InputError(
                     f"a pack of spheres is periodic in x and y (got boundary {self.boundary!r})"
@@ -128,26 +130,31 @@ class Packing:
         return self.n
 
     @property
+    def _domain_type(self) -> type[Strip] | type[Box]:
+        """The class of the pack's domain: the one test of the dimension (a pack with
+        heights ``z`` lives in a box)."""
+        return DOMAINS[Strip.kind if self.z is None else Box.kind]
+
+    @property
     def dim(self) -> int:
         """2 for disks, 3 for spheres."""
-        return 2 if self.z is None else 3
+        return self._domain_type.dim
 
     @property
     def centres(self) -> np.ndarray:
         """Centres as an ``(n, dim)`` array, the height in the last column."""
-        return np.column_stack([self.x, self.y] if self.z is None else [self.x, self.y, self.z])
+        return np.column_stack([getattr(self, axis) for axis in self._domain_type.axes])
 
     @property
     def heights(self) -> np.ndarray:
         """Centre heights above the floor: ``y`` for disks, ``z`` for spheres."""
-        return self.y if self.z is None else self.z
+        return getattr(self, self._domain_type.axes[-1])  # type: ignore[no-any-return]
 
     @property
     def domain(self) -> Strip | Box:
         """The domain the pack lives in: its strip (disks) or box (spheres)."""
-        if self.z is not None:
-            return Box(self.width)
-        return Strip(self.width, self.boundary)  # type: ignore[arg-type]
+        record = {"kind": self._domain_type.kind, "width": self.width, "boundary": self.boundary}
+        return domain_from_dict(record)
 
     @property
     def strip(self) -> Strip:
@@ -155,9 +162,10 @@ class Packing:
 
         Raises `InputError` for spheres, which live in a box (`domain`).
         """
-        if self.z is not None:
+        domain = self.domain
+        if not isinstance(domain, Strip):
             raise InputError("a pack of spheres lives in a box, not on a strip; use .domain")
-        return Strip(self.width, self.boundary)  # type: ignore[arg-type]
+        return domain
 
     @property
     def d_max(self) -> float:
