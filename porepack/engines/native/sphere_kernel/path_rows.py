@@ -10,7 +10,7 @@ from numba import njit
 
 from porepack.paths import ARC, LINE
 
-__all__ = ["PATH_COLUMNS", "no_path_rows", "write_arc", "write_line"]
+__all__ = ["PATH_COLUMNS", "no_path_rows", "trace_line", "write_arc", "write_line"]
 
 
 #: Columns of a path row: grain, kind, start (x, y, z), end (x, y, z), arc centre
@@ -61,7 +61,9 @@ def write_arc(
     x1: float,
     y1: float,
     z1: float,
-    arc_centre: np.ndarray,
+    cx: float,
+    cy: float,
+    cz: float,
     arc_radius: float,
     e1: np.ndarray,
     e2: np.ndarray,
@@ -70,11 +72,14 @@ def write_arc(
     c1: float,
     s1: float,
 ) -> None:
-    """Write the arc ``arc_centre + arc_radius (cos t e1 + sin t e2)`` into row ``row``."""
+    """Write the arc ``c + arc_radius (cos t e1 + sin t e2)`` about ``c = (cx, cy, cz)``
+    into row ``row``."""
     write_line(path_rows, row, grain, x0, y0, z0, x1, y1, z1)
     path_rows[row, 1] = _ARC
+    path_rows[row, 8] = cx
+    path_rows[row, 9] = cy
+    path_rows[row, 10] = cz
     for k in range(3):
-        path_rows[row, 8 + k] = arc_centre[k]
         path_rows[row, 12 + k] = e1[k]
         path_rows[row, 15 + k] = e2[k]
     path_rows[row, 11] = arc_radius
@@ -82,3 +87,25 @@ def write_arc(
     path_rows[row, 19] = s0
     path_rows[row, 20] = c1
     path_rows[row, 21] = s1
+
+
+@njit(cache=True, error_model="numpy")
+def trace_line(
+    path_rows: np.ndarray,
+    row: int,
+    grain: int,
+    x0: float,
+    y0: float,
+    z0: float,
+    x1: float,
+    y1: float,
+    z1: float,
+) -> int:
+    """Write a straight segment at ``row`` when tracing; returns the next row, unchanged
+    when not tracing (zero path rows), or -1 when the path rows are full."""
+    if path_rows.shape[0] == 0:
+        return row
+    if row >= path_rows.shape[0]:
+        return -1
+    write_line(path_rows, row, grain, x0, y0, z0, x1, y1, z1)
+    return row + 1
