@@ -32,7 +32,7 @@ from porepack.engines.native.sphere_kernel.events import (
     settle_on_three,
 )
 from porepack.engines.native.sphere_kernel.grid import arc_contact, arc_key, fall, file_at_rest
-from porepack.engines.native.sphere_kernel.path_rows import trace_line, write_arc
+from porepack.engines.native.sphere_kernel.path_rows import trace_arc, trace_line
 from porepack.engines.native.sphere_kernel.periodic import periodic_difference, periodic_wrap
 from porepack.engines.native.sphere_kernel.projection import (
     held_both_ways,
@@ -162,6 +162,47 @@ def _held_supports(touch: np.ndarray, m: int, a: int, b: int) -> tuple[int, int,
 
 
 @njit(cache=True, error_model="numpy")
+def _held_rest(
+    touch: np.ndarray,
+    m: int,
+    a: int,
+    b: int,
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    pos: np.ndarray,
+    width: float,
+) -> tuple[float, float, float, int, int, int]:
+    """The rest of a sphere held from both sides: its supports ``a``, ``b`` and the first
+    blockers, the centre re-solved onto three of them exactly when there are three."""
+    s0, s1, s2 = _held_supports(touch, m, a, b)
+    if s2 != NONE:
+        px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
+    return px, py, pz, s0, s1, s2
+
+
+@njit(cache=True, error_model="numpy")
+def _arc_point(
+    ax: float,
+    ay: float,
+    az: float,
+    offset: np.ndarray,
+    arc_radius: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    ct: float,
+    st: float,
+    width: float,
+) -> tuple[float, float, float]:
+    """The point ``a + offset + arc_radius (cos t e1 + sin t e2)`` of an arc about support
+    ``a``, wrapped into the box."""
+    px = periodic_wrap(ax + offset[0] + arc_radius * (ct * e1[0] + st * e2[0]), width)
+    py = periodic_wrap(ay + offset[1] + arc_radius * (ct * e1[1] + st * e2[1]), width)
+    return px, py, az + offset[2] + arc_radius * (ct * e1[2] + st * e2[2])
+
+
+@njit(cache=True, error_model="numpy")
 def _skip_lists(
     touch: np.ndarray,
     nt: int,
@@ -211,12 +252,23 @@ def _touch_ties(
 
 
 @njit(cache=True, error_model="numpy")
-def descend(
-    px: float,
-    py: float,
+def _arc_contact_both(
+    ox: float,
+    oy: float,
+    oz: float,
+    offset: np.ndarray,
+    arc_radius: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
     r: float,
-    theta: float,
-    grain: int,
+    skip: np.ndarray,
+    nskip: int,
+    late: np.ndarray,
+    nlate: int,
     pos: np.ndarray,
     link: np.ndarray,
     small: Grid,
@@ -224,30 +276,51 @@ def descend(
     small_top: int,
     large_top: int,
     width: float,
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+) -> tuple[int, float, float, int]:
+    """The first sphere of either grid the arc enters (`arc_contact` on each in turn)."""
+    hit, ct, st, ntie = arc_contact(
+        ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late, nlate,
+        pos, link, small[0], small_top, width, small[2], small[3], int(np.int64(-1)), c1, s1,
+        tie_k, tie_key, int(np.int64(0)),
+    )  # fmt: skip
+    return arc_contact(
+        ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late, nlate,
+        pos, link, large[0], large_top, width, large[2], large[3], hit, ct, st, tie_k,
+        tie_key, ntie,
+    )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def descend(
+    px: float,
+    py: float,
+    r: float,
+    theta: float,
+    grain: int,
+    settled: tuple[np.ndarray, np.ndarray, Grid, Grid, int, int],
+    width: float,
     path_rows: np.ndarray,
     row: int,
     scratch: tuple[np.ndarray, ...],
 ) -> tuple[int, float, float, float, int, int, int, int, int]:
-    """The descent of one sphere dropped at ``(px, py)`` to its rest.
+    """The descent of sphere ``grain`` dropped at ``(px, py)`` onto the ``settled`` ones
+    (``pos, link``, the small and the large grid and their top layers) to its rest.
 
     Returns ``(status, x, y, z, s0, s1, s2, events, row)``: `STATUS_CONTINUE` with the rest
-    centre, its supports (`FLOOR`, `NONE` where absent) and the events taken, or
-    `STATUS_EVENTS`, `STATUS_NAN` (a degenerate groove) or `STATUS_PATHS` (the path rows
-    are full); ``row`` is the next path row.
+    centre, its supports and the events taken, or `STATUS_EVENTS`, `STATUS_NAN` (a
+    degenerate groove), `STATUS_PATHS` (the path rows are full); ``row``: the next path row.
     """
+    pos, link, small, large, small_top, large_top = settled
     touch, left, skip, late, tie_k, tie_key, normals, offset, e1, e2 = scratch
     pz = np.inf
     thx = math.cos(theta)
     thy = math.sin(theta)
     # int(np.int64(...)), not literals: a literal would type the first calls of the
     # helpers with Literal[int] arguments and compile each of them twice
-    zero = int(np.int64(0))
-    nt = zero
-    nleft = zero
-    nev = zero
-    s0 = int(np.int64(NONE))
-    s1 = s0
-    s2 = s0
+    zero = nt = nleft = nev = int(np.int64(0))
+    s0 = s1 = s2 = int(np.int64(NONE))
     while True:
         nev += 1
         if nev > MAX_EVENTS:
@@ -266,10 +339,9 @@ def descend(
             if j < 0:
                 return STATUS_CONTINUE, px, py, pz, FLOOR, s1, s2, nev, row
         # the normals of all the touched spheres (at most eight are kept)
-        m = nt
-        _unit_normals(touch, m, px, py, pz, pos, width, normals)
-        mask, dx, dy, dz = project(normals, m)
-        na, a, b, c = _active(mask, touch, m)
+        _unit_normals(touch, nt, px, py, pz, pos, width, normals)
+        mask, dx, dy, dz = project(normals, nt)
+        na, a, b, c = _active(mask, touch, nt)
         balance = dx * dx + dy * dy + dz * dz <= D_TOL * D_TOL
         if na == 0:
             # free fall: everything touched is left behind
@@ -282,22 +354,18 @@ def descend(
             # at rest on three (or on an edge of their triangle with a fourth sphere)
             qx, qy, qz = px, py, pz
             px, py, pz, s0, s1, s2 = rest_on_three(
-                touch, normals, m, px, py, pz, r, a, b, c, pos, width
+                touch, normals, nt, px, py, pz, r, a, b, c, pos, width
             )
             row = trace_line(path_rows, row, grain, qx, qy, qz, px, py, pz)
-            if row < 0:
-                return STATUS_PATHS, px, py, pz, s0, s1, s2, nev, row
-            return STATUS_CONTINUE, px, py, pz, s0, s1, s2, nev, row
-        if not balance and na <= 2 and m > na:
+            status = STATUS_PATHS if row < 0 else STATUS_CONTINUE
+            return status, px, py, pz, s0, s1, s2, nev, row
+        if not balance and na <= 2 and nt > na:
             a, b = second_order_supports(
-                touch, normals, m, mask, a, b, dx, dy, dz, px, py, pz, r, pos, width
+                touch, normals, nt, mask, a, b, dx, dy, dz, px, py, pz, r, pos, width
             )
         # the arc: origin at support a
-        ax = pos[a, 0]
-        ay = pos[a, 1]
-        az = pos[a, 2]
-        vx = periodic_difference(px - ax, width)
-        vy = periodic_difference(py - ay, width)
+        ax, ay, az = pos[a, 0], pos[a, 1], pos[a, 2]
+        vx, vy = periodic_difference(px - ax, width), periodic_difference(py - ay, width)
         vz = pz - az
         code, arc_radius, rel_a, rel_b, forced = arc_circle(
             a, b, vx, vy, vz, r, balance, thx, thy, pos, width, offset, e1, e2
@@ -306,48 +374,36 @@ def descend(
             return STATUS_CONTINUE, px, py, pz, min(a, b), max(a, b), s2, nev, row
         if code == ARC_DEGENERATE:
             return STATUS_NAN, px, py, pz, s0, s1, s2, nev, row
-        if forced != 0.0 and held_both_ways(normals, m, mask, e2):
+        if forced != 0.0 and held_both_ways(normals, nt, mask, e2):
             # held from both sides: at rest on its supports and a blocker
-            s0, s1, s2 = _held_supports(touch, m, a, b)
+            qx, qy, qz = px, py, pz
+            px, py, pz, s0, s1, s2 = _held_rest(touch, nt, a, b, px, py, pz, r, pos, width)
             if s2 != NONE:
-                qx, qy, qz = px, py, pz
-                px, py, pz = settle_on_three(px, py, pz, r, s0, s1, s2, pos, width)
                 row = trace_line(path_rows, row, grain, qx, qy, qz, px, py, pz)
-                if row < 0:
-                    return STATUS_PATHS, px, py, pz, s0, s1, s2, nev, row
-            return STATUS_CONTINUE, px, py, pz, s0, s1, s2, nev, row
+            status = STATUS_PATHS if row < 0 else STATUS_CONTINUE
+            return status, px, py, pz, s0, s1, s2, nev, row
         cs0, sn0, cs1, sn1, ev, which = arc_ends(
             vx, vy, vz, r, az, offset, arc_radius, e1, e2, rel_a, rel_b
         )
         released = a if which == 0 else (b if which == 1 else int(np.int64(-1)))
         ns, nl = _skip_lists(touch, nt, a, b, left, nleft, skip, late)
-        hit, ct, st, ntie = arc_contact(
+        hit, ct, st, ntie = _arc_contact_both(
             ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-            pos, link, small[0], small_top, width, small[2], small[3], int(np.int64(-1)),
-            cs1, sn1, tie_k, tie_key, zero,
-        )  # fmt: skip
-        hit, ct, st, ntie = arc_contact(
-            ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-            pos, link, large[0], large_top, width, large[2], large[3], hit, ct, st, tie_k,
-            tie_key, ntie,
+            pos, link, small, large, small_top, large_top, width, tie_k, tie_key,
         )  # fmt: skip
         if hit >= 0:
             ev = EVENT_CONTACT
             released = int(np.int64(-1))
         qx, qy, qz = px, py, pz
-        px = periodic_wrap(ax + offset[0] + arc_radius * (ct * e1[0] + st * e2[0]), width)
-        py = periodic_wrap(ay + offset[1] + arc_radius * (ct * e1[1] + st * e2[1]), width)
-        pz = az + offset[2] + arc_radius * (ct * e1[2] + st * e2[2])
+        px, py, pz = _arc_point(ax, ay, az, offset, arc_radius, e1, e2, ct, st, width)
         if ev == EVENT_FLOOR:
             pz = r
-        if path_rows.shape[0] > 0:
-            if row >= path_rows.shape[0]:
-                return STATUS_PATHS, px, py, pz, s0, s1, s2, nev, int(np.int64(-1))
-            write_arc(
-                path_rows, row, grain, qx, qy, qz, px, py, pz, ax + offset[0], ay + offset[1],
-                az + offset[2], arc_radius, e1, e2, cs0, sn0, ct, st,
-            )  # fmt: skip
-            row += 1
+        row = trace_arc(
+            path_rows, row, grain, qx, qy, qz, px, py, pz, ax + offset[0], ay + offset[1],
+            az + offset[2], arc_radius, e1, e2, cs0, sn0, ct, st,
+        )  # fmt: skip
+        if row < 0:
+            return STATUS_PATHS, px, py, pz, s0, s1, s2, nev, row
         if ev == EVENT_FLOOR:
             return STATUS_CONTINUE, px, py, pz, FLOOR, s1, s2, nev, row
         if ev == EVENT_BOTTOM:
@@ -424,10 +480,10 @@ def deposit_spheres_chunk(
     )
     for p in range(xs.shape[0]):
         r = rs[p]
+        settled = (pos, link, small, large, small_top, large_top)
         status, px, py, pz, s0, s1, s2, nev, row = descend(
-            xs[p], ys[p], r, thetas[p], n, pos, link, small, large, small_top, large_top,
-            width, path_rows, n_path_rows, scratch,
-        )  # fmt: skip
+            xs[p], ys[p], r, thetas[p], n, settled, width, path_rows, n_path_rows, scratch
+        )
         if status == STATUS_PATHS:
             return n, STATUS_PATHS, p, 0, n_path_rows
         if status != STATUS_CONTINUE:

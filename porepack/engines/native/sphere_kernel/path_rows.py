@@ -10,7 +10,14 @@ from numba import njit
 
 from porepack.paths import ARC, LINE
 
-__all__ = ["PATH_COLUMNS", "no_path_rows", "trace_line", "write_arc", "write_line"]
+__all__ = [
+    "PATH_COLUMNS",
+    "no_path_rows",
+    "trace_arc",
+    "trace_line",
+    "write_arc",
+    "write_line",
+]
 
 
 #: Columns of a path row: grain, kind, start (x, y, z), end (x, y, z), arc centre
@@ -108,4 +115,39 @@ def trace_line(
     if row >= path_rows.shape[0]:
         return -1
     write_line(path_rows, row, grain, x0, y0, z0, x1, y1, z1)
+    return row + 1
+
+
+@njit(cache=True, error_model="numpy")
+def trace_arc(
+    path_rows: np.ndarray,
+    row: int,
+    grain: int,
+    x0: float,
+    y0: float,
+    z0: float,
+    x1: float,
+    y1: float,
+    z1: float,
+    cx: float,
+    cy: float,
+    cz: float,
+    arc_radius: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
+) -> int:
+    """Write an arc (`write_arc`) at ``row`` when tracing; returns the next row as
+    `trace_line` does."""
+    if path_rows.shape[0] == 0:
+        return row
+    if row >= path_rows.shape[0]:
+        return -1
+    write_arc(
+        path_rows, row, grain, x0, y0, z0, x1, y1, z1, cx, cy, cz, arc_radius, e1, e2, c0, s0,
+        c1, s1,
+    )  # fmt: skip
     return row + 1
