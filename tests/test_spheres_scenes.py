@@ -266,11 +266,8 @@ def test_the_square_pocket_of_four_equal_spheres_holds_a_sphere_above_its_centre
 
 def test_a_sphere_past_the_event_bound_is_an_error_naming_it(monkeypatch):
     # the kernel reads MAX_EVENTS as a compile-time constant; its plain-Python twin reads
-    # the module global at run time, so the bound is forced small on the twin (the chunk
-    # loop and the descent of one sphere it calls)
-    loop = kernel.chunk
-    monkeypatch.setattr(loop, "MAX_EVENTS", 1)
-    monkeypatch.setattr(loop, "descend", loop.descend.py_func)
+    # the module global at run time, so the bound is forced small on the twin
+    monkeypatch.setattr(kernel.chunk, "MAX_EVENTS", 1)
     monkeypatch.setattr(kernel, "deposit_spheres_chunk", kernel.deposit_spheres_chunk.py_func)
     # sphere 2 lands on sphere 0, rolls into the groove with sphere 1, leaves it at the
     # groove's equator and falls to the floor: two events (a fall and the roll that

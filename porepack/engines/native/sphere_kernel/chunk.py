@@ -44,13 +44,10 @@ from porepack.engines.native.sphere_kernel.tolerances import (
     TIE_TOL,
 )
 
-__all__ = ["deposit_spheres_chunk", "descend"]
-
-#: A grid of one size class as the kernel reads it: ``(head, coltop, cell width, rmax)``.
-Grid = tuple[np.ndarray, np.ndarray, float, float]
+__all__ = ["deposit_spheres_chunk"]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _top_layer(coltop: np.ndarray) -> int:
     """The highest occupied layer of a grid (-1 when empty)."""
     top = int(np.int64(-1))
@@ -60,7 +57,7 @@ def _top_layer(coltop: np.ndarray) -> int:
     return top
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _fall_onto(
     px: float,
     py: float,
@@ -70,8 +67,14 @@ def _fall_onto(
     nskip: int,
     pos: np.ndarray,
     link: np.ndarray,
-    small: Grid,
-    large: Grid,
+    small_head: np.ndarray,
+    small_coltop: np.ndarray,
+    small_cell: float,
+    small_rmax: float,
+    large_head: np.ndarray,
+    large_coltop: np.ndarray,
+    large_cell: float,
+    large_rmax: float,
     width: float,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
@@ -81,12 +84,12 @@ def _fall_onto(
     landed on (-1: the floor, at ``z = r``) and the spheres touched there (``touch[:nt]``:
     ``j`` and those met at the same height)."""
     j, zc, ntie = fall(
-        px, py, pz, r, skip, nskip, pos, link, small[0], small[1], width, small[2], small[3],
-        -np.inf, int(np.int64(-1)), tie_k, tie_key, int(np.int64(0)),
+        px, py, pz, r, skip, nskip, pos, link, small_head, small_coltop, width, small_cell,
+        small_rmax, -np.inf, int(np.int64(-1)), tie_k, tie_key, int(np.int64(0)),
     )  # fmt: skip
     j, zc, ntie = fall(
-        px, py, pz, r, skip, nskip, pos, link, large[0], large[1], width, large[2], large[3],
-        zc, j, tie_k, tie_key, ntie,
+        px, py, pz, r, skip, nskip, pos, link, large_head, large_coltop, width, large_cell,
+        large_rmax, zc, j, tie_k, tie_key, ntie,
     )  # fmt: skip
     if j < 0 or zc <= r:
         return int(np.int64(-1)), r, int(np.int64(0))
@@ -100,7 +103,7 @@ def _fall_onto(
     return j, zc, nt
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _unit_normals(
     touch: np.ndarray,
     m: int,
@@ -127,7 +130,7 @@ def _unit_normals(
         normals[i, 2] = uz / un
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _active(mask: int, touch: np.ndarray, m: int) -> tuple[int, int, int, int]:
     """The supports in ``mask``: their number and the first three (-1 where absent)."""
     na = 0
@@ -146,7 +149,7 @@ def _active(mask: int, touch: np.ndarray, m: int) -> tuple[int, int, int, int]:
     return na, first, second, third
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _held_supports(touch: np.ndarray, m: int, a: int, b: int) -> tuple[int, int, int]:
     """The supports of a sphere held from both sides: ``a``, ``b`` and the first blockers."""
     s1 = b if b >= 0 else NONE
@@ -161,7 +164,7 @@ def _held_supports(touch: np.ndarray, m: int, a: int, b: int) -> tuple[int, int,
     return a, s1, s2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _held_rest(
     touch: np.ndarray,
     m: int,
@@ -182,7 +185,7 @@ def _held_rest(
     return px, py, pz, s0, s1, s2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _arc_point(
     ax: float,
     ay: float,
@@ -202,7 +205,7 @@ def _arc_point(
     return px, py, az + offset[2] + arc_radius * (ct * e1[2] + st * e2[2])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _skip_lists(
     touch: np.ndarray,
     nt: int,
@@ -216,8 +219,9 @@ def _skip_lists(
     """The spheres an arc's contact search skips (``skip``: the supports and those just
     released) and those it counts only when entered later (``late``: touched, being left).
     Returns their counts."""
-    ns = 0
-    nl = 0
+    # not literals: inlined, a literal 0 would type a first compilation of arc_contact
+    ns = int(np.int64(0))
+    nl = ns
     for i in range(nt):
         k = touch[i]
         if k in (a, b):
@@ -232,7 +236,7 @@ def _skip_lists(
     return ns, nl
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _touch_ties(
     touch: np.ndarray, nt: int, tie_k: np.ndarray, tie_key: np.ndarray, ntie: int, key: float
 ) -> int:
@@ -251,7 +255,7 @@ def _touch_ties(
     return nt
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _arc_contact_both(
     ox: float,
     oy: float,
@@ -271,10 +275,14 @@ def _arc_contact_both(
     nlate: int,
     pos: np.ndarray,
     link: np.ndarray,
-    small: Grid,
-    large: Grid,
+    small_head: np.ndarray,
     small_top: int,
+    small_cell: float,
+    small_rmax: float,
+    large_head: np.ndarray,
     large_top: int,
+    large_cell: float,
+    large_rmax: float,
     width: float,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
@@ -282,137 +290,14 @@ def _arc_contact_both(
     """The first sphere of either grid the arc enters (`arc_contact` on each in turn)."""
     hit, ct, st, ntie = arc_contact(
         ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late, nlate,
-        pos, link, small[0], small_top, width, small[2], small[3], int(np.int64(-1)), c1, s1,
-        tie_k, tie_key, int(np.int64(0)),
+        pos, link, small_head, small_top, width, small_cell, small_rmax, int(np.int64(-1)), c1,
+        s1, tie_k, tie_key, int(np.int64(0)),
     )  # fmt: skip
     return arc_contact(
         ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late, nlate,
-        pos, link, large[0], large_top, width, large[2], large[3], hit, ct, st, tie_k,
+        pos, link, large_head, large_top, width, large_cell, large_rmax, hit, ct, st, tie_k,
         tie_key, ntie,
     )  # fmt: skip
-
-
-@njit(cache=True, error_model="numpy")
-def descend(
-    px: float,
-    py: float,
-    r: float,
-    theta: float,
-    grain: int,
-    settled: tuple[np.ndarray, np.ndarray, Grid, Grid, int, int],
-    width: float,
-    path_rows: np.ndarray,
-    row: int,
-    scratch: tuple[np.ndarray, ...],
-) -> tuple[int, float, float, float, int, int, int, int, int]:
-    """The descent of sphere ``grain`` dropped at ``(px, py)`` onto the ``settled`` ones
-    (``pos, link``, the small and the large grid and their top layers) to its rest.
-
-    Returns ``(status, x, y, z, s0, s1, s2, events, row)``: `STATUS_CONTINUE` with the rest
-    centre, its supports and the events taken, or `STATUS_EVENTS`, `STATUS_NAN` (a
-    degenerate groove), `STATUS_PATHS` (the path rows are full); ``row``: the next path row.
-    """
-    pos, link, small, large, small_top, large_top = settled
-    touch, left, skip, late, tie_k, tie_key, normals, offset, e1, e2 = scratch
-    pz = np.inf
-    thx = math.cos(theta)
-    thy = math.sin(theta)
-    # int(np.int64(...)), not literals: a literal would type the first calls of the
-    # helpers with Literal[int] arguments and compile each of them twice
-    zero = nt = nleft = nev = int(np.int64(0))
-    s0 = s1 = s2 = int(np.int64(NONE))
-    while True:
-        nev += 1
-        if nev > MAX_EVENTS:
-            return STATUS_EVENTS, px, py, pz, s0, s1, s2, nev, row
-        if nt == 0:
-            for s in range(nleft):
-                skip[s] = left[s]
-            j, zc, nt = _fall_onto(
-                px, py, pz, r, skip, nleft, pos, link, small, large, width, tie_k, tie_key, touch
-            )
-            row = trace_line(path_rows, row, grain, px, py, pz, px, py, zc)
-            if row < 0:
-                return STATUS_PATHS, px, py, pz, s0, s1, s2, nev, row
-            pz = zc
-            nleft = zero
-            if j < 0:
-                return STATUS_CONTINUE, px, py, pz, FLOOR, s1, s2, nev, row
-        # the normals of all the touched spheres (at most eight are kept)
-        _unit_normals(touch, nt, px, py, pz, pos, width, normals)
-        mask, dx, dy, dz = project(normals, nt)
-        na, a, b, c = _active(mask, touch, nt)
-        balance = dx * dx + dy * dy + dz * dz <= D_TOL * D_TOL
-        if na == 0:
-            # free fall: everything touched is left behind
-            for i in range(nt):
-                left[i] = touch[i]
-            nleft = nt
-            nt = 0
-            continue
-        if na >= 3 and balance:
-            # at rest on three (or on an edge of their triangle with a fourth sphere)
-            qx, qy, qz = px, py, pz
-            px, py, pz, s0, s1, s2 = rest_on_three(
-                touch, normals, nt, px, py, pz, r, a, b, c, pos, width
-            )
-            row = trace_line(path_rows, row, grain, qx, qy, qz, px, py, pz)
-            status = STATUS_PATHS if row < 0 else STATUS_CONTINUE
-            return status, px, py, pz, s0, s1, s2, nev, row
-        if not balance and na <= 2 and nt > na:
-            a, b = second_order_supports(
-                touch, normals, nt, mask, a, b, dx, dy, dz, px, py, pz, r, pos, width
-            )
-        # the arc: origin at support a
-        ax, ay, az = pos[a, 0], pos[a, 1], pos[a, 2]
-        vx, vy = periodic_difference(px - ax, width), periodic_difference(py - ay, width)
-        vz = pz - az
-        code, arc_radius, rel_a, rel_b, forced = arc_circle(
-            a, b, vx, vy, vz, r, balance, thx, thy, pos, width, offset, e1, e2
-        )
-        if code == ARC_AT_BOTTOM:
-            return STATUS_CONTINUE, px, py, pz, min(a, b), max(a, b), s2, nev, row
-        if code == ARC_DEGENERATE:
-            return STATUS_NAN, px, py, pz, s0, s1, s2, nev, row
-        if forced != 0.0 and held_both_ways(normals, nt, mask, e2):
-            # held from both sides: at rest on its supports and a blocker
-            qx, qy, qz = px, py, pz
-            px, py, pz, s0, s1, s2 = _held_rest(touch, nt, a, b, px, py, pz, r, pos, width)
-            if s2 != NONE:
-                row = trace_line(path_rows, row, grain, qx, qy, qz, px, py, pz)
-            status = STATUS_PATHS if row < 0 else STATUS_CONTINUE
-            return status, px, py, pz, s0, s1, s2, nev, row
-        cs0, sn0, cs1, sn1, ev, which = arc_ends(
-            vx, vy, vz, r, az, offset, arc_radius, e1, e2, rel_a, rel_b
-        )
-        released = a if which == 0 else (b if which == 1 else int(np.int64(-1)))
-        ns, nl = _skip_lists(touch, nt, a, b, left, nleft, skip, late)
-        hit, ct, st, ntie = _arc_contact_both(
-            ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-            pos, link, small, large, small_top, large_top, width, tie_k, tie_key,
-        )  # fmt: skip
-        if hit >= 0:
-            ev = EVENT_CONTACT
-            released = int(np.int64(-1))
-        qx, qy, qz = px, py, pz
-        px, py, pz = _arc_point(ax, ay, az, offset, arc_radius, e1, e2, ct, st, width)
-        if ev == EVENT_FLOOR:
-            pz = r
-        row = trace_arc(
-            path_rows, row, grain, qx, qy, qz, px, py, pz, ax + offset[0], ay + offset[1],
-            az + offset[2], arc_radius, e1, e2, cs0, sn0, ct, st,
-        )  # fmt: skip
-        if row < 0:
-            return STATUS_PATHS, px, py, pz, s0, s1, s2, nev, row
-        if ev == EVENT_FLOOR:
-            return STATUS_CONTINUE, px, py, pz, FLOOR, s1, s2, nev, row
-        if ev == EVENT_BOTTOM:
-            return STATUS_CONTINUE, px, py, pz, min(a, b), max(a, b), s2, nev, row
-        nt, nleft = retouch(touch, nt, left, released, a, b, hit, px, py, pz, r, pos, width)
-        if hit >= 0:
-            # the spheres entered at the same point of the arc are touched too
-            hit_key = arc_key(ct * cs0 + st * sn0, st * cs0 - ct * sn0)
-            nt = _touch_ties(touch, nt, tie_k, tie_key, ntie, hit_key)
 
 
 @njit(cache=True, error_model="numpy")
@@ -462,44 +347,146 @@ def deposit_spheres_chunk(
     arc and final settle, from row ``n_path_rows`` on; a buffer of zero rows
     (`no_path_rows`) traces nothing. Tracing changes no result.
     """
-    small = (small_head, small_coltop, small_cell, small_rmax)
-    large = (large_head, large_coltop, large_cell, large_rmax)
     small_top = _top_layer(small_coltop)
     large_top = _top_layer(large_coltop)
-    scratch = (
-        np.empty(8, dtype=np.int64),  # touch: the spheres touched now
-        np.empty(8, dtype=np.int64),  # left: supports just released at a tangent
-        np.empty(16, dtype=np.int64),  # skip
-        np.empty(8, dtype=np.int64),  # late
-        np.empty(16, dtype=np.int64),  # tie_k: the spheres touched at the same event
-        np.empty(16),  # tie_key
-        np.empty((8, 3)),  # normals
-        np.empty(3),  # offset of the arc's circle
-        np.empty(3),  # e1
-        np.empty(3),  # e2
-    )
+    touch = np.empty(8, dtype=np.int64)  # spheres touched now
+    left = np.empty(8, dtype=np.int64)  # supports just released at a tangent
+    skip = np.empty(16, dtype=np.int64)
+    late = np.empty(8, dtype=np.int64)
+    tie_k = np.empty(16, dtype=np.int64)  # spheres touched at the same event
+    tie_key = np.empty(16)
+    normals = np.empty((8, 3))
+    offset = np.empty(3)
+    e1 = np.empty(3)
+    e2 = np.empty(3)
+    # int(np.int64(...)), not literals: a literal would type the first calls of the
+    # helpers with Literal[int] arguments and compile each of them twice
+    zero = int(np.int64(0))
+    none = int(np.int64(NONE))
     for p in range(xs.shape[0]):
         r = rs[p]
-        settled = (pos, link, small, large, small_top, large_top)
-        status, px, py, pz, s0, s1, s2, nev, row = descend(
-            xs[p], ys[p], r, thetas[p], n, settled, width, path_rows, n_path_rows, scratch
-        )
-        if status == STATUS_PATHS:
-            return n, STATUS_PATHS, p, 0, n_path_rows
-        if status != STATUS_CONTINUE:
-            return n, status, p + 1, 0, row
+        px = xs[p]
+        py = ys[p]
+        pz = np.inf
+        thx = math.cos(thetas[p])
+        thy = math.sin(thetas[p])
+        nt = nleft = nev = zero
+        s0 = s1 = s2 = none
+        rows_before = n_path_rows
+        while True:
+            nev += 1
+            if nev > MAX_EVENTS:
+                return n, STATUS_EVENTS, p + 1, 0, n_path_rows
+            if nt == 0:
+                for s in range(nleft):
+                    skip[s] = left[s]
+                j, zc, nt = _fall_onto(
+                    px, py, pz, r, skip, nleft, pos, link, small_head, small_coltop,
+                    small_cell, small_rmax, large_head, large_coltop, large_cell, large_rmax,
+                    width, tie_k, tie_key, touch,
+                )  # fmt: skip
+                n_path_rows = trace_line(path_rows, n_path_rows, n, px, py, pz, px, py, zc)
+                if n_path_rows < 0:
+                    return n, STATUS_PATHS, p, 0, rows_before
+                pz = zc
+                nleft = zero
+                if j < 0:
+                    s0 = FLOOR
+                    break
+            # the normals of all the touched spheres (at most eight are kept)
+            _unit_normals(touch, nt, px, py, pz, pos, width, normals)
+            mask, dx, dy, dz = project(normals, nt)
+            na, a, b, c = _active(mask, touch, nt)
+            balance = dx * dx + dy * dy + dz * dz <= D_TOL * D_TOL
+            if na == 0:
+                # free fall: everything touched is left behind
+                for i in range(nt):
+                    left[i] = touch[i]
+                nleft = nt
+                nt = 0
+                continue
+            if na >= 3 and balance:
+                # at rest on three (or on an edge of their triangle with a fourth sphere)
+                qx, qy, qz = px, py, pz
+                px, py, pz, s0, s1, s2 = rest_on_three(
+                    touch, normals, nt, px, py, pz, r, a, b, c, pos, width
+                )
+                n_path_rows = trace_line(path_rows, n_path_rows, n, qx, qy, qz, px, py, pz)
+                if n_path_rows < 0:
+                    return n, STATUS_PATHS, p, 0, rows_before
+                break
+            if not balance and na <= 2 and nt > na:
+                a, b = second_order_supports(
+                    touch, normals, nt, mask, a, b, dx, dy, dz, px, py, pz, r, pos, width
+                )
+            # the arc: origin at support a
+            ax, ay, az = pos[a, 0], pos[a, 1], pos[a, 2]
+            vx, vy = periodic_difference(px - ax, width), periodic_difference(py - ay, width)
+            vz = pz - az
+            code, arc_radius, rel_a, rel_b, forced = arc_circle(
+                a, b, vx, vy, vz, r, balance, thx, thy, pos, width, offset, e1, e2
+            )
+            if code == ARC_AT_BOTTOM:
+                s0 = min(a, b)
+                s1 = max(a, b)
+                break
+            if code == ARC_DEGENERATE:
+                return n, STATUS_NAN, p + 1, 0, n_path_rows
+            if forced != 0.0 and held_both_ways(normals, nt, mask, e2):
+                # held from both sides: at rest on its supports and a blocker
+                qx, qy, qz = px, py, pz
+                px, py, pz, s0, s1, s2 = _held_rest(touch, nt, a, b, px, py, pz, r, pos, width)
+                if s2 != NONE:
+                    n_path_rows = trace_line(path_rows, n_path_rows, n, qx, qy, qz, px, py, pz)
+                    if n_path_rows < 0:
+                        return n, STATUS_PATHS, p, 0, rows_before
+                break
+            cs0, sn0, cs1, sn1, ev, which = arc_ends(
+                vx, vy, vz, r, az, offset, arc_radius, e1, e2, rel_a, rel_b
+            )
+            released = a if which == 0 else (b if which == 1 else int(np.int64(-1)))
+            ns, nl = _skip_lists(touch, nt, a, b, left, nleft, skip, late)
+            hit, ct, st, ntie = _arc_contact_both(
+                ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late,
+                nl, pos, link, small_head, small_top, small_cell, small_rmax, large_head,
+                large_top, large_cell, large_rmax, width, tie_k, tie_key,
+            )  # fmt: skip
+            if hit >= 0:
+                ev = EVENT_CONTACT
+                released = int(np.int64(-1))
+            qx, qy, qz = px, py, pz
+            px, py, pz = _arc_point(ax, ay, az, offset, arc_radius, e1, e2, ct, st, width)
+            if ev == EVENT_FLOOR:
+                pz = r
+            n_path_rows = trace_arc(
+                path_rows, n_path_rows, n, qx, qy, qz, px, py, pz, ax + offset[0],
+                ay + offset[1], az + offset[2], arc_radius, e1, e2, cs0, sn0, ct, st,
+            )  # fmt: skip
+            if n_path_rows < 0:
+                return n, STATUS_PATHS, p, 0, rows_before
+            if ev == EVENT_FLOOR:
+                s0 = FLOOR
+                break
+            if ev == EVENT_BOTTOM:
+                s0 = min(a, b)
+                s1 = max(a, b)
+                break
+            nt, nleft = retouch(touch, nt, left, released, a, b, hit, px, py, pz, r, pos, width)
+            if hit >= 0:
+                # the spheres entered at the same point of the arc are touched too
+                hit_key = arc_key(ct * cs0 + st * sn0, st * cs0 - ct * sn0)
+                nt = _touch_ties(touch, nt, tie_k, tie_key, ntie, hit_key)
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
-            return n, STATUS_NAN, p + 1, 0, row
+            return n, STATUS_NAN, p + 1, 0, n_path_rows
         big = r > small_rmax
-        grid = large if big else small
         lay = file_at_rest(
-            n, px, py, pz, r, s0, s1, s2, nev, pos, support, events, link, grid[0], grid[1],
-            grid[2],
+            n, px, py, pz, r, s0, s1, s2, nev, pos, support, events, link,
+            large_head if big else small_head, large_coltop if big else small_coltop,
+            large_cell if big else small_cell,
         )  # fmt: skip
         if lay < 0:
             # the grid is too low: the caller grows it and calls again from this particle
-            return n, STATUS_GRID, p, -lay, n_path_rows
-        n_path_rows = row
+            return n, STATUS_GRID, p, -lay, rows_before
         if big:
             large_top = max(large_top, lay)
         else:

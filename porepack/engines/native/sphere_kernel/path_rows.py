@@ -96,7 +96,7 @@ def write_arc(
     path_rows[row, 21] = s1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def trace_line(
     path_rows: np.ndarray,
     row: int,
@@ -118,7 +118,7 @@ def trace_line(
     return row + 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def trace_arc(
     path_rows: np.ndarray,
     row: int,
