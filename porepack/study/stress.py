@@ -208,9 +208,7 @@ class Scenario:
         """Deposit the stream."""
         if self.dim == 3:
             if self.stream is not None:
-                return deposit_stream(
-                    self.stream, height=self.height, max_grains=self.disks
-                )
+                return deposit_stream(self.stream, height=self.height, max_grains=self.disks)
             assert self.x is not None and self.y is not None and self.r is not None
             return deposit_sphere_sequence(
                 self.x, self.y, self.r, self.theta, width=self.width, height=self.height
