@@ -1,4 +1,6 @@
-"""The native rule: the compiled fall-and-roll kernels of disks (`kernel`) and spheres
-(`sphere_kernel`), the drivers that feed them a stream (`deposit`, `spheres`) through one
-chunk loop (`driver`), the engine wrapper (`engine`), the invariants every pack satisfies
-(`invariants`) and the recorded paths (`paths`)."""
+"""The native rule: the compiled fall-and-roll kernels of disks (`disk_kernel`) and spheres
+(`sphere_kernel`), run by one driver (`driver`) through the per-dimension spec
+(`dimensions`) with the codes both kernels return (`codes`); the public entry
+(`deposition`: `simulate`, `deposit_stream`, the sequences and their `trace_*` twins), the
+engine wrapper (`engine`), the kernels' path rows read into `porepack.paths` (`path_rows`)
+and the invariants every pack satisfies (`invariants`)."""
