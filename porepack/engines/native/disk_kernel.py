@@ -67,7 +67,7 @@ _EPS = 2.220446049250313e-16
 _SQRT2 = math.sqrt(2.0)
 
 #: Columns of a path row: grain, kind, start (x, y), end (x, y), pivot centre (x,
-#: y), roll side (see docs/films.md); kinds as in `porepack.engines.native.paths`.
+#: y), roll side (see docs/films.md); kinds as in `porepack.paths`.
 PATH_COLUMNS = 9
 
 

@@ -10,19 +10,12 @@ from numba import njit
 
 from porepack.paths import ARC, LINE
 
-__all__ = [
-    "PATH_COLUMNS",
-    "no_path_rows",
-    "trace_arc",
-    "trace_line",
-    "write_arc",
-    "write_line",
-]
+__all__ = ["PATH_COLUMNS", "no_path_rows", "write_arc", "write_line"]
 
 
 #: Columns of a path row: grain, kind, start (x, y, z), end (x, y, z), arc centre
 #: (x, y, z), arc radius, e1 (3), e2 (3), cos and sin of the start and end angles (see
-#: docs/films.md); kinds as in `porepack.engines.native.paths`.
+#: docs/films.md); kinds as in `porepack.paths`.
 PATH_COLUMNS = 22
 _LINE = float(LINE)
 _ARC = float(ARC)
@@ -68,9 +61,7 @@ def write_arc(
     x1: float,
     y1: float,
     z1: float,
-    cx: float,
-    cy: float,
-    cz: float,
+    arc_centre: np.ndarray,
     arc_radius: float,
     e1: np.ndarray,
     e2: np.ndarray,
@@ -79,14 +70,11 @@ def write_arc(
     c1: float,
     s1: float,
 ) -> None:
-    """Write the arc ``c + arc_radius (cos t e1 + sin t e2)`` about ``c = (cx, cy, cz)``
-    into row ``row``."""
+    """Write the arc ``arc_centre + arc_radius (cos t e1 + sin t e2)`` into row ``row``."""
     write_line(path_rows, row, grain, x0, y0, z0, x1, y1, z1)
     path_rows[row, 1] = _ARC
-    path_rows[row, 8] = cx
-    path_rows[row, 9] = cy
-    path_rows[row, 10] = cz
     for k in range(3):
+        path_rows[row, 8 + k] = arc_centre[k]
         path_rows[row, 12 + k] = e1[k]
         path_rows[row, 15 + k] = e2[k]
     path_rows[row, 11] = arc_radius
@@ -94,60 +82,3 @@ def write_arc(
     path_rows[row, 19] = s0
     path_rows[row, 20] = c1
     path_rows[row, 21] = s1
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def trace_line(
-    path_rows: np.ndarray,
-    row: int,
-    grain: int,
-    x0: float,
-    y0: float,
-    z0: float,
-    x1: float,
-    y1: float,
-    z1: float,
-) -> int:
-    """Write a straight segment at ``row`` when tracing; returns the next row, unchanged
-    when not tracing (zero path rows), or -1 when the path rows are full."""
-    if path_rows.shape[0] == 0:
-        return row
-    if row >= path_rows.shape[0]:
-        return -1
-    write_line(path_rows, row, grain, x0, y0, z0, x1, y1, z1)
-    return row + 1
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def trace_arc(
-    path_rows: np.ndarray,
-    row: int,
-    grain: int,
-    x0: float,
-    y0: float,
-    z0: float,
-    x1: float,
-    y1: float,
-    z1: float,
-    cx: float,
-    cy: float,
-    cz: float,
-    arc_radius: float,
-    e1: np.ndarray,
-    e2: np.ndarray,
-    c0: float,
-    s0: float,
-    c1: float,
-    s1: float,
-) -> int:
-    """Write an arc (`write_arc`) at ``row`` when tracing; returns the next row as
-    `trace_line` does."""
-    if path_rows.shape[0] == 0:
-        return row
-    if row >= path_rows.shape[0]:
-        return -1
-    write_arc(
-        path_rows, row, grain, x0, y0, z0, x1, y1, z1, cx, cy, cz, arc_radius, e1, e2, c0, s0,
-        c1, s1,
-    )  # fmt: skip
-    return row + 1
