@@ -61,7 +61,7 @@ except ImportError:  # a tree from before porepack.cli.study was split (its name
 _SCENES = """
 import time
 {import_warm_up}
-from porepack.engines.native.deposit import deposit_sequence
+from porepack.engines.native.deposition import deposit_sequence
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 from porepack.study.sweep import PAPER, run_scene
@@ -90,7 +90,7 @@ print("kernel", time.process_time() - start)
 _SCENES_3D = """
 import time
 {import_warm_up}
-from porepack.engines.native.deposit import deposit_stream
+from porepack.engines.native.deposition import deposit_stream
 from porepack.measure import default_window, porosity
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream

@@ -15,7 +15,7 @@ import pytest
 
 from porepack.domain import Box
 from porepack.engines.grain_index import GrainIndex
-from porepack.engines.native.spheres import deposit_sphere_sequence, record_sphere_sequence
+from porepack.engines.native.deposition import deposit_sphere_sequence, trace_sphere_sequence
 from porepack.packing import FLOOR, NONE, Packing
 from porepack.study.fit import mu_dependence
 
@@ -300,7 +300,7 @@ def test_a_recorded_fall_longer_than_half_the_box_is_its_drop_in_z() -> None:
     ang = [math.pi / 2 + k * 2 * math.pi / 3 for k in range(3)]
     x = [2.0 + rad * math.cos(a) for a in ang] + [2.0, 6.0]
     y = [2.0 + rad * math.sin(a) for a in ang] + [2.0, 6.0]
-    pack, paths = record_sphere_sequence(np.array(x), np.array(y), np.ones(5), width=L, height=1e9)
+    pack, paths = trace_sphere_sequence(np.array(x), np.array(y), np.ones(5), width=L, height=1e9)
     apex = 1.0 + 2.0 * math.sqrt(2.0 / 3.0)
     assert pack.z[3] == pytest.approx(apex, abs=1e-12)
     drop = apex + 1.0 + 2.0  # the highest top so far, plus d_max
@@ -334,10 +334,10 @@ def test_a_disk_film_draws_the_grain_in_flight_at_its_path_position() -> None:
     2.]), array([5. , 1.8]))" (frame 0 shows grain 0 at its drop point, not 0.2 down).
     """
     pytest.importorskip("matplotlib")
-    from porepack.engines.native.deposit import record_sequence
+    from porepack.engines.native.deposition import trace_sequence
     from porepack.viz.film import FilmSettings, disk_film
 
-    pack, paths = record_sequence(np.array([5.0, 7.0, 5.6]), np.ones(3), width=20.0, height=9.0)
+    pack, paths = trace_sequence(np.array([5.0, 7.0, 5.6]), np.ones(3), width=20.0, height=9.0)
     settings = FilmSettings(speed=1.0, fps=5.0, hold=0.0, width_px=200, pores=False)
     (nx, ny), count, frames = disk_film(pack, paths, settings)
     h = 20.0 / nx
@@ -371,7 +371,7 @@ def test_a_sphere_film_draws_the_sphere_in_flight_at_its_path_position(monkeypat
     from porepack.viz.film import FilmSettings
     from porepack.viz.film3d import sphere_film
 
-    pack, paths = record_sphere_sequence(
+    pack, paths = trace_sphere_sequence(
         np.array([4.0, 6.0, 4.6]), np.array([5.0, 5.0, 5.3]), np.ones(3), width=10.0,
         height=9.0,
     )  # fmt: skip

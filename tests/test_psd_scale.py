@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 from porepack.domain import Box, Strip
-from porepack.engines.native.deposit import deposit_sequence
-from porepack.engines.native.spheres import deposit_sphere_sequence
+from porepack.engines.native.deposition import deposit_sequence, deposit_sphere_sequence
 from porepack.errors import InputError
 from porepack.psd import SievePSD, describe, make_psd
 from porepack.psd.scale import SAFE_EXPONENT, length_exponent

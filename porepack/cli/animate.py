@@ -21,8 +21,8 @@ import porepack.cli.common as common
 from porepack.errors import InputError
 
 if TYPE_CHECKING:
-    from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
+    from porepack.paths import Paths
 
 __all__ = ["add_animate", "cmd_animate", "folder_paths"]
 
@@ -147,7 +147,7 @@ def _validate_packs(args: argparse.Namespace) -> tuple[Any, Any, int, str]:
 def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | None) -> Paths:
     """Deposit the stream of ``folder``'s pack again with recording on; refuse unless it
     gives the stored pack bit for bit."""
-    from porepack.engines.native import deposit as native
+    from porepack.engines.native import deposition as native
     from porepack.io.pathfiles import stream_source
     from porepack.stream import ParticleStream
 
@@ -156,13 +156,13 @@ def _replay(folder: Path, packing: Packing, progress: Callable[[int], None] | No
     if source is None:
         assert packing.psd is not None and packing.seed is not None
         stream = ParticleStream(seed=packing.seed, psd=packing.psd, domain=packing.domain)
-        replayed, paths = native.record_stream(
+        replayed, paths = native.trace_stream(
             stream, height=packing.height, max_grains=n, progress=progress
         )
     else:
         grains = common.GRAINS[packing.dim]
         sequence = grains.read_stream(source)
-        replayed, paths = grains.record_sequence(
+        replayed, paths = grains.trace_sequence(
             *sequence, width=packing.width, height=packing.height, max_grains=n,
             **grains.sequence_options(packing),
         )  # fmt: skip

@@ -25,8 +25,8 @@ if TYPE_CHECKING:
     import numpy as np
     from tqdm import tqdm
 
-    from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
+    from porepack.paths import Paths
 
 __all__ = [
     "BOUNDARIES",
@@ -220,27 +220,27 @@ def _read_sphere_stream(path: Path) -> tuple[np.ndarray, ...]:
 
 
 def _deposit_disk_sequence(*columns: np.ndarray, **options: Any) -> Packing:
-    from porepack.engines.native.deposit import deposit_sequence
+    from porepack.engines.native.deposition import deposit_sequence
 
     return deposit_sequence(*columns, **options)
 
 
 def _deposit_sphere_sequence(*columns: np.ndarray, **options: Any) -> Packing:
-    from porepack.engines.native.deposit import deposit_sphere_sequence
+    from porepack.engines.native.deposition import deposit_sphere_sequence
 
     return deposit_sphere_sequence(*columns, **options)
 
 
-def _record_disk_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
-    from porepack.engines.native.deposit import record_sequence
+def _trace_disk_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
+    from porepack.engines.native.deposition import trace_sequence
 
-    return record_sequence(*columns, **options)
+    return trace_sequence(*columns, **options)
 
 
-def _record_sphere_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
-    from porepack.engines.native.deposit import record_sphere_sequence
+def _trace_sphere_sequence(*columns: np.ndarray, **options: Any) -> tuple[Packing, Paths]:
+    from porepack.engines.native.deposition import trace_sphere_sequence
 
-    return record_sphere_sequence(*columns, **options)
+    return trace_sphere_sequence(*columns, **options)
 
 
 def _plot_disk_pictures(
@@ -313,7 +313,7 @@ class Grains:
     #: Deposits a given sequence (its columns; width, height, max_grains, `options`, ...).
     deposit_sequence: Callable[..., Packing]
     #: Deposits a given sequence as `deposit_sequence` and records the paths.
-    record_sequence: Callable[..., tuple[Packing, Paths]]
+    trace_sequence: Callable[..., tuple[Packing, Paths]]
     #: Writes a pack's pictures into a folder and returns their names.
     pictures: Callable[..., list[str]]
     #: The optional library the pictures need (checked before depositing), if any.
@@ -339,7 +339,7 @@ GRAINS: dict[int, Grains] = {
         options=("boundary",),
         read_stream=_read_disk_stream,
         deposit_sequence=_deposit_disk_sequence,
-        record_sequence=_record_disk_sequence,
+        trace_sequence=_trace_disk_sequence,
         pictures=_plot_disk_pictures,
         renderer=None,
         film=_disk_film,
@@ -354,7 +354,7 @@ GRAINS: dict[int, Grains] = {
         options=(),
         read_stream=_read_sphere_stream,
         deposit_sequence=_deposit_sphere_sequence,
-        record_sequence=_record_sphere_sequence,
+        trace_sequence=_trace_sphere_sequence,
         pictures=_plot_sphere_pictures,
         renderer="pyvista",
         film=_sphere_film,

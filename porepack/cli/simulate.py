@@ -32,8 +32,8 @@ from porepack.errors import InputError
 if TYPE_CHECKING:
     import numpy as np
 
-    from porepack.engines.native.paths import Paths
     from porepack.packing import Packing
+    from porepack.paths import Paths
     from porepack.psd import PSD
 
 __all__ = ["add_simulate", "cmd_simulate"]
@@ -258,7 +258,7 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
 def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float, Paths | None]:
     """Deposit the pack (a progress bar on a terminal); returns it, the run time and, with
     --record-paths, the paths."""
-    from porepack.engines.native import deposit as native
+    from porepack.engines.native import deposition as native
 
     if getattr(args, "record_paths", False):
         start = time.perf_counter()
@@ -292,12 +292,12 @@ def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float,
 
 def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
     """Deposit the pack with every grain's path recorded."""
-    from porepack.engines.native import deposit as native
+    from porepack.engines.native import deposition as native
     from porepack.stream import ParticleStream
 
     grains = GRAINS[args.dim]
     if inputs.sequence is not None:
-        return grains.record_sequence(
+        return grains.trace_sequence(
             *inputs.sequence, width=args.width, height=args.height,
             max_grains=args.max_grains, **grains.sequence_options(args),
         )  # fmt: skip
@@ -310,7 +310,7 @@ def _record(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, Paths]:
         def progress(n: int) -> None:
             bar.update(n - bar.n)
 
-        return native.record_stream(
+        return native.trace_stream(
             stream, height=args.height, max_grains=args.max_grains, progress=progress
         )
 

@@ -222,7 +222,7 @@ _WARM_UP_PACKS: dict[int, dict[str, Any]] = {
 def warm_up(dim: int = 2) -> None:
     """Load the compiled kernel and porosity functions from numba's cache once, here
     (for spheres also the top surface of the bulk window)."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
     from porepack.measure import default_window, porosity
 
     p = simulate(**_WARM_UP_PACKS[dim], seed=0)

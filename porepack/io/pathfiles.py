@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from porepack.engines.native.paths import Paths
 from porepack.errors import InputError
 from porepack.io.atomic import atomic_write_bytes
 from porepack.io.jsonfiles import read_json
 from porepack.packing import Packing
+from porepack.paths import Paths
 
 __all__ = ["PATHS_NAME", "read_paths", "stored_paths", "stream_source", "write_paths"]
 

@@ -50,7 +50,7 @@ __all__ = [
 ]
 
 #: Largest number of fall and roll events a grain's descent may take in a stress pack.
-#: (The kernel's own hard limit, `porepack.engines.native.kernel.MAX_EVENTS`, is far
+#: (The kernel's own hard limit, `porepack.engines.native.disk_kernel.MAX_EVENTS`, is far
 #: larger; a descent above this bound is reported as a failure long before that.)
 EVENT_BOUND = 1000
 

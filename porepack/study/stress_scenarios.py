@@ -19,8 +19,11 @@ from typing import Any
 import numpy as np
 
 from porepack.domain import Box, Strip
-from porepack.engines.native.deposit import deposit_sequence, deposit_stream
-from porepack.engines.native.spheres import deposit_sphere_sequence
+from porepack.engines.native.deposition import (
+    deposit_sequence,
+    deposit_sphere_sequence,
+    deposit_stream,
+)
 from porepack.errors import InputError
 from porepack.packing import Packing
 from porepack.psd import PSD, make_psd

@@ -512,7 +512,7 @@ def run_scene(scene: Scene) -> SceneResult:
     A pack without a bulk window (too shallow) gives a result with the porosity undefined
     and the reason, not an error.
     """
-    from porepack.engines.native.deposit import deposit_stream
+    from porepack.engines.native.deposition import deposit_stream
 
     start = time.perf_counter()
     psd = make_psd(scene.law, scene.mu, scene.sigma, weight_exponent=scene.dim)
@@ -545,7 +545,7 @@ def boundary_packs(
 ) -> dict[str, Packing]:
     """One stream of the method note's law deposited with periodic sides and with walls
     (the packs of `porepack.viz.study.boundary_effect`), by boundary."""
-    from porepack.engines.native.deposit import deposit_stream
+    from porepack.engines.native.deposition import deposit_stream
 
     psd = make_psd("weighted-normal", mu, sigma)
     return {
@@ -560,7 +560,7 @@ def profile_packs(
     """Packs of mean radius ``mu`` for each relative spread ``s`` (disks on a strip, or
     spheres with ``dim=3`` in the box of side ``width``): the packs of
     `porepack.viz.study.porosity_profiles`, by s."""
-    from porepack.engines.native.deposit import simulate
+    from porepack.engines.native.deposition import simulate
 
     return {
         s: simulate(mu=mu, sigma=s * mu, width=width, height=height, seed=seed, dim=dim)
