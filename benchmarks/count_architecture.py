@@ -37,11 +37,10 @@ ROOT = Path(__file__).resolve().parents[1] / "porepack"
 #: a dimension branch is by design.
 ALLOWED: tuple[str, ...] = (
     "domain.py",
-    "dimensions.py",
+    "engines/native/dimensions.py",
     "cli/",
-    "engines/native/disk_kernel/",
+    "engines/native/disk_kernel.py",
     "engines/native/sphere_kernel/",
-    "engines/native/kernel.py",
 )
 WIDTH_NAMES = {"width", "L", "side", "box", "period"}
 TREE_NAMES = {"cKDTree", "KDTree"}

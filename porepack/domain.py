@@ -44,7 +44,9 @@ __all__ = [
     "minimum_image",
     "minimum_image_mod",
     "minimum_image_rows",
+    "nearest_image",
     "wrap",
+    "wrap_periodic",
 ]
 
 Boundary = Literal["periodic", "walls"]
@@ -58,6 +60,23 @@ def _side(w: object) -> float:
     if w <= 0:
         raise InputError(f"width must be positive (got {w!r}); give a width > 0")
     return float(w)
+
+
+def nearest_image(d: np.ndarray | float, width: float) -> np.ndarray:
+    """The minimum image by rounding, ``d - L round(d / L)``, of differences along a
+    periodic axis, in ``[-L/2, L/2]``.
+
+    The recorded paths use it (`porepack.paths`); it differs from `Domain.minimum_image`
+    only in the last bit and at ``d = +-L/2``, and stored paths keep their values bit for bit.
+    """
+    d = np.asarray(d, dtype=float)
+    return d - width * np.round(d / width)
+
+
+def wrap_periodic(x: np.ndarray | float, width: float) -> np.ndarray:
+    """Coordinates along a periodic axis wrapped into ``[0, L)`` (`Domain.wrap`)."""
+    w = np.mod(np.asarray(x, dtype=float), width)
+    return np.where(w >= width, 0.0, w)
 
 
 @njit(cache=True, inline="always")
@@ -246,8 +265,7 @@ class Domain:
         x = np.asarray(x, dtype=float)
         if not self.periodic:
             return x
-        w = np.mod(x, self.width)
-        return np.where(w >= self.width, 0.0, w)
+        return wrap_periodic(x, self.width)
 
     def separation(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``a - b`` for ``(..., dim)`` points, the minimum image along the periodic axes.
@@ -326,6 +344,24 @@ class Domain:
             moved = [c[keep] + s if s else c[keep] for c, s in zip(coords, shifts, strict=False)]
             parts.append([*moved, coords[-1][keep], r[keep]])
         return tuple(np.concatenate([p[k] for p in parts]) for k in range(len(cols)))
+
+    @classmethod
+    def require_dim(cls, dim: int, message: str) -> None:
+        """Raise `InputError` with ``message`` unless the domain holds ``dim``-dimensional
+        grains: the one place a measurement for one kind of grain refuses the other."""
+        if cls.dim != dim:
+            raise InputError(message)
+
+    def check_points(self, points: np.ndarray, name: str) -> np.ndarray:
+        """``points`` as an ``(n, dim)`` float array of centres in the domain, or
+        `InputError` naming ``name`` and the shape expected."""
+        pts = np.asarray(points, dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != self.dim:
+            raise InputError(
+                f"{name} must be an (n, {self.dim}) array of centres for a {self.dim}D "
+                f"domain (got shape {pts.shape})"
+            )
+        return pts
 
     def check_width(self, d_max: float) -> None:
         """Raise `InputError` unless the width is at least four largest diameters."""

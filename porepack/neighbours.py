@@ -44,16 +44,6 @@ __all__ = ["neighbours_of", "pairs_within"]
 _MARGIN = 1e-9
 
 
-def _centres(points: np.ndarray, domain: Domain, name: str) -> np.ndarray:
-    pts = np.asarray(points, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != domain.dim:
-        raise InputError(
-            f"{name} must be an (n, {domain.dim}) array of centres for a {domain.dim}D "
-            f"domain (got shape {pts.shape})"
-        )
-    return pts
-
-
 def _tree(points: np.ndarray, domain: Domain, axes: int) -> cKDTree:
     """A tree of the first ``axes`` coordinates of finite ``points``, wrapped by the domain
     and periodic (``boxsize`` L) along its periodic axes, unbounded (0) along the others."""
@@ -87,7 +77,7 @@ def pairs_within(
     distance : numpy.ndarray
         The centre distance of each pair (minimum image).
     """
-    pts = _centres(centres, domain, "centres")
+    pts = domain.check_points(centres, "centres")
     r = np.asarray(radii, dtype=float)
     if r.shape != (pts.shape[0],):
         raise InputError(f"radii has shape {r.shape}, expected ({pts.shape[0]},)")
@@ -148,8 +138,8 @@ def neighbours_of(
     >>> neighbours_of(np.array([[0.0, 0.0, 1.0]]), c, Box(10.0), 0.5, horizontal=True)[0]
     array([0, 2])
     """
-    q = _centres(points, domain, "points")
-    pts = _centres(centres, domain, "centres")
+    q = domain.check_points(points, "points")
+    pts = domain.check_points(centres, "centres")
     reach = np.broadcast_to(np.asarray(within, dtype=float), (q.shape[0],))
     if not np.isfinite(reach).all():
         raise InputError("within must be finite distances")

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from porepack.domain import BOUNDARIES, DOMAINS, Box, Domain, Strip, domain_from_dict
+from porepack.domain import BOUNDARIES, Domain, Strip, domain_from_dict
 from porepack.errors import InputError
 
 if TYPE_CHECKING:
@@ -131,9 +131,9 @@ class Packing:
 
     @property
     def _domain_type(self) -> type[Domain]:
-        """The class of the pack's domain: the one test of the dimension (a pack with
-        heights ``z`` lives in a box)."""
-        return DOMAINS[Strip.kind if self.z is None else Box.kind]
+        """The class of the pack's domain: its dimension is the number of coordinate arrays
+        (a pack with heights ``z`` lives in a box)."""
+        return Domain.case(sum(a is not None for a in (self.x, self.y, self.z)))
 
     @property
     def dim(self) -> int:
@@ -163,9 +163,8 @@ class Packing:
         Raises `InputError` for spheres, which live in a box (`domain`).
         """
         domain = self.domain
-        if not isinstance(domain, Strip):
-            raise InputError("a pack of spheres lives in a box, not on a strip; use .domain")
-        return domain
+        domain.require_dim(2, "a pack of spheres lives in a box, not on a strip; use .domain")
+        return domain  # type: ignore[return-value]
 
     @property
     def d_max(self) -> float:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from porepack.domain import nearest_image, wrap_periodic
 from porepack.errors import InputError
 
 __all__ = ["ARC", "LINE", "Paths", "drop_heights"]
@@ -100,13 +101,12 @@ class Paths:
         """``b - a`` with the minimum image in the periodic axes."""
         d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
         if self.periodic:
-            axes = d[..., : self.dim - 1]
-            d[..., : self.dim - 1] = axes - self.width * np.round(axes / self.width)
+            d[..., : self.dim - 1] = nearest_image(d[..., : self.dim - 1], self.width)
         return d
 
     def _wrapped(self, p: np.ndarray) -> np.ndarray:
         if self.periodic:
-            p[..., : self.dim - 1] = np.mod(p[..., : self.dim - 1], self.width)
+            p[..., : self.dim - 1] = wrap_periodic(p[..., : self.dim - 1], self.width)
         return p
 
     @property

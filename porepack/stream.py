@@ -139,13 +139,13 @@ class ParticleStream:
         object.__setattr__(self, "seed", check_seed(self.seed))
         object.__setattr__(self, "domain", as_domain(self.domain))
         k = getattr(self.psd, "weight_exponent", self.domain.dim)
-        if k != self.domain.dim:
-            grains = {case.dim: case.grains for case in DOMAINS.values()}
-            raise InputError(
-                f"the PSD is weighted for {grains.get(k, k)} (weight 1/r^{k}) but the "
-                f"{self.domain.kind} holds {self.domain.grains}; build the PSD with "
-                f"weight_exponent={self.domain.dim}"
-            )
+        grains = {case.dim: case.grains for case in DOMAINS.values()}
+        self.domain.require_dim(
+            k,
+            f"the PSD is weighted for {grains.get(k, k)} (weight 1/r^{k}) but the "
+            f"{self.domain.kind} holds {self.domain.grains}; build the PSD with "
+            f"weight_exponent={self.domain.dim}",
+        )
 
     @property
     def width(self) -> float:

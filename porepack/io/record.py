@@ -119,10 +119,9 @@ def record_dim(record: Mapping[str, Any], *, where: str) -> int:
     if kind is None or not isinstance(named, Mapping):
         return int(dim)
     other = DOMAINS[kind]
-    if other.dim != dim:
-        raise InputError(
-            f"{where}: 'domain' is a {kind} but 'dim' is {dim!r}; a {kind} is {other.dim}D"
-        )
+    other.require_dim(
+        dim, f"{where}: 'domain' is a {kind} but 'dim' is {dim!r}; a {kind} is {other.dim}D"
+    )
     try:
         domain = other.from_dict(named)
     except InputError as exc:
@@ -214,13 +213,13 @@ def packing_from_record(
     width, height, seed, psd = check_pack_record(record, where=where, format=format)
     dim = record_dim(record, where=where)
     given = sum(c is not None for c in (x, y, z))
-    if given != dim:
-        # the third coordinate is the height z of a sphere; disks have none
-        heights = "heights z" if z is not None else "no heights z"
-        raise InputError(
-            f"{where}: the record describes {Domain.case(dim).grains} (dim {dim}) but the "
-            f"data has {heights}; the files do not belong together"
-        )
+    # the third coordinate is the height z of a sphere; disks have none
+    heights = "heights z" if given == 3 else "no heights z"
+    Domain.case(dim).require_dim(
+        given,
+        f"{where}: the record describes {Domain.case(dim).grains} (dim {dim}) but the "
+        f"data has {heights}; the files do not belong together",
+    )
     if record["n_disks"] != x.shape[0]:
         raise InputError(
             f"{where}: says n_disks = {record['n_disks']!r} but the data holds {x.shape[0]} "

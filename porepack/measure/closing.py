@@ -227,8 +227,9 @@ def closing_order(
     >>> bool((c.first_cover[:2] == 1).all() and (c.closing[0] == 1).all())
     True
     """
-    if packing.dim != 2:
-        raise InputError("closing_order takes a pack of disks (the pores of spheres connect)")
+    packing.domain.require_dim(
+        2, "closing_order takes a pack of disks (the pores of spheres connect)"
+    )
     pixel_size = check_positive("pixel_size", pixel_size)
     width = float(packing.width)
     nx = max(1, round(width / pixel_size))

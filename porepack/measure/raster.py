@@ -179,11 +179,11 @@ def rasterize(
            [0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
            [0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]])
     """
-    if packing.dim == 3:
-        raise InputError(
-            "rasterize takes a pack of disks; voxelise a pack of spheres with "
-            "porepack.measure.voxels.voxelize"
-        )
+    packing.domain.require_dim(
+        2,
+        "rasterize takes a pack of disks; voxelise a pack of spheres with "
+        "porepack.measure.voxels.voxelize",
+    )
     if packing.n == 0:
         raise InputError("the pack has no disks; there is nothing to rasterise")
     try:

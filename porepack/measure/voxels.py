@@ -138,11 +138,11 @@ def voxelize(
         For a pack of disks or an empty pack, both or a bad ``resolution`` and
         ``voxel_size``, more than :data:`MAX_VOXELS` voxels, or a bad window.
     """
-    if packing.dim != 3:
-        raise InputError(
-            "voxelize takes a pack of spheres; rasterise a pack of disks with "
-            "porepack.measure.raster.rasterize"
-        )
+    packing.domain.require_dim(
+        3,
+        "voxelize takes a pack of spheres; rasterise a pack of disks with "
+        "porepack.measure.raster.rasterize",
+    )
     if packing.n == 0:
         raise InputError("the pack has no spheres; there is nothing to voxelise")
     if resolution is not None and voxel_size is not None:

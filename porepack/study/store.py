@@ -26,6 +26,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
+from porepack.domain import Domain
 from porepack.errors import InputError
 from porepack.io.record import library_versions, porepack_version
 from porepack.io.tables import read_records, write_csv
@@ -170,11 +171,12 @@ class ResultStore:
                     "choose a new --out folder"
                 )
             stored = SweepConfig(**_config_kwargs(json.loads(row[0])))
-            if config is not None and stored.dim != config.dim:
-                raise InputError(
+            if config is not None:
+                Domain.case(config.dim).require_dim(
+                    stored.dim,
                     f"the results store {self.path} holds a sweep of {_KINDS[stored.dim]} "
                     f"(dim {stored.dim}), this one is of {_KINDS[config.dim]} (dim "
-                    f"{config.dim}); a sweep cannot resume it, choose another --out"
+                    f"{config.dim}); a sweep cannot resume it, choose another --out",
                 )
             if config is not None and _canonical(config) != row[0]:
                 raise InputError(

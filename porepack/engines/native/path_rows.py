@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from porepack.domain import nearest_image
 from porepack.paths import ARC, Paths, drop_heights
 
 __all__ = ["disk_paths", "sphere_paths"]
@@ -52,8 +53,8 @@ def disk_paths(
     u0 = start - centre
     u1 = end - centre
     if periodic:
-        u0[:, 0] -= width * np.round(u0[:, 0] / width)
-        u1[:, 0] -= width * np.round(u1[:, 0] / width)
+        u0[:, 0] = nearest_image(u0[:, 0], width)
+        u1[:, 0] = nearest_image(u1[:, 0], width)
     t0 = np.arctan2(u0[:, 1], u0[:, 0])
     dt = (np.arctan2(u1[:, 1], u1[:, 0]) - t0 + np.pi) % (2.0 * np.pi) - np.pi
     radius = np.where(arc, np.hypot(u0[:, 0], u0[:, 1]), 0.0)
