@@ -1,11 +1,14 @@
 """porepack: sequential deposition of grains and the porosity of granular packs.
 
-The data path reads from the folder tree: `porepack.psd` (size distributions) ->
-`porepack.stream` (reproducible particles over a `porepack.domain`) -> `porepack.engines`
-(the native rule, a physics replay) -> `porepack.packing` (the frozen pack) ->
-`porepack.measure` (exact porosity) -> `porepack.study` (sweeps, fits, comparisons) ->
-`porepack.io`, `porepack.viz` and `porepack.cli` on top. The layers below `porepack.io`
-do no I/O and draw nothing; the layering is checked by import-linter.
+The layers, bottom up (each imports only from those below it; import-linter checks them,
+docs/architecture.md describes them): `porepack.psd` (size distributions) and
+`porepack.domain` (the one domain type of disks and spheres); `porepack.stream`
+(reproducible particles) and `porepack.neighbours` (the one pair search);
+`porepack.packing` and `porepack.paths` (the frozen pack and its recorded paths, data);
+`porepack.engines` (the native rule, the physics replays); `porepack.measure` (exact
+porosity, contacts, invariants); `porepack.io` (files); `porepack.flow` (permeability);
+`porepack.study` (sweeps, fits, cross-checks); `porepack.viz` (figures) and `porepack.cli`.
+Only `io` and the layers above it read or write files; only `viz` and `cli` draw.
 """
 
 from importlib.metadata import PackageNotFoundError, version
