@@ -19,7 +19,7 @@ from porepack.errors import InputError
 __all__ = ["DEM_INSTALL_HINT", "load_lammps", "mpi_library"]
 
 #: How to get LAMMPS for the DEM engine.
-DEM_INSTALL_HINT = "install the dem extra: pip install -e \".[dem]\""
+DEM_INSTALL_HINT = 'install the dem extra: pip install -e ".[dem]"'
 
 _MPI_NAME = "libmpi.so.12"
 _loaded: dict[str, ModuleType] = {}

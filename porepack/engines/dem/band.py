@@ -1,0 +1,118 @@
+"""The settled grains of a DEM replay: where a drop starts, the surface, the buried band.
+
+Grains are held in the 3D replays' `SphereIndex` (a disk ``(x, y)`` is stored as the
+sphere ``(x, 0, y)`` of a box as wide as the strip: its minimum image in the second axis
+is then always 0, so `SphereIndex.start_height` is the exact start height of a disk too).
+The surface is the lowest column top over square (2D: interval) columns at least one
+largest diameter wide; grains whose top lies more than a depth below it are buried.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+
+from porepack.domain import Box, Strip
+from porepack.engines.sphere_index import SphereIndex
+
+__all__ = ["Band"]
+
+
+class Band:
+    """Settled grains on a periodic ``domain`` (a strip or a box in scene units).
+
+    Grains are numbered from 0 in the order they are added; centres are ``(dim,)`` with
+    the height last.
+    """
+
+    def __init__(self, *, domain: Strip | Box, rmax: float) -> None:
+        self.domain = domain
+        self.dim = dim = domain.dim
+        self.width = float(domain.width)
+        self.index = SphereIndex(width=self.width, rmax=float(rmax))
+        self.index.setup_columns()
+        ncols = max(1, int(self.width // (2.0 * rmax)))
+        self._colw = self.width / ncols
+        self.tops = np.zeros((ncols,) * (dim - 1))
+        self._heap: list[tuple[float, int]] = []
+        self.centres = np.zeros((64, dim))
+        self.radii = np.zeros(64)
+        self.in_scene = np.zeros(64, dtype=bool)
+        self.n = 0
+
+    def _embed(self, centre: np.ndarray) -> tuple[float, float, float]:
+        """A centre as the 3D centre the index stores (disks at depth 0)."""
+        h = [float(c) for c in centre[:-1]] + [0.0] * (3 - self.dim)
+        return h[0], h[1], float(centre[-1])
+
+    def start_height(self, drop: np.ndarray, r: float) -> float:
+        """Centre height where a vertical fall at horizontal point ``drop`` first touches
+        a settled grain or the floor (minimum image)."""
+        x, y, _ = self._embed(np.append(drop, 0.0))
+        return self.index.start_height(x, y, r)
+
+    def add(self, centre: np.ndarray, r: float) -> int:
+        """Record a settled grain (its centre wrapped into the domain); returns its number."""
+        i = self.n
+        if i >= self.radii.size:
+            grow = 2 * self.radii.size
+            self.centres = np.resize(self.centres, (grow, self.dim))
+            self.radii = np.resize(self.radii, grow)
+            self.in_scene = np.resize(self.in_scene, grow)
+        centre = np.array(centre, dtype=float)
+        centre[:-1] = self.domain.wrap(centre[:-1])
+        self.centres[i] = centre
+        self.radii[i] = r
+        self.in_scene[i] = True
+        self.n += 1
+        self.index.store(i, self._embed(centre), r)
+        top = float(centre[-1]) + r
+        cells = [
+            range(math.floor((c - r) / self._colw), math.floor((c + r) / self._colw) + 1)
+            for c in centre[:-1]
+        ]
+        n = self.tops.shape[0]
+        for key in np.stack(np.meshgrid(*cells, indexing="ij"), -1).reshape(-1, self.dim - 1):
+            cell = tuple(int(k) % n for k in key)
+            self.tops[cell] = max(self.tops[cell], top)
+        heapq.heappush(self._heap, (top, i))
+        return i
+
+    def surface(self) -> float:
+        """The lowest column top."""
+        return float(self.tops.min())
+
+    def pop_buried(self, depth: float) -> list[int]:
+        """Grains whose top lies more than ``depth`` below the surface, out of the scene."""
+        limit = self.surface() - depth
+        out: list[int] = []
+        while self._heap and self._heap[0][0] < limit:
+            _, i = heapq.heappop(self._heap)
+            self.in_scene[i] = False
+            out.append(i)
+        return out
+
+    def near(self, point: np.ndarray, reach: float, floor: float) -> np.ndarray:
+        """Grains of the band whose centre lies within ``reach`` of horizontal ``point``
+        (minimum image) and whose top lies above height ``floor``."""
+        idx = np.flatnonzero(self.in_scene[: self.n])
+        c = self.centres[idx]
+        d = self.domain.minimum_image(c[:, :-1] - point)
+        keep = ((d * d).sum(axis=1) < reach * reach) & (c[:, -1] + self.radii[idx] > floor)
+        return idx[keep]
+
+    def worst_overlap(self, i: int) -> float:
+        """Largest overlap of grain ``i`` with an earlier grain of the scene or the floor,
+        relative to the smaller radius."""
+        c, r = self.centres[i], self.radii[i]
+        worst = max(0.0, (r - float(c[-1])) / r)
+        near = np.flatnonzero(self.in_scene[:i])
+        if near.size:
+            d = self.centres[near] - c
+            d[:, :-1] = self.domain.minimum_image(d[:, :-1])
+            gap = self.radii[near] + r - np.sqrt((d * d).sum(axis=1))
+            rel = gap / np.minimum(self.radii[near], r)
+            worst = max(worst, float(rel.max()))
+        return worst

@@ -1,0 +1,114 @@
+"""The DEM engine (LAMMPS GRANULAR): replays a stream and returns an `EngineRun`.
+
+Only the frozen protocol is built so far (docs/dem-design.md). The stream is replayed in
+units of its PSD's mean radius and the pack scaled back.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from porepack.checks import check_max_grains, check_positive
+from porepack.domain import domain_from_dict
+from porepack.engines.base import EngineRun
+from porepack.engines.dem.frozen import RestCriterion, replay_frozen
+from porepack.engines.dem.material import Material
+from porepack.errors import InputError
+from porepack.packing import NONE, Packing
+from porepack.stream import ParticleStream
+
+__all__ = ["PROTOCOLS", "DemEngine"]
+
+#: The settling protocols of the design; only ``frozen`` is built.
+PROTOCOLS = ("frozen",)
+
+_AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True, kw_only=True)
+class DemEngine:
+    """Replay a particle stream in LAMMPS (2D disks or 3D spheres).
+
+    Parameters
+    ----------
+    material : Material
+        The contact model.
+    rest : RestCriterion
+        When a grain is at rest, the start gap, the band.
+    settle : {"frozen"}
+        The protocol.
+    """
+
+    material: Material = field(default_factory=Material)
+    rest: RestCriterion = field(default_factory=RestCriterion)
+    settle: str = "frozen"
+
+    def __post_init__(self) -> None:
+        if self.settle not in PROTOCOLS:
+            raise InputError(
+                f"dem settle = {self.settle!r} is not built; use one of {', '.join(PROTOCOLS)}"
+            )
+
+    @property
+    def name(self) -> str:
+        """The engine's registry name."""
+        return "lammps"
+
+    def replay(
+        self,
+        stream: ParticleStream,
+        *,
+        height: float,
+        max_grains: int | None = None,
+    ) -> EngineRun:
+        """Deposit the particles of ``stream`` until one comes to rest above ``height``."""
+        domain = stream.domain
+        if not domain.periodic:
+            raise InputError(
+                "the lammps engine replays periodic domains only; drop boundary='walls'"
+            )
+        psd = stream.psd
+        domain.check_width(2.0 * float(psd.rmax))
+        unit = float(psd.mean())
+        scene = domain_from_dict({**domain.to_dict(), "width": domain.width / unit})
+        dim = domain.dim
+        take = stream.take
+
+        def source(start: int, count: int) -> tuple[np.ndarray, ...]:
+            cols = take(start, count)
+            return tuple(c / unit for c in cols[:dim]) + tuple(cols[dim:])
+
+        clock = time.perf_counter()
+        result = replay_frozen(
+            source,
+            domain=scene,
+            rmax=float(psd.rmax) / unit,
+            height=check_positive("height", height) / unit,
+            max_grains=check_max_grains(max_grains),
+            length=None,
+            material=self.material,
+            rest=self.rest,
+        )
+        centres = result.centres * unit
+        centres[:, :-1] = domain.wrap(centres[:, :-1])
+        n = centres.shape[0]
+        packing = Packing(
+            **dict(zip(_AXES, centres.T, strict=False)),
+            r=take(0, n)[dim - 1],  # the stream's radii, bit for bit
+            support=np.full((n, dim), NONE, dtype=np.int32),
+            width=domain.width,
+            height=float(height),
+            psd=psd,
+            seed=stream.seed,
+            stop=result.stop,  # type: ignore[arg-type]
+        )
+        return EngineRun(
+            engine=self.name,
+            packing=packing,
+            seconds=time.perf_counter() - clock,
+            unsettled=np.asarray(result.unsettled, dtype=np.int64),
+            info={**result.info, "unit": unit, "settle": self.settle},
+        )
