@@ -34,6 +34,9 @@ Source = Callable[[int, int], tuple[np.ndarray, ...]]
 
 _BLOCK = 256
 
+#: The run's ``info["clock"]`` holds the wall-clock time after every this many grains.
+CLOCK_EVERY = 100
+
 
 @dataclass(frozen=True, kw_only=True)
 class RestCriterion:
@@ -158,6 +161,7 @@ def replay_frozen(
     top = min(height, 20.0 * rmax) + 8.0 * rmax
     band = Band(domain=domain, rmax=rmax)
     unsettled: list[int] = []
+    clocks: list[float] = []  # wall-clock seconds after every CLOCK_EVERY grains
     worst = 0.0
     stop = "stream_end"
     clock = time.perf_counter()
@@ -191,6 +195,8 @@ def replay_frozen(
                 band.add(centre, r)
                 worst = max(worst, band.worst_overlap(i))
                 i += 1
+                if i % CLOCK_EVERY == 0:
+                    clocks.append(time.perf_counter() - clock)
                 if centre[-1] > height:
                     stop, done = "height", True
                 elif i >= max_grains:
@@ -212,6 +218,8 @@ def replay_frozen(
             "worst_overlap": worst,
             "unsettled": len(unsettled),
             "seconds": time.perf_counter() - clock,
+            "clock_every": CLOCK_EVERY,
+            "clock": clocks,
             "material": material.to_dict(),
             "rest": rest.__dict__.copy(),
         },
