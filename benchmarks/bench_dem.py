@@ -5,7 +5,9 @@ One stream (mu = 1, s = 0.2, periodic box or strip of side ``--width``) replayed
 default `Material` up to ``--grains`` grains (no height stop); the throughput in
 successive blocks of ``--block`` grains (it must stay flat as the pack grows: LAMMPS only
 holds the settled grains the falling one can reach), the unsettled count, the worst
-overlap (relative to the smaller radius) and the physics steps per grain.
+overlap (relative to the smaller radius) and the physics steps per grain. Rates are given
+per wall-clock second and per CPU second of the process (LAMMPS runs in it, on one
+thread): on a shared machine only the second measures the engine.
 
 Run::
 
@@ -40,18 +42,22 @@ def bench(dim: int, grains: int, width: float, block: int, seed: int) -> dict[st
     run = DemEngine().replay(stream, height=1e9, max_grains=grains)
     seconds = time.perf_counter() - start
     every = int(run.info["clock_every"])
-    clock = np.array([0.0, *run.info["clock"]])
     step = max(1, block // every)
-    marks = clock[::step]
-    rates = [block / float(b - a) for a, b in itertools.pairwise(marks)]
+
+    def rates(key: str) -> list[float]:
+        marks = np.array([0.0, *run.info[key]])[::step]
+        return [round(block / float(b - a), 2) for a, b in itertools.pairwise(marks)]
     return {
         "dim": dim,
         "grains": run.packing.n,
         "width": width,
         "seconds": seconds,
         "grains_per_second": run.packing.n / seconds,
+        "cpu_seconds": run.info["cpu_seconds"],
+        "grains_per_cpu_second": run.packing.n / run.info["cpu_seconds"],
         "block": block,
-        "grains_per_second_by_block": [round(r, 2) for r in rates],
+        "grains_per_second_by_block": rates("clock"),
+        "grains_per_cpu_second_by_block": rates("cpu_clock"),
         "steps_per_grain": run.info["steps"] / run.packing.n,
         "unsettled": run.info["unsettled"],
         "worst_overlap": run.info["worst_overlap"],

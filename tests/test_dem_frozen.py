@@ -100,3 +100,18 @@ def test_hold_test_on_a_small_pile() -> None:
     creep = np.sqrt((d * d).sum(axis=1)) / np.array(radii)
     assert np.median(creep) < 1e-3
     assert creep.max() < 0.05
+
+
+def test_hold_test_of_a_frozen_replay_is_reported() -> None:
+    """The top band of a finished 3D replay made dynamic, settled and held 20 time units."""
+    run = DemEngine(hold_time=20.0).replay(_stream(3, 11.2), height=4.0)
+    info = run.info
+    assert info["hold_grains"] > 0 and info["hold_time"] == 20.0
+    assert info["hold_creep_median"] < 1e-3
+    assert info["hold_creep_max"] < 0.05
+
+
+@pytest.mark.parametrize("value", [-1.0, float("inf"), "long"])
+def test_bad_hold_time_refused(value: object) -> None:
+    with pytest.raises(InputError, match="hold_time"):
+        DemEngine(hold_time=value)  # type: ignore[arg-type]

@@ -6,6 +6,7 @@ units of its PSD's mean radius and the pack scaled back.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -40,13 +41,18 @@ class DemEngine:
         When a grain is at rest, the start gap, the band.
     settle : {"frozen"}
         The protocol.
+    hold_time : float
+        After the last grain, the hold test over this many time units (0: none).
     """
 
     material: Material = field(default_factory=Material)
     rest: RestCriterion = field(default_factory=RestCriterion)
     settle: str = "frozen"
+    hold_time: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (isinstance(self.hold_time, int | float) and 0 <= self.hold_time < math.inf):
+            raise InputError(f"dem hold_time = {self.hold_time!r}; give a finite time >= 0")
         if self.settle not in PROTOCOLS:
             raise InputError(
                 f"dem settle = {self.settle!r} is not built; use one of {', '.join(PROTOCOLS)}"
@@ -91,6 +97,7 @@ class DemEngine:
             length=None,
             material=self.material,
             rest=self.rest,
+            hold_time=float(self.hold_time),
         )
         centres = result.centres * unit
         centres[:, :-1] = domain.wrap(centres[:, :-1])

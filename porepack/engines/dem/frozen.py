@@ -18,6 +18,7 @@ import numpy as np
 
 from porepack.domain import Box, Strip
 from porepack.engines.dem.band import Band
+from porepack.engines.dem.hold import hold_band
 from porepack.engines.dem.material import (
     Material,
     contact_time,
@@ -91,10 +92,9 @@ class _LocalScene:
         want = self.band.near(self.point, reach, self.height - reach).tolist()
         keep = {j: self.present.pop(j) for j in want if j in self.present}
         self.session.delete(self.present.values())
-        for j in want:
-            if j not in keep:
-                c, rj = self.band.centres[j], float(self.band.radii[j])
-                keep[j] = self.session.add(c, rj, group="settled")
+        new = [j for j in want if j not in keep]
+        ids = self.session.add_many(self.band.centres[new], self.band.radii[new], group="settled")
+        keep.update(zip(new, ids, strict=True))
         self.present = keep
         self.rebuilds += 1
 
@@ -149,11 +149,13 @@ def replay_frozen(
     length: int | None,
     material: Material,
     rest: RestCriterion,
+    hold_time: float = 0.0,
 ) -> FrozenResult:
     """Replay ``source`` on ``domain`` (scene units) with only the falling grain moving.
 
     Stops after the first grain whose centre comes to rest above ``height``, after
-    ``max_grains`` grains, or at the end of a sequence of ``length`` particles.
+    ``max_grains`` grains, or at the end of a sequence of ``length`` particles. With
+    ``hold_time > 0`` the hold test (`hold_band`) follows; its statistics go to ``info``.
     """
     dim = domain.dim
     kn = stiffness(material, dim=dim, rmax=rmax)
@@ -162,9 +164,11 @@ def replay_frozen(
     band = Band(domain=domain, rmax=rmax)
     unsettled: list[int] = []
     clocks: list[float] = []  # wall-clock seconds after every CLOCK_EVERY grains
+    cpu_clocks: list[float] = []  # CPU seconds of this process, likewise
     worst = 0.0
     stop = "stream_end"
     clock = time.perf_counter()
+    cpu = time.process_time()
     with LammpsSession(
         dim=dim, width=domain.width, top=top, material=material, kn=kn,
         gamma_roll=gamma_roll, skin=rest.skin * rmax, bottom=-rmax,
@@ -197,6 +201,7 @@ def replay_frozen(
                 i += 1
                 if i % CLOCK_EVERY == 0:
                     clocks.append(time.perf_counter() - clock)
+                    cpu_clocks.append(time.process_time() - cpu)
                 if centre[-1] > height:
                     stop, done = "height", True
                 elif i >= max_grains:
@@ -204,6 +209,11 @@ def replay_frozen(
                 if done:
                     break
                 band.pop_buried(rest.band_depth * 2.0 * rmax)
+        seconds, cpu_seconds = time.perf_counter() - clock, time.process_time() - cpu
+        held = hold_band(
+            session, band, material=material, kn=kn, rmax=rmax, check_time=rest.check_time,
+            rest_speed=rest.rest_speed, max_time=rest.max_time, hold_time=hold_time,
+        )  # fmt: skip
         steps = session.steps
     n = band.n
     return FrozenResult(
@@ -217,10 +227,13 @@ def replay_frozen(
             "scene_rebuilds": scene.rebuilds,
             "worst_overlap": worst,
             "unsettled": len(unsettled),
-            "seconds": time.perf_counter() - clock,
+            "seconds": seconds,
             "clock_every": CLOCK_EVERY,
             "clock": clocks,
+            "cpu_clock": cpu_clocks,
+            "cpu_seconds": cpu_seconds,
             "material": material.to_dict(),
             "rest": rest.__dict__.copy(),
+            **held,
         },
     )

@@ -139,20 +139,32 @@ class LammpsSession:
     # -- grains ---------------------------------------------------------------------
     def add(self, centre: Iterable[float], r: float, *, group: str) -> int:
         """Add a grain at rest at ``centre`` (scene units) to ``group``; returns its id."""
-        x = " ".join(repr(float(c)) for c in centre) + " 0.0" * (3 - self.dim)
+        return self.add_many(np.atleast_2d(np.asarray(list(centre), dtype=float)), [r],
+                             group=group)[0]  # fmt: skip
+
+    def add_many(self, centres: np.ndarray, radii: Iterable[float], *, group: str) -> list[int]:
+        """Add grains at rest at ``centres`` ``(n, dim)`` to ``group``; returns their ids."""
+        radii = [float(r) for r in radii]
+        if not radii:
+            return []
+        pad = " 0.0" * (3 - self.dim)
         before = int(self.lmp.extract_global("nlocal"))
-        self.commands(f"create_atoms 1 single {x} units box")
-        # the new atom is the last local one (atoms are never sorted)
+        self.commands(*(
+            "create_atoms 1 single " + " ".join(repr(float(v)) for v in c) + pad + " units box"
+            for c in centres
+        ))  # fmt: skip
         nlocal = int(self.lmp.extract_global("nlocal"))
-        if nlocal != before + 1:
-            raise RuntimeError(f"LAMMPS did not create a grain at {x} (outside the box?)")
-        ident = int(self.lmp.numpy.extract_atom("id")[nlocal - 1])
-        self.commands(
-            f"set atom {ident} diameter {2.0 * r!r} {self._density_word} {self._density!r}",
-            f"group {group} id {ident}",
-        )
+        if nlocal != before + len(radii):
+            raise RuntimeError("LAMMPS did not create every grain (one outside the box?)")
+        # new atoms are appended in order (atoms are never sorted)
+        ids = [int(i) for i in np.asarray(self.lmp.numpy.extract_atom("id"))[before:nlocal]]
+        words = f"{self._density_word} {self._density!r}"
+        sizes = [
+            f"set atom {i} diameter {2.0 * r!r} {words}" for i, r in zip(ids, radii, strict=True)
+        ]
+        self.commands(*sizes, f"group {group} id {_ids(ids)}")
         self._changed()
-        return ident
+        return ids
 
     def regroup(self, ids: Iterable[int], group: str) -> None:
         """Move grains to ``group`` (``"mobile"`` or ``"settled"``) and stop them."""
@@ -177,6 +189,11 @@ class LammpsSession:
             return
         self.commands("group gone id " + text, "delete_atoms group gone compress no",
                       "group gone delete")  # fmt: skip
+        self._changed()
+
+    def clear(self) -> None:
+        """Remove every grain."""
+        self.commands("delete_atoms group all compress no")
         self._changed()
 
     def raise_top(self, z: float) -> None:
@@ -212,12 +229,12 @@ class LammpsSession:
         The arrays are taken afresh on every call: LAMMPS may move them when its ghost
         atoms grow during a run.
         """
-        extract = self.lmp.numpy.extract_atom
         rows = [int(self.lmp.map_atom(int(i))) for i in ids]
-        x = np.asarray(extract("x"))[rows, : self.dim]
-        v = np.asarray(extract("v"))[rows, : self.dim]
-        w = np.asarray(extract("omega"))[rows]
-        return x, v, w
+        out = []
+        for name, width in (("x", self.dim), ("v", self.dim), ("omega", 3)):
+            p = self.lmp.extract_atom(name)  # double ** (cheaper than the numpy wrapper)
+            out.append(np.array([[p[row][k] for k in range(width)] for row in rows]))
+        return out[0], out[1], out[2]
 
     def count(self) -> int:
         """Number of grains in the instance."""
