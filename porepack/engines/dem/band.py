@@ -17,7 +17,24 @@ import numpy as np
 from porepack.domain import Box, Strip
 from porepack.engines.sphere_index import SphereIndex
 
-__all__ = ["Band"]
+__all__ = ["Band", "fall_height"]
+
+
+def fall_height(
+    domain: Strip | Box, centres: np.ndarray, radii: np.ndarray, drop: np.ndarray, r: float
+) -> float:
+    """Centre height where a vertical fall at horizontal point ``drop`` first touches one
+    of the grains ``centres`` ``(n, dim)`` (minimum image), or the floor: the formula of
+    `SphereIndex.start_height` over given grains (the dynamic ones of a collective run)."""
+    if radii.size == 0:
+        return r
+    d = domain.minimum_image(centres[:, :-1] - drop)
+    rho2 = (d * d).sum(axis=1)
+    reach = (radii + r) ** 2
+    hit = rho2 < reach
+    if not hit.any():
+        return r
+    return max(r, float(np.max(centres[hit, -1] + np.sqrt(reach[hit] - rho2[hit]))))
 
 
 class Band:
@@ -68,6 +85,12 @@ class Band:
         self.in_scene[i] = True
         self.n += 1
         self.index.store(i, self._embed(centre), r)
+        top = self.raise_columns(centre, r)
+        heapq.heappush(self._heap, (top, i))
+        return i
+
+    def raise_columns(self, centre: np.ndarray, r: float) -> float:
+        """Raise the tops of the columns a grain at ``centre`` covers to its top; the top."""
         top = float(centre[-1]) + r
         cells = [
             range(math.floor((c - r) / self._colw), math.floor((c + r) / self._colw) + 1)
@@ -77,8 +100,7 @@ class Band:
         for key in np.stack(np.meshgrid(*cells, indexing="ij"), -1).reshape(-1, self.dim - 1):
             cell = tuple(int(k) % n for k in key)
             self.tops[cell] = max(self.tops[cell], top)
-        heapq.heappush(self._heap, (top, i))
-        return i
+        return top
 
     def surface(self) -> float:
         """The lowest column top."""

@@ -1,6 +1,6 @@
 """The DEM engine (LAMMPS GRANULAR): replays a stream and returns an `EngineRun`.
 
-Only the frozen protocol is built so far (docs/dem-design.md). The stream is replayed in
+The frozen and the collective protocols are built (docs/dem-design.md). The stream is replayed in
 units of its PSD's mean radius and the pack scaled back.
 """
 
@@ -9,12 +9,14 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from porepack.checks import check_max_grains, check_positive
 from porepack.domain import domain_from_dict
 from porepack.engines.base import EngineRun
+from porepack.engines.dem.collective import replay_collective
 from porepack.engines.dem.frozen import RestCriterion, replay_frozen
 from porepack.engines.dem.material import Material
 from porepack.errors import InputError
@@ -23,8 +25,8 @@ from porepack.stream import ParticleStream
 
 __all__ = ["PROTOCOLS", "DemEngine"]
 
-#: The settling protocols of the design; only ``frozen`` is built.
-PROTOCOLS = ("frozen",)
+#: The settling protocols built so far (the design also has ``rain``).
+PROTOCOLS = ("frozen", "collective")
 
 _AXES = ("x", "y", "z")
 
@@ -39,8 +41,11 @@ class DemEngine:
         The contact model.
     rest : RestCriterion
         When a grain is at rest, the start gap, the band.
-    settle : {"frozen"}
+    settle : {"frozen", "collective"}
         The protocol.
+    freeze_depth : float
+        Collective protocol: a dynamic grain whose top lies more than this many largest
+        diameters below the surface is frozen (> 0).
     hold_time : float
         After the last grain, the hold test over this many time units (0: none).
     """
@@ -48,11 +53,15 @@ class DemEngine:
     material: Material = field(default_factory=Material)
     rest: RestCriterion = field(default_factory=RestCriterion)
     settle: str = "frozen"
+    freeze_depth: float = 1.0
     hold_time: float = 0.0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.hold_time, int | float) and 0 <= self.hold_time < math.inf):
             raise InputError(f"dem hold_time = {self.hold_time!r}; give a finite time >= 0")
+        depth = self.freeze_depth
+        if not (isinstance(depth, int | float) and 0 < depth < math.inf):
+            raise InputError(f"dem freeze_depth = {depth!r}; give a finite depth > 0")
         if self.settle not in PROTOCOLS:
             raise InputError(
                 f"dem settle = {self.settle!r} is not built; use one of {', '.join(PROTOCOLS)}"
@@ -88,17 +97,20 @@ class DemEngine:
             return tuple(c / unit for c in cols[:dim]) + tuple(cols[dim:])
 
         clock = time.perf_counter()
-        result = replay_frozen(
-            source,
-            domain=scene,
-            rmax=float(psd.rmax) / unit,
-            height=check_positive("height", height) / unit,
-            max_grains=check_max_grains(max_grains),
-            length=None,
-            material=self.material,
-            rest=self.rest,
-            hold_time=float(self.hold_time),
-        )
+        common: dict[str, Any] = {
+            "domain": scene,
+            "rmax": float(psd.rmax) / unit,
+            "height": check_positive("height", height) / unit,
+            "max_grains": check_max_grains(max_grains),
+            "length": None,
+            "material": self.material,
+            "rest": self.rest,
+            "hold_time": float(self.hold_time),
+        }
+        if self.settle == "collective":
+            result = replay_collective(source, freeze_depth=self.freeze_depth, **common)
+        else:
+            result = replay_frozen(source, **common)
         centres = result.centres * unit
         centres[:, :-1] = domain.wrap(centres[:, :-1])
         n = centres.shape[0]
@@ -118,4 +130,5 @@ class DemEngine:
             seconds=time.perf_counter() - clock,
             unsettled=np.asarray(result.unsettled, dtype=np.int64),
             info={**result.info, "unit": unit, "settle": self.settle},
+            rest_centres=None if result.rest_centres is None else result.rest_centres * unit,
         )

@@ -27,7 +27,7 @@ from porepack.engines.dem.material import (
 )
 from porepack.engines.dem.session import LammpsSession
 
-__all__ = ["FrozenResult", "RestCriterion", "replay_frozen"]
+__all__ = ["DemResult", "RestCriterion", "replay_frozen"]
 
 #: ``source(start, count)``: the drop coordinates (``dim - 1`` arrays), then the radii,
 #: then the tie-break, of particles ``start .. start + count - 1`` (scene units).
@@ -54,15 +54,17 @@ class RestCriterion:
 
 
 @dataclass
-class FrozenResult:
+class DemResult:
     """Centres ``(n, dim)`` and radii (scene units) of the replayed grains, and what was
-    measured on the way."""
+    measured on the way; ``rest_centres`` (collective protocol) where each first came to
+    rest."""
 
     centres: np.ndarray
     radii: np.ndarray
     stop: str
     unsettled: list[int] = field(default_factory=list)
     info: dict[str, Any] = field(default_factory=dict)
+    rest_centres: np.ndarray | None = None
 
 
 class _LocalScene:
@@ -150,7 +152,7 @@ def replay_frozen(
     material: Material,
     rest: RestCriterion,
     hold_time: float = 0.0,
-) -> FrozenResult:
+) -> DemResult:
     """Replay ``source`` on ``domain`` (scene units) with only the falling grain moving.
 
     Stops after the first grain whose centre comes to rest above ``height``, after
@@ -165,6 +167,7 @@ def replay_frozen(
     unsettled: list[int] = []
     clocks: list[float] = []  # wall-clock seconds after every CLOCK_EVERY grains
     cpu_clocks: list[float] = []  # CPU seconds of this process, likewise
+    step_clock: list[int] = []  # time steps so far, likewise
     worst = 0.0
     stop = "stream_end"
     clock = time.perf_counter()
@@ -202,6 +205,7 @@ def replay_frozen(
                 if i % CLOCK_EVERY == 0:
                     clocks.append(time.perf_counter() - clock)
                     cpu_clocks.append(time.process_time() - cpu)
+                    step_clock.append(session.steps)
                 if centre[-1] > height:
                     stop, done = "height", True
                 elif i >= max_grains:
@@ -216,7 +220,7 @@ def replay_frozen(
         )  # fmt: skip
         steps = session.steps
     n = band.n
-    return FrozenResult(
+    return DemResult(
         centres=band.centres[:n].copy(),
         radii=band.radii[:n].copy(),
         stop=stop,
@@ -231,6 +235,7 @@ def replay_frozen(
             "clock_every": CLOCK_EVERY,
             "clock": clocks,
             "cpu_clock": cpu_clocks,
+            "step_clock": step_clock,
             "cpu_seconds": cpu_seconds,
             "material": material.to_dict(),
             "rest": rest.__dict__.copy(),

@@ -1,0 +1,123 @@
+"""The sphere rule against the frozen DEM protocol (LAMMPS): porosity differences by seed.
+
+The same streams as the Bullet campaign (`validation/engine3d/`: mu = 1, box side 4 d_max
+rounded up and at least 12, target height 16) go through the native rule and through
+`porepack.engines.dem.DemEngine` (frozen protocol, default material unless a block says
+otherwise); both packs are measured in the bulk window they share by
+`porepack.study.compare.compare_seed` (the DEM pack by caps minus the exact lenses of its
+overlapping pairs). Writes ``results.csv`` (one row per pack) and ``summary.json`` (the
+mean difference DEM minus rule per block and s, with the half width of its 95%
+Student-t interval over seeds).
+
+Run::
+
+    python validation/dem/compare_frozen.py --seeds 4
+    python validation/dem/compare_frozen.py --seeds 2 --s 0.2 --blocks default rolling=0.01
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from dataclasses import asdict, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from porepack.domain import Box
+from porepack.engines.dem import DemEngine, Material
+from porepack.psd import WeightedNormalPSD
+from porepack.stream import ParticleStream
+from porepack.study.compare import compare_seed
+
+HERE = Path(__file__).resolve().parent
+MU = 1.0
+HEIGHT = 16.0
+
+#: block name -> material overrides
+BLOCKS: dict[str, dict[str, Any]] = {
+    "default": {},
+    "friction=1": {"friction": 1.0},
+    "rolling=0.01": {"rolling_friction": 0.01},
+    "rolling=0.3": {"rolling_friction": 0.3},
+}
+
+
+def width(s: float) -> float:
+    """The box side at ``s``: 4 d_max rounded up, at least 12 (the Bullet campaign's)."""
+    return max(12.0, float(math.ceil(8.0 * MU * (1.0 + 2.0 * s) - 1e-9)))
+
+
+def run_one(block: str, s: float, seed: int) -> dict[str, Any]:
+    """One pack of a block: the comparison's fields plus the DEM's own diagnostics."""
+    psd = WeightedNormalPSD(MU, s * MU, weight_exponent=3)
+    stream = ParticleStream(seed, psd, Box(width(s)))
+    engine = DemEngine(material=replace(Material(), **BLOCKS[block]))
+    c, _, dem = compare_seed(stream, engine, height=HEIGHT)
+    row = {"block": block, "s": s, "width": width(s), "height": HEIGHT, **asdict(c)}
+    row["window"] = list(c.window)
+    row["dem_cpu_seconds"] = dem.info["cpu_seconds"]
+    row["dem_worst_overlap"] = dem.info["worst_overlap"]
+    return row
+
+
+def main() -> None:
+    """Run the blocks, append to results.csv, rebuild summary.json."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seeds", type=int, default=4)
+    ap.add_argument("--first-seed", type=int, default=0)
+    ap.add_argument("--s", type=float, nargs="+", default=[0.0, 0.2, 0.35])
+    ap.add_argument("--blocks", nargs="+", default=["default"], choices=sorted(BLOCKS))
+    ap.add_argument("--out", type=Path, default=HERE)
+    args = ap.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    results = args.out / "results.csv"
+    rows: list[dict[str, Any]] = []
+    if results.exists():
+        with results.open() as fh:
+            rows = list(csv.DictReader(fh))
+    for block in args.blocks:
+        for s in args.s:
+            for seed in range(args.first_seed, args.first_seed + args.seeds):
+                t = time.perf_counter()
+                row = run_one(block, s, seed)
+                rows.append({k: str(v) for k, v in row.items()})
+                d = float(row["phi_engine_union"]) - float(row["phi_native"])
+                print(f"{block} s={s} seed={seed}: n={row['n_engine']} DEM - rule = {d:+.4f}"
+                      f" ({time.perf_counter() - t:.0f} s)", flush=True)  # fmt: skip
+                with results.open("w", newline="") as fh:
+                    w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+                    w.writeheader()
+                    w.writerows(rows)
+    summary = []
+    for block in sorted({r["block"] for r in rows}):
+        for s in sorted({float(r["s"]) for r in rows if r["block"] == block}):
+            mine = [r for r in rows if r["block"] == block and float(r["s"]) == s]
+            d = np.array([float(r["phi_engine_union"]) - float(r["phi_native"]) for r in mine])
+            half = (
+                float(stats.t.ppf(0.975, d.size - 1) * d.std(ddof=1) / np.sqrt(d.size))
+                if d.size > 1
+                else math.nan
+            )
+            summary.append({
+                "block": block, "s": s, "seeds": int(d.size),
+                "phi_rule_mean": float(np.mean([float(r["phi_native"]) for r in mine])),
+                "phi_dem_mean": float(np.mean([float(r["phi_engine_union"]) for r in mine])),
+                "difference_mean": float(d.mean()), "ci95_half_width": half,
+                "grains_mean": float(np.mean([float(r["n_engine"]) for r in mine])),
+                "dem_cpu_seconds": float(np.mean([float(r["dem_cpu_seconds"]) for r in mine])),
+                "worst_overlap": max(float(r["dem_worst_overlap"]) for r in mine),
+                "unsettled": sum(int(r["unsettled"]) for r in mine),
+            })  # fmt: skip
+    meta = {"command": "python " + " ".join(sys.argv), "material": asdict(Material())}
+    (args.out / "summary.json").write_text(json.dumps({**meta, "blocks": summary}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
