@@ -36,6 +36,7 @@ nav:
       - "Collective settling (design)": collective-design.md
       - "Spheres through Bullet (design)": engine3d-design.md
       - "Spheres through MuJoCo (design)": engine3d-mujoco.md
+      - "Grains through a DEM, LAMMPS (design)": dem-design.md
       - "Films: paths and pores (design)": films.md
       - "Flow: permeability (design)": flow-design.md
   - Reference:
