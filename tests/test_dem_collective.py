@@ -61,7 +61,7 @@ def test_collective_replay_invariants_and_hold() -> None:
 
 @pytest.mark.parametrize(
     ("kw", "words"),
-    [({"settle": "rain"}, "not built"), ({"freeze_depth": 0.0}, "freeze_depth")],
+    [({"settle": "pour"}, "use one of"), ({"freeze_depth": 0.0}, "freeze_depth")],
 )
 def test_bad_protocol_options_refused(kw: dict[str, object], words: str) -> None:
     with pytest.raises(InputError, match=words):

@@ -1,6 +1,6 @@
 """The DEM engine (LAMMPS GRANULAR): replays a stream and returns an `EngineRun`.
 
-The frozen and the collective protocols are built (docs/dem-design.md). The stream is replayed in
+Three protocols: frozen, collective and rain (docs/dem-design.md). The stream is replayed in
 units of its PSD's mean radius and the pack scaled back.
 """
 
@@ -19,14 +19,15 @@ from porepack.engines.base import EngineRun
 from porepack.engines.dem.collective import replay_collective
 from porepack.engines.dem.frozen import RestCriterion, replay_frozen
 from porepack.engines.dem.material import Material
+from porepack.engines.dem.rain import replay_rain
 from porepack.errors import InputError
 from porepack.packing import NONE, Packing
 from porepack.stream import ParticleStream
 
 __all__ = ["PROTOCOLS", "DemEngine"]
 
-#: The settling protocols built so far (the design also has ``rain``).
-PROTOCOLS = ("frozen", "collective")
+#: The settling protocols.
+PROTOCOLS = ("frozen", "collective", "rain")
 
 _AXES = ("x", "y", "z")
 
@@ -46,6 +47,9 @@ class DemEngine:
     freeze_depth : float
         Collective protocol: a dynamic grain whose top lies more than this many largest
         diameters below the surface is frozen (> 0).
+    rate : float
+        Rain protocol: grains released per unit area per unit time (scene units: the mean
+        radius and ``sqrt(rbar / g)``), > 0.
     hold_time : float
         After the last grain, the hold test over this many time units (0: none).
     """
@@ -54,6 +58,7 @@ class DemEngine:
     rest: RestCriterion = field(default_factory=RestCriterion)
     settle: str = "frozen"
     freeze_depth: float = 1.0
+    rate: float = 0.01
     hold_time: float = 0.0
 
     def __post_init__(self) -> None:
@@ -62,9 +67,12 @@ class DemEngine:
         depth = self.freeze_depth
         if not (isinstance(depth, int | float) and 0 < depth < math.inf):
             raise InputError(f"dem freeze_depth = {depth!r}; give a finite depth > 0")
+        rate = self.rate
+        if not (isinstance(rate, int | float) and 0 < rate < math.inf):
+            raise InputError(f"dem rate = {rate!r}; give a finite rate > 0 (grains/area/time)")
         if self.settle not in PROTOCOLS:
             raise InputError(
-                f"dem settle = {self.settle!r} is not built; use one of {', '.join(PROTOCOLS)}"
+                f"unknown dem settle = {self.settle!r}; use one of {', '.join(PROTOCOLS)}"
             )
 
     @property
@@ -109,6 +117,8 @@ class DemEngine:
         }
         if self.settle == "collective":
             result = replay_collective(source, freeze_depth=self.freeze_depth, **common)
+        elif self.settle == "rain":
+            result = replay_rain(source, rate=self.rate, freeze_depth=self.freeze_depth, **common)
         else:
             result = replay_frozen(source, **common)
         centres = result.centres * unit
