@@ -6,6 +6,7 @@ import math
 
 import pytest
 
+from porepack.engines.dem import DemEngine
 from porepack.engines.dem.material import Material, contact_time, load_factor, stiffness
 from porepack.errors import InputError
 
@@ -49,3 +50,11 @@ def test_stiffness_grows_with_the_dynamic_depth_and_a_given_one_is_kept() -> Non
 
 def test_contact_time() -> None:
     assert contact_time(Material(), 200.0, 1.0) == pytest.approx(math.pi / math.sqrt(200.0))
+
+
+def test_engine_from_flat_parameters() -> None:
+    engine = DemEngine.from_params(friction=0.3, rest_speed=2e-3, settle="rain", rate=0.1)
+    assert engine.material.friction == 0.3 and engine.rest.rest_speed == 2e-3
+    assert engine.settle == "rain" and engine.rate == 0.1
+    with pytest.raises(InputError, match="unknown lammps parameter"):
+        DemEngine.from_params(frictoin=0.3)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -74,6 +74,36 @@ class DemEngine:
             raise InputError(
                 f"unknown dem settle = {self.settle!r}; use one of {', '.join(PROTOCOLS)}"
             )
+
+    @classmethod
+    def from_params(cls, **params: Any) -> DemEngine:
+        """The engine with flat parameters (as the registry and ``--set`` give them): the
+        fields of `Material` and `RestCriterion` and ``settle``, ``freeze_depth``,
+        ``rate``, ``hold_time``; the rest default.
+
+        Examples
+        --------
+        >>> DemEngine.from_params(friction=0.3, settle="collective").material.friction
+        0.3
+        """
+        groups = {
+            "material": {f.name for f in fields(Material)},
+            "rest": {f.name for f in fields(RestCriterion)},
+            "engine": {"settle", "freeze_depth", "rate", "hold_time"},
+        }
+        known = set().union(*groups.values())
+        unknown = sorted(set(params) - known)
+        if unknown:
+            raise InputError(
+                f"unknown lammps parameter(s) {', '.join(unknown)}; known: "
+                f"{', '.join(sorted(known))}"
+            )
+        pick = {g: {k: v for k, v in params.items() if k in names} for g, names in groups.items()}
+        return cls(
+            material=Material(**pick["material"]),
+            rest=RestCriterion(**pick["rest"]),
+            **pick["engine"],
+        )
 
     @property
     def name(self) -> str:
