@@ -47,6 +47,7 @@ def bench(dim: int, grains: int, width: float, block: int, seed: int) -> dict[st
     def rates(key: str) -> list[float]:
         marks = np.array([0.0, *run.info[key]])[::step]
         return [round(block / float(b - a), 2) for a, b in itertools.pairwise(marks)]
+
     return {
         "dim": dim,
         "grains": run.packing.n,

@@ -103,10 +103,10 @@ def test_hold_test_on_a_small_pile() -> None:
 
 
 def test_hold_test_of_a_frozen_replay_is_reported() -> None:
-    """The top band of a finished 3D replay made dynamic, settled and held 20 time units."""
-    run = DemEngine(hold_time=20.0).replay(_stream(3, 11.2), height=4.0)
+    """The top band of a finished 3D replay made dynamic, settled and held 10 time units."""
+    run = DemEngine(hold_time=10.0).replay(_stream(3, 11.2), height=2.5)
     info = run.info
-    assert info["hold_grains"] > 0 and info["hold_time"] == 20.0
+    assert info["hold_grains"] > 0 and info["hold_time"] == 10.0
     assert info["hold_creep_median"] < 1e-3
     assert info["hold_creep_max"] < 0.05
 

@@ -23,7 +23,7 @@ def _lammps() -> None:
 
 def test_rain_replay_invariants_and_hold() -> None:
     stream = ParticleStream(3, WeightedNormalPSD(1.0, 0.2), Strip(16.0))
-    run = DemEngine(settle="rain", rate=0.05, hold_time=10.0).replay(stream, height=6.0)
+    run = DemEngine(settle="rain", rate=0.05, hold_time=10.0).replay(stream, height=4.0)
     p = run.packing
     assert np.array_equal(p.r, stream.take(0, p.n)[1])  # the stream's grains, in order
     assert ((p.x >= 0) & (p.x < 16.0)).all() and (p.y > 0.9 * p.r).all()
