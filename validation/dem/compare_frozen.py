@@ -67,7 +67,7 @@ def run_one(block: str, s: float, seed: int, settle: str, rate: float) -> dict[s
            "width": width(s), "height": HEIGHT, **asdict(c)}  # fmt: skip
     row["window"] = list(c.window)
     row["dem_cpu_seconds"] = dem.info["cpu_seconds"]
-    row["dem_worst_overlap"] = dem.info["worst_overlap"]
+    row["dem_worst_overlap"] = dem.info.get("worst_overlap", c.overlap_max)
     return row
 
 
