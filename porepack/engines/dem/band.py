@@ -1,8 +1,7 @@
 """The settled grains of a DEM replay: where a drop starts, the surface, the buried band.
 
-Grains are held in the 3D replays' `SphereIndex` (a disk ``(x, y)`` is stored as the
-sphere ``(x, 0, y)`` of a box as wide as the strip: its minimum image in the second axis
-is then always 0, so `SphereIndex.start_height` is the exact start height of a disk too).
+Grains are held in the replays' index of settled grains (`GrainIndex`, 2D and 3D), which
+gives the exact start height of a drop.
 The surface is the lowest column top over square (2D: interval) columns at least one
 largest diameter wide; grains whose top lies more than a depth below it are buried.
 """
@@ -14,18 +13,18 @@ import math
 
 import numpy as np
 
-from porepack.domain import Box, Strip
-from porepack.engines.sphere_index import SphereIndex
+from porepack.domain import Domain
+from porepack.engines.grain_index import GrainIndex
 
 __all__ = ["Band", "fall_height"]
 
 
 def fall_height(
-    domain: Strip | Box, centres: np.ndarray, radii: np.ndarray, drop: np.ndarray, r: float
+    domain: Domain, centres: np.ndarray, radii: np.ndarray, drop: np.ndarray, r: float
 ) -> float:
     """Centre height where a vertical fall at horizontal point ``drop`` first touches one
     of the grains ``centres`` ``(n, dim)`` (minimum image), or the floor: the formula of
-    `SphereIndex.start_height` over given grains (the dynamic ones of a collective run)."""
+    `GrainIndex.start_height` over given grains (the dynamic ones of a collective run)."""
     if radii.size == 0:
         return r
     d = domain.minimum_image(centres[:, :-1] - drop)
@@ -44,12 +43,11 @@ class Band:
     the height last.
     """
 
-    def __init__(self, *, domain: Strip | Box, rmax: float) -> None:
+    def __init__(self, *, domain: Domain, rmax: float) -> None:
         self.domain = domain
         self.dim = dim = domain.dim
         self.width = float(domain.width)
-        self.index = SphereIndex(width=self.width, rmax=float(rmax))
-        self.index.setup_columns()
+        self.index = GrainIndex(domain=domain, rmax=float(rmax))
         ncols = max(1, int(self.width // (2.0 * rmax)))
         self._colw = self.width / ncols
         self.tops = np.zeros((ncols,) * (dim - 1))
@@ -59,16 +57,10 @@ class Band:
         self.in_scene = np.zeros(64, dtype=bool)
         self.n = 0
 
-    def _embed(self, centre: np.ndarray) -> tuple[float, float, float]:
-        """A centre as the 3D centre the index stores (disks at depth 0)."""
-        h = [float(c) for c in centre[:-1]] + [0.0] * (3 - self.dim)
-        return h[0], h[1], float(centre[-1])
-
     def start_height(self, drop: np.ndarray, r: float) -> float:
         """Centre height where a vertical fall at horizontal point ``drop`` first touches
         a settled grain or the floor (minimum image)."""
-        x, y, _ = self._embed(np.append(drop, 0.0))
-        return self.index.start_height(x, y, r)
+        return self.index.start_height(tuple(float(c) for c in drop), r)
 
     def add(self, centre: np.ndarray, r: float) -> int:
         """Record a settled grain (its centre wrapped into the domain); returns its number."""
@@ -84,7 +76,7 @@ class Band:
         self.radii[i] = r
         self.in_scene[i] = True
         self.n += 1
-        self.index.store(i, self._embed(centre), r)
+        self.index.store(i, tuple(float(c) for c in centre), r)
         top = self.raise_columns(centre, r)
         heapq.heappush(self._heap, (top, i))
         return i
