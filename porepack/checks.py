@@ -19,7 +19,7 @@ __all__ = [
     "check_sphere_sequence",
 ]
 
-#: The disk limit that stands for "no limit" (disk indices are 32-bit in the kernel).
+#: The grain limit that stands for "no limit" (grain indices are 32-bit in the kernels).
 NO_LIMIT = int(np.iinfo(np.int32).max) - 1
 
 
@@ -70,7 +70,7 @@ def check_positive(name: str, value: object) -> float:
 
 
 def check_max_grains(max_grains: object) -> int:
-    """The disk limit: ``max_grains`` as an int >= 1, or `NO_LIMIT` for None."""
+    """The grain limit: ``max_grains`` as an int >= 1, or `NO_LIMIT` for None."""
     if max_grains is None:
         return NO_LIMIT
     if isinstance(max_grains, bool) or not isinstance(max_grains, int | np.integer):
