@@ -123,6 +123,11 @@ VALIDATE3 = [
     "--width", "12", "--height", "16",
 ]  # fmt: skip
 
+VALIDATE_DEM = [
+    "validate", "--engine", "lammps", "--mu", "1", "--sigma", "0.2", "--width", "12",
+    "--height", "4",
+]  # fmt: skip
+
 STRESS = ["stress", "--streams", "2", "--disks", "50"]
 
 
@@ -571,6 +576,51 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
         "validate-dim3-walls",
         lambda tmp: [*VALIDATE3, "--boundary", "walls", "--out", out_of(tmp)],
         "cannot be used with --dim 3",
+    ),
+    (
+        "validate-lammps-friction-negative",
+        lambda tmp: [*VALIDATE_DEM, "--friction", "-1", "--out", out_of(tmp)],
+        "give a friction >= 0",
+    ),
+    (
+        "validate-lammps-rolling-friction-negative",
+        lambda tmp: [*VALIDATE_DEM, "--rolling-friction", "-0.1", "--out", out_of(tmp)],
+        "give a rolling friction >= 0",
+    ),
+    (
+        "validate-lammps-restitution-zero",
+        lambda tmp: [*VALIDATE_DEM, "--restitution", "0", "--out", out_of(tmp)],
+        "give a restitution in (0, 1]",
+    ),
+    (
+        "validate-lammps-restitution-above-one",
+        lambda tmp: [*VALIDATE_DEM, "--restitution", "1.5", "--out", out_of(tmp)],
+        "give a restitution in (0, 1]",
+    ),
+    (
+        "validate-lammps-rate-zero",
+        lambda tmp: [*VALIDATE_DEM, "--settle", "rain", "--rate", "0", "--out", out_of(tmp)],
+        "give a finite rate > 0",
+    ),
+    (
+        "validate-lammps-rate-without-rain",
+        lambda tmp: [*VALIDATE_DEM, "--rate", "0.1", "--out", out_of(tmp)],
+        "--rate only applies to --settle rain",
+    ),
+    (
+        "validate-lammps-set-unknown",
+        lambda tmp: [*VALIDATE_DEM, "--set", "colour=red", "--out", out_of(tmp)],
+        "unknown lammps parameter(s) colour",
+    ),
+    (
+        "validate-set-malformed",
+        lambda tmp: [*VALIDATE_DEM, "--set", "oops", "--out", out_of(tmp)],
+        "give NAME=VALUE",
+    ),
+    (
+        "validate-rain-pymunk",
+        lambda tmp: [*VALIDATE, "--settle", "rain", "--out", out_of(tmp)],
+        "--settle rain is the lammps engine's",
     ),
     # export
     (

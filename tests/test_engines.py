@@ -21,8 +21,8 @@ STREAM = ParticleStream(seed=4, psd=WeightedNormalPSD(1.0, 0.2), domain=20.0)
 
 
 def test_registry_names_the_engines() -> None:
-    assert engine_names() == ("native", "pymunk", "bullet", "mujoco")
-    assert set(ENGINES) == {"native", "pymunk", "bullet", "mujoco"}
+    assert engine_names() == ("native", "pymunk", "bullet", "mujoco", "lammps")
+    assert set(ENGINES) == {"native", "pymunk", "bullet", "mujoco", "lammps"}
 
 
 def test_unknown_engine_lists_the_known_ones() -> None:

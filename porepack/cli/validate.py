@@ -6,14 +6,18 @@ stream is replayed by the native rule and the engine, the two packs are compared
 (`porepack.study.crosscheck`), a table is printed (`format_table`: one row a seed, then the
 aggregate) and the folder described in `porepack.io.comparison` is written. With
 ``--settle collective`` (``--freeze-depth``, ``--hold-time``) each seed also gets a frozen
-replay, and the summary and ``comparison.json`` a ``settling`` part.
+replay, and the summary and ``comparison.json`` a ``settling`` part. ``--engine lammps``
+(the discrete-element engine, disks or spheres) also settles by ``--settle rain`` (grains
+released at ``--rate``, treated as collective settling) and holds every finished pack
+``--hold-time`` (default 10) to report its creep (the ``hold`` part).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,10 +43,15 @@ __all__ = [
 ]
 
 #: Engine parameter options: option name -> (config field, type name, help). Most are
-#: fields of PymunkConfig; --rolling-friction, --erp and --rest-move are BulletConfig's
-#: (an engine given a parameter it lacks says so).
+#: fields of PymunkConfig; --rolling-friction, --erp and --rest-move are BulletConfig's,
+#: --restitution and --rate the lammps engine's (an engine given a parameter it lacks says
+#: so). Any other parameter of an engine is given by --set NAME=VALUE.
 ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
-    "--friction": ("friction", "float", "Coulomb friction of every contact (finite, >= 0)"),
+    "--friction": (
+        "friction",
+        "float",
+        "Coulomb friction of every contact (finite, >= 0; lammps: 0.5)",
+    ),
     "--elasticity": ("elasticity", "float", "restitution in [0, 1]"),
     "--damping": ("damping", "float", "velocity decay rate, per sqrt(rbar/g)"),
     "--dt": ("dt", "float", "time between rest checks, units of sqrt(rbar/g) (> 0)"),
@@ -53,15 +62,37 @@ ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
     "--rest-time": ("rest_time", "float", "time a grain must stay quiet to be at rest"),
     "--max-time": ("max_time", "float", "a grain still moving after this is frozen"),
     "--band-depth": ("band_depth", "float", "keep settled grains this many d_max deep"),
-    "--rolling-friction": ("rolling_friction", "float", "bullet: rolling resistance, in rbar"),
+    "--rolling-friction": (
+        "rolling_friction",
+        "float",
+        "bullet: rolling resistance, in rbar; lammps: rolling coefficient mu_r (>= 0; 0.1)",
+    ),
     "--erp": ("erp", "float", "bullet: fraction of a penetration corrected per step"),
     "--rest-move": ("rest_move", "float", "bullet: a sphere still within this many radii"),
+    "--restitution": (
+        "restitution",
+        "float",
+        "lammps: normal coefficient of restitution, in (0, 1] (0.3)",
+    ),
+    "--rate": (
+        "rate",
+        "float",
+        "lammps --settle rain: grains released per unit area per unit time, in mean radii "
+        "and sqrt(rbar/g) (> 0; 0.01)",
+    ),
 }
 
 #: The grains each physics engine replays: 2 (disks on a strip) or 3 (spheres in a box).
-ENGINE_DIMS: dict[str, int] = {"pymunk": 2, "bullet": 3, "mujoco": 3}
+ENGINE_DIMS: dict[str, tuple[int, ...]] = {
+    "pymunk": (2,), "bullet": (3,), "mujoco": (3,), "lammps": (2, 3),
+}  # fmt: skip
 #: The optional library each engine's comparison needs (the union areas of disks: shapely).
 _ENGINE_LIBRARIES: dict[str, str] = {"pymunk": "shapely", "bullet": "pybullet", "mujoco": "mujoco"}
+#: What the comparison of an engine without its own library needs, by dimension: the
+#: union areas of disks (shapely); spheres are measured exactly without it.
+_UNION_LIBRARY: dict[int, str | None] = {2: "shapely", 3: None}
+#: The engine that holds every finished pack (any --settle) and its default --hold-time.
+_HOLDING_ENGINE, _DEFAULT_HOLD = "lammps", 10.0
 #: How to fix a --dim that does not match the engine, by the engine's dimension.
 _DIM_FIX: dict[int, str] = {2: "drop --dim 3 (or use --engine bullet)", 3: "add --dim 3"}
 
@@ -176,8 +207,8 @@ def _finite(kind: str) -> Any:
 # the same stream (the same engine parameters with settle="frozen") and the collective
 # replay; the settling part of comparison.json and of the summary compares them.
 
-#: The values of ``--settle`` (the engines' ``settle`` field).
-SETTLE_CHOICES = ("frozen", "collective")
+#: The values of ``--settle`` (the engines' ``settle`` field); rain is the lammps engine's.
+SETTLE_CHOICES = ("frozen", "collective", "rain")
 
 
 def _add_settle_options(group: Any, number: Any) -> None:
@@ -188,7 +219,8 @@ def _add_settle_options(group: Any, number: Any) -> None:
         choices=SETTLE_CHOICES,
         default=None,
         help="frozen (default): settled grains are static; collective: they stay dynamic "
-        "down to --freeze-depth, and each seed also gets a frozen replay",
+        "down to --freeze-depth, and each seed also gets a frozen replay; rain (lammps "
+        "only): grains released at --rate, many in flight, judged as collective",
     )
     group.add_argument(
         "--freeze-depth",
@@ -203,26 +235,49 @@ def _add_settle_options(group: Any, number: Any) -> None:
         type=number,
         default=None,
         metavar="T",
-        help="with --settle collective: after the last drop, hold the pile T time "
-        "units with nothing dropped and report how far its grains creep (default 0: no hold)",
+        help="with --settle collective (lammps: any --settle): after the last drop, hold "
+        "the pile T time units with nothing dropped and report how far its grains creep "
+        f"(default 0: no hold; lammps {_DEFAULT_HOLD:g})",
+    )
+    group.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        dest="settings",
+        help="any other engine parameter (repeatable), e.g. --set normal=hertz for lammps "
+        "or --set cone=pyramidal for mujoco; VALUE is read as a number, true/false or none "
+        "where it is one, else as text",
     )
 
 
 def _is_collective(args: argparse.Namespace) -> bool:
-    """True for ``--settle collective``."""
-    return getattr(args, "settle", None) == "collective"
+    """True for ``--settle collective`` and ``--settle rain`` (settled grains stay dynamic)."""
+    return getattr(args, "settle", None) in ("collective", "rain")
 
 
 def _settle_params(args: argparse.Namespace) -> dict[str, Any]:
-    """The engine parameters ``settle``, ``freeze_depth`` and ``hold_time`` that were given."""
+    """The engine parameters ``settle``, ``freeze_depth`` and ``hold_time`` that were given
+    (the lammps engine's ``hold_time`` defaults to ``_DEFAULT_HOLD``)."""
     depth = getattr(args, "freeze_depth", None)
     hold = getattr(args, "hold_time", None)
-    for value, option in ((depth, "--freeze-depth"), (hold, "--hold-time")):
+    holding = getattr(args, "engine", None) == _HOLDING_ENGINE
+    if getattr(args, "settle", None) == "rain" and not holding:
+        raise InputError(
+            f"--settle rain is the lammps engine's (grains released at a rate); use "
+            f"--engine lammps, or --settle collective with --engine {args.engine}"
+        )
+    if getattr(args, "rate", None) is not None and getattr(args, "settle", None) != "rain":
+        raise InputError("--rate only applies to --settle rain; add --settle rain or drop --rate")
+    checks = [(depth, "--freeze-depth")] + ([] if holding else [(hold, "--hold-time")])
+    for value, option in checks:
         if value is not None and not _is_collective(args):
             raise InputError(
                 f"{option} only applies to collective settling; add --settle collective "
                 f"or drop {option}"
             )
+    if holding and hold is None:
+        hold = _DEFAULT_HOLD
     params: dict[str, Any] = {}
     if getattr(args, "settle", None) is not None:
         params["settle"] = args.settle
@@ -231,6 +286,14 @@ def _settle_params(args: argparse.Namespace) -> dict[str, Any]:
     if hold is not None:
         params["hold_time"] = hold
     return params
+
+
+def _frozen_twin(engine: Engine, twin: Any) -> Engine:
+    """The frozen replay beside a collective one: ``twin(engine)`` for engines with a
+    config, the same lammps engine with ``settle="frozen"`` and no hold test."""
+    if dataclasses.is_dataclass(engine) and hasattr(engine, "settle"):
+        return dataclasses.replace(engine, settle="frozen", hold_time=0.0)  # type: ignore[no-any-return]
+    return twin(engine)  # type: ignore[no-any-return]
 
 
 @dataclass(frozen=True)
@@ -266,7 +329,7 @@ def _replay_seed_collective(
     )
 
     native = NativeEngine().replay(stream, height=height)
-    frozen = frozen_twin(engine).replay(stream, height=height)
+    frozen = _frozen_twin(engine, frozen_twin).replay(stream, height=height)
     other = engine.replay(stream, height=height)
     settling = compare_settling(
         native, frozen, other, seed=stream.seed, area_tol=area_tol, window=window
@@ -343,6 +406,54 @@ def _settling_lines(agg: SettlingAggregate) -> str:
     return "\n".join(lines)
 
 
+#: The hold test's acceptance (docs/dem-design.md): creep median and max, in radii.
+HOLD_LIMITS = {"median": 1e-3, "max": 0.05}
+
+
+def _hold_record(runs: list[tuple[int, Mapping[str, Any]]]) -> dict[str, Any] | None:
+    """The ``hold`` part of ``comparison.json``: each seed's hold test (``info`` of the
+    engine run) and the worst creep over seeds against `HOLD_LIMITS`; None without one."""
+    keys = (
+        "hold_time", "hold_grains", "hold_creep_median", "hold_creep_max",
+        "hold_settle_move_median", "hold_settle_move_max",
+    )  # fmt: skip
+    rows = [
+        {"seed": seed, **{k: info[k] for k in keys if k in info}}
+        for seed, info in runs
+        if "hold_creep_max" in info
+    ]
+    if not rows:
+        return None
+    median = max(row["hold_creep_median"] for row in rows)
+    largest = max(row["hold_creep_max"] for row in rows)
+    return {
+        "limits": HOLD_LIMITS,
+        "creep_median_worst": median,
+        "creep_max_worst": largest,
+        "passed": median < HOLD_LIMITS["median"] and largest < HOLD_LIMITS["max"],
+        "rows": rows,
+    }
+
+
+def _hold_lines(hold: dict[str, Any]) -> str:
+    """The summary lines of the hold test."""
+    rows = hold["rows"]
+    verdict = "passed" if hold["passed"] else "FAILED"
+    lines = [
+        f"hold test ({rows[0]['hold_time']:g} time units, {len(rows)} seeds): creep "
+        f"(radii) median {hold['creep_median_worst']:.2e}, max {hold['creep_max_worst']:.2e} "
+        f"(worst seed; limits {HOLD_LIMITS['median']:g} and {HOLD_LIMITS['max']:g}): {verdict}"
+    ]
+    moves = [row["hold_settle_move_max"] for row in rows if "hold_settle_move_max" in row]
+    if moves:
+        medians = [row["hold_settle_move_median"] for row in rows]
+        lines.append(
+            f"  the frozen band made dynamic first settled by (radii) median "
+            f"{max(medians):.2e}, max {max(moves):.2e}"
+        )
+    return "\n".join(lines)
+
+
 def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     """Declare ``porepack validate`` on the main parser's subparsers."""
     p = subparsers.add_parser(
@@ -360,7 +471,8 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
         "--engine",
         required=True,
         metavar="NAME",
-        help="physics engine: pymunk (disks), bullet or mujoco (spheres, with --dim 3)",
+        help="physics engine: pymunk (disks), bullet or mujoco (spheres, with --dim 3), "
+        "lammps (the DEM, disks or spheres; needs the dem extra: pip install -e '.[dem]')",
     )
     psd = p.add_argument_group("size distribution and strip (a box with --dim 3)")
     psd.add_argument(
@@ -414,6 +526,30 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     p.set_defaults(func=cmd_validate)
 
 
+def parse_setting(text: str) -> tuple[str, Any]:
+    """``NAME=VALUE`` of ``--set`` as a name and a value: an int, a float, True/False
+    (``true``/``false``), None (``none``) or the text itself.
+
+    Examples
+    --------
+    >>> parse_setting("normal=hertz"), parse_setting("overlap=0.002")
+    (('normal', 'hertz'), ('overlap', 0.002))
+    """
+    name, sep, value = text.partition("=")
+    name = name.strip().replace("-", "_")
+    if not sep or not name.isidentifier():
+        raise InputError(f"--set {text!r}: give NAME=VALUE, e.g. --set normal=hertz")
+    words = {"true": True, "false": False, "none": None}
+    if value.strip().lower() in words:
+        return name, words[value.strip().lower()]
+    for kind in (int, float):
+        try:
+            return name, kind(value)
+        except ValueError:
+            pass
+    return name, value
+
+
 def _engine(args: argparse.Namespace) -> Engine:
     """The physics engine of ``--engine`` with the engine options given."""
     from porepack.engines.registry import get_engine
@@ -424,21 +560,40 @@ def _engine(args: argparse.Namespace) -> Engine:
         if getattr(args, option[2:].replace("-", "_")) is not None
     }
     params.update(_settle_params(args))
+    for text in getattr(args, "settings", None) or []:
+        name, value = parse_setting(text)
+        if name in params:
+            raise InputError(f"--set {text!r}: {name} is given twice; give it once")
+        params[name] = value
     engine = get_engine(args.engine, **params)
     if engine.name == "native":
         raise InputError("--engine native compares the rule with itself; use --engine pymunk")
-    dim = ENGINE_DIMS.get(engine.name, 2)
-    if dim != args.dim:
+    dims = ENGINE_DIMS.get(engine.name, (2,))
+    if args.dim not in dims:
+        dim = dims[0]
         grains = common.GRAINS[dim].domain.grains
         fix = _DIM_FIX[dim]
         raise InputError(f"--engine {engine.name} replays {grains} (dim {dim}); {fix}")
     return engine
 
 
+def _require_engine_library(name: str, dim: int) -> None:
+    """Import the libraries the engine ``name`` needs in ``dim`` dimensions (the lammps
+    engine: LAMMPS through its loader), or raise `InputError` naming the extra to install."""
+    from porepack.optional import require
+
+    if name == _HOLDING_ENGINE:
+        from porepack.engines.dem.loader import load_lammps
+
+        load_lammps()
+    library = _ENGINE_LIBRARIES.get(name) or _UNION_LIBRARY[dim]
+    if library is not None:
+        require(library)
+
+
 def _check_validate_args(args: argparse.Namespace) -> float:
     """Cross-option checks of ``validate``; returns the polygon area tolerance."""
     from porepack.measure.union import DEFAULT_AREA_TOL, quad_segs_for
-    from porepack.optional import require
 
     area_tol = DEFAULT_AREA_TOL if args.area_tol is None else args.area_tol
     quad_segs_for(area_tol)
@@ -450,7 +605,7 @@ def _check_validate_args(args: argparse.Namespace) -> float:
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "
             "the packs end there, choose Y1 <= height"
         )
-    require(_ENGINE_LIBRARIES.get(args.engine, "shapely"))
+    _require_engine_library(args.engine, args.dim)
     return area_tol
 
 
@@ -502,7 +657,7 @@ def _validation_record(
     from porepack.measure.union import quad_segs_for
     from porepack.stream import stream_version
 
-    config = getattr(engine, "config", None)
+    config = getattr(engine, "config", engine)
     return {
         "format": "porepack.validation",
         "porepack_version": porepack_version(),
@@ -510,7 +665,7 @@ def _validation_record(
         "libraries": library_versions(),
         "argv": getattr(args, "argv", None),
         "engine": engine.name,
-        "engine_config": config.to_dict() if config is not None else None,
+        "engine_config": config.to_dict() if hasattr(config, "to_dict") else None,
         "law": args.law,
         "mu": args.mu,
         "sigma": args.sigma,
@@ -544,6 +699,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     rows: list[SeedCrossCheck] = []
     settled: list[_SeedSettling] = []
+    holds: list[tuple[int, Mapping[str, Any]]] = []
     first: tuple[EngineRun, EngineRun] | None = None
     with OutputFolder(args.out, force=args.force) as stage:
         with common.progress_bar(
@@ -562,6 +718,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
                     row, native, other = _replay_seed(engine, stream, args, area_tol)
                 _write_seed(stage / f"seed-{seed}", row, native, other, plot=not args.no_plot)
                 rows.append(row)
+                holds.append((seed, other.info))
                 first = first or (native, other)
                 bar.set_postfix(diff=f"{row.difference:+.4f}", prefix=row.prefix)
         agg = aggregate(rows, confidence=args.confidence)
@@ -574,6 +731,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
             )
             write_comparison_csv(stage / "settling.csv", record["settling"]["rows"])
             text += "\n" + _settling_lines(settling_agg)
+        hold = _hold_record(holds)
+        if hold is not None:
+            record["hold"] = hold
+            text += "\n" + _hold_lines(hold)
         if not args.no_plot and first is not None:
             from porepack.viz.crosscheck import plot_crosscheck
 

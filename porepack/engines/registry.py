@@ -6,10 +6,11 @@ plus what the engine measured on the way. The native rule engine (`NativeEngine`
 product; physics engines (``"pymunk"`` for disks, in `porepack.engines.pymunk_replay`, and
 ``"bullet"`` and ``"mujoco"`` for spheres, in `porepack.engines.bullet_replay` and
 `porepack.engines.mujoco_replay`) replay the same streams with
-rigid-body mechanics so the two can be compared.
+rigid-body mechanics so the two can be compared; ``"lammps"`` (`porepack.engines.dem`)
+replays them with a discrete-element method, disks or spheres.
 
 Engines are looked up by name in `ENGINES`; a physics engine's module is imported only
-when it is asked for, so this module never imports pymunk, pybullet or mujoco.
+when it is asked for, so this module never imports pymunk, pybullet, mujoco or lammps.
 
 Examples
 --------
@@ -57,12 +58,18 @@ def _mujoco(**params: Any) -> Engine:
     return module.MujocoEngine.from_params(**params)  # type: ignore[no-any-return]
 
 
+def _lammps(**params: Any) -> Engine:
+    module = importlib.import_module("porepack.engines.dem.engine")
+    return module.DemEngine.from_params(**params)  # type: ignore[no-any-return]
+
+
 #: Engine factories by name; each takes the engine's parameters as keywords.
 ENGINES: dict[str, Callable[..., Engine]] = {
     "native": _native,
     "pymunk": _pymunk,
     "bullet": _bullet,
     "mujoco": _mujoco,
+    "lammps": _lammps,
 }
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -104,6 +104,18 @@ class DemEngine:
             rest=RestCriterion(**pick["rest"]),
             **pick["engine"],
         )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The parameters as a JSON-serialisable dict (the material and the rest criterion
+        nested)."""
+        return {
+            "settle": self.settle,
+            "freeze_depth": self.freeze_depth,
+            "rate": self.rate,
+            "hold_time": self.hold_time,
+            "material": self.material.to_dict(),
+            "rest": asdict(self.rest),
+        }
 
     @property
     def name(self) -> str:

@@ -56,8 +56,10 @@ def load_lammps() -> ModuleType:
         module = importlib.import_module("lammps")
         # the wheel's library is opened lazily: open one instance to be sure it loads
         probe = module.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    except (ImportError, OSError) as exc:
-        raise InputError(f"LAMMPS is not usable ({exc}); {DEM_INSTALL_HINT}") from None
+    except ImportError:
+        raise InputError(f"LAMMPS is not installed; {DEM_INSTALL_HINT}") from None
+    except OSError as exc:
+        raise InputError(f"LAMMPS does not load ({exc}); {DEM_INSTALL_HINT}") from None
     try:
         if not probe.has_package("GRANULAR"):
             raise InputError(
