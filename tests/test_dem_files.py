@@ -8,11 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from porepack.cli import app as cli
 from porepack.domain import Box, Strip
 from porepack.engines.dem.loader import load_lammps
 from porepack.engines.native.engine import NativeEngine
 from porepack.errors import InputError
 from porepack.io.dem_files import write_lammps_data, write_yade_text
+from porepack.io.packfiles import read_packing
 from porepack.packing import Packing
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
@@ -86,3 +88,32 @@ def test_disks_go_to_yade_in_the_plane_z_0(tmp_path: Path) -> None:
 def test_bad_density_is_refused(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="density"):
         write_lammps_data(_pack(2), tmp_path / "bed.data", density=-1.0)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_export_command_writes_beds_lammps_reads_back(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], dim: int
+) -> None:
+    try:
+        load_lammps()
+    except InputError as exc:
+        pytest.skip(f"LAMMPS is not installed: {exc}")
+    folder = tmp_path / "pack"
+    argv = ["simulate", "--dim", str(dim), "--mu", "1", "--sigma", "0.2", "--width", "12"]
+    argv += ["--height", "3", "--seed", "2", "--no-plot", "-q", "--out", str(folder)]
+    assert cli.main(argv) == 0
+    pack = read_packing(folder)
+    data, text = tmp_path / "bed.data", tmp_path / "bed.txt"
+    assert cli.main(["export", str(folder), "--to", "lammps", "--out", str(data)]) == 0
+    assert cli.main(["export", str(folder), "--to", "yade", "--out", str(text)]) == 0
+    grains = "disks" if dim == 2 else "spheres"
+    out = capsys.readouterr().out.splitlines()
+    assert out[-2:] == [
+        f"{pack.n} {grains} ({dim}D, periodic side 12) -> {target}" for target in (data, text)
+    ]
+    x, r, _, sides = _read_back(data, dim)
+    assert np.array_equal(x, pack.centres) and np.array_equal(r, pack.r)
+    assert sides[0] == pack.width
+    beds = np.loadtxt(text, comments="#")
+    assert np.array_equal(beds[:, :dim], pack.centres) and np.array_equal(beds[:, 3], pack.r)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bed.data", "bed.txt", "pack"]

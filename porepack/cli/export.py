@@ -1,4 +1,5 @@
-"""``porepack export``: a simulated pack to an image (PoreSpy), VTK (ParaView) or ``.npz``.
+"""``porepack export``: a simulated pack to an image (PoreSpy), VTK (ParaView), ``.npz``, or
+a starting bed for a DEM code (a LAMMPS data file, a Yade text file).
 
 ``add_export(subparsers)`` declares the command and ``cmd_export(args)`` runs it;
 `porepack.cli.app` registers it. Bad input raises `InputError` (exit code 2 from the CLI).
@@ -23,7 +24,11 @@ KINDS: dict[str, tuple[str, ...]] = {
     "image": (".npy", ".tif", ".tiff", ".png"),
     "vtk": (".vtu", ".vtk"),
     "npz": (".npz",),
+    "lammps": (".data", ".lmp"),
+    "yade": (".txt",),
 }
+#: The kinds that write a FILE.json beside --out.
+_WITH_SIDECAR = ("image", "vtk")
 _DEFAULT_RESOLUTION = 10.0
 
 
@@ -44,7 +49,8 @@ def add_export(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
     p = subparsers.add_parser(
         "export",
-        help="write a pack as an image for PoreSpy, VTK for ParaView, or .npz",
+        help="write a pack as an image for PoreSpy, VTK for ParaView, .npz, or a DEM bed "
+        "(LAMMPS, Yade)",
         description=(
             "Read the pack in PACK_DIR (the folder 'porepack simulate --out' writes) and "
             "write it to --out. --to image rasterises a band of the pack into a boolean "
@@ -53,7 +59,11 @@ def add_export(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
             "a pack of spheres gives a 3D voxel image, axes (x, y, z), periodic in x and "
             "y, as .npy or .tif. --to vtk writes one point per disk or sphere with a "
             "radius array (.vtu or .vtk) and FILE.json with the strip or box; --to npz "
-            "writes everything in one .npz."
+            "writes everything in one .npz. --to lammps writes a LAMMPS data file "
+            "(atom_style sphere: id type diameter density x y z; box periodic over [0, L) "
+            "horizontally; disks in the plane z = 0, read after 'dimension 2') that "
+            "read_data reads, as .data or .lmp; --to yade one 'x y z r' line per grain, "
+            "the text Yade's ymport.text reads, as .txt. Lengths are the pack's units."
         ),
     )
     p.add_argument("pack", type=Path, metavar="PACK_DIR", help="a 'porepack simulate' folder")
@@ -64,7 +74,7 @@ def add_export(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
         required=True,
         metavar="FILE",
         help="output file; its extension picks the format (image: .npy .tif .png; "
-        "vtk: .vtu .vtk; npz: .npz)",
+        "vtk: .vtu .vtk; npz: .npz; lammps: .data .lmp; yade: .txt)",
     )
     image = p.add_argument_group("image (--to image only)")
     image.add_argument(
@@ -114,7 +124,7 @@ def _check_args(args: argparse.Namespace) -> None:
             )
     from porepack.io.export import sidecar_path
 
-    targets = [args.out] if args.to == "npz" else [args.out, sidecar_path(args.out)]
+    targets = [args.out, sidecar_path(args.out)] if args.to in _WITH_SIDECAR else [args.out]
     for target in targets:
         if target.is_dir():
             raise InputError(f"--out {target} is a folder; give a file name")
@@ -202,6 +212,18 @@ def _image_of_disks(args: argparse.Namespace, packing: Packing) -> tuple[str, di
     return text, data
 
 
+def _dem_bed(args: argparse.Namespace, packing: Packing) -> tuple[str, dict[str, Any]]:
+    """Write the pack as a DEM starting bed (``--to lammps`` or ``yade``); return the
+    summary line and record."""
+    from porepack.io.dem_files import write_lammps_data, write_yade_text
+
+    writer = write_lammps_data if args.to == "lammps" else write_yade_text
+    writer(packing, args.out)
+    grains = packing.domain.grains
+    text = f"{packing.n} {grains} ({packing.dim}D, periodic side {packing.width:g}) -> {args.out}"
+    return text, {"to": args.to, "out": str(args.out), grains: packing.n, "dim": packing.dim}
+
+
 #: The image export by the dimension of the pack: a raster of disks, voxels of spheres.
 _IMAGES = {2: _image_of_disks, 3: _image_of_spheres}
 
@@ -222,9 +244,11 @@ def cmd_export(args: argparse.Namespace) -> int:
         text = f"{packing.n} {grains} -> {args.out} (+ {sidecar_path(args.out).name})"
         data = {"to": "vtk", "out": str(args.out), grains: packing.n,
                 "sidecar": str(sidecar_path(args.out))}  # fmt: skip
-    else:
+    elif args.to == "npz":
         export.export_npz(packing, args.out)
         text = f"{packing.n} {grains} -> {args.out}"
         data = {"to": "npz", "out": str(args.out), grains: packing.n}
+    else:
+        text, data = _dem_bed(args, packing)
     common.emit(args, text, data)
     return common.EXIT_OK
