@@ -27,7 +27,14 @@ import numpy as np
 from porepack.domain import Domain, minimum_image, minimum_image_mod, wrap
 from porepack.neighbours import neighbours_of
 
-__all__ = ["GrainIndex", "Point", "image_shifts", "minimum_image_exact", "wrap_coordinate"]
+__all__ = [
+    "GrainIndex",
+    "Point",
+    "fall_height",
+    "image_shifts",
+    "minimum_image_exact",
+    "wrap_coordinate",
+]
 
 #: A centre or a horizontal point: a tuple of coordinates or a row of an array.
 Point = Sequence[float] | np.ndarray
@@ -68,6 +75,28 @@ def image_shifts(
     for row, shift in zip(rows.tolist(), shifts.tolist(), strict=True):
         out[row].append(tuple(shift))
     return out
+
+
+def fall_height(
+    domain: Domain, centres: np.ndarray, radii: np.ndarray, point: Point, r: float
+) -> float:
+    """Centre height where a grain of radius ``r`` falling vertically at ``point`` (its
+    horizontal coordinates) first touches one of the grains ``centres`` ``(n, dim)`` of
+    radii ``radii`` (minimum image), or the floor: ``max z_j + sqrt((r + r_j)^2 -
+    rho_j^2)`` over ``rho_j < r + r_j``, never below ``r``. `GrainIndex.start_height`
+    applies it to the band near the point; a DEM applies it to its moving grains too."""
+    if radii.size == 0:
+        return r
+    h = domain.dim - 1
+    d = np.asarray(domain.minimum_image(centres[:, :h] - np.asarray(point[:h], dtype=float)))
+    reach = (radii + r) ** 2
+    d2 = d[:, 0] * d[:, 0]
+    for k in range(1, h):
+        d2 = d2 + d[:, k] * d[:, k]
+    hit = d2 < reach
+    if not hit.any():
+        return r
+    return max(r, float(np.max(centres[hit, -1] + np.sqrt(reach[hit] - d2[hit]))))
 
 
 @dataclass(kw_only=True)
@@ -165,19 +194,7 @@ class GrainIndex:
         """Centre height where a vertical fall at ``point`` first touches the pack or the
         floor (a grain beside a smaller one never starts below the floor)."""
         idx = self.near(point, r)
-        if idx.size == 0:
-            return r
-        h = self.horizontal
-        p = self.pos[idx]
-        d = np.asarray(self.domain.minimum_image(p[:, :h] - np.asarray(point[:h], dtype=float)))
-        reach = (self.rad[idx] + r) ** 2
-        d2 = d[:, 0] * d[:, 0]
-        for k in range(1, h):
-            d2 = d2 + d[:, k] * d[:, k]
-        hit = d2 < reach
-        if not hit.any():
-            return r
-        return max(r, float(np.max(p[hit, -1] + np.sqrt(reach[hit] - d2[hit]))))
+        return fall_height(self.domain, self.pos[idx], self.rad[idx], point, r)
 
     def push(self, top: float, key: int) -> None:
         """Enter a piece (a grain, or a body of several) whose highest top is ``top``."""

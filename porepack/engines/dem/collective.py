@@ -17,10 +17,11 @@ from typing import Any
 import numpy as np
 
 from porepack.domain import Box, Strip
-from porepack.engines.dem.band import Band, fall_height
+from porepack.engines.dem.band import Band
 from porepack.engines.dem.frozen import _BLOCK, CLOCK_EVERY, DemResult, RestCriterion, Source
 from porepack.engines.dem.material import Material, contact_time, normal_damping, stiffness
 from porepack.engines.dem.session import LammpsSession
+from porepack.engines.grain_index import fall_height
 
 __all__ = ["replay_collective"]
 

@@ -212,7 +212,7 @@ def replay_frozen(
                     stop, done = "max_grains", True
                 if done:
                     break
-                band.pop_buried(rest.band_depth * 2.0 * rmax)
+                band.pop_buried(rest.band_depth)
         seconds, cpu_seconds = time.perf_counter() - clock, time.process_time() - cpu
         held = hold_band(
             session, band, material=material, kn=kn, rmax=rmax, check_time=rest.check_time,

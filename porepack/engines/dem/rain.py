@@ -126,7 +126,7 @@ def replay_rain(
                     rmin = r
                     dt = material.dt_fraction * contact_time(material, kn, 0.5 * r**dim, rmax)
                 # above the highest top of the grains at rest, clear of those in flight
-                top = float(band.tops.max())
+                top = band.top()
                 z = _release_height(pile, x, dyn_r, drop, r, top + release_gap * dmax + r, dmax)
                 session.raise_top(z + 4.0 * rmax)
                 g = len(radii)
