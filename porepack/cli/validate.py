@@ -150,7 +150,7 @@ def format_table(rows: Sequence[SeedCrossCheck], agg: Aggregate, *, grains: str 
     """The text table: one row a seed, then the aggregate lines (``grains`` per second)."""
     records = [row.to_dict() for row in rows]
     cells = [[fmt.format(rec[key]) for key, _, fmt in _COLUMNS] for rec in records]
-    heads = [head for _, head, _ in _COLUMNS]
+    heads = [head.replace("disks", grains) for _, head, _ in _COLUMNS]
     widths = [max(len(h), *(len(c[k]) for c in cells)) for k, h in enumerate(heads)]
     lines = ["  ".join(h.rjust(w) for h, w in zip(heads, widths, strict=True))]
     lines += ["  ".join(c.rjust(w) for c, w in zip(cell, widths, strict=True)) for cell in cells]
