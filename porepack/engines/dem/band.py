@@ -26,10 +26,10 @@ class Band:
     the height last.
     """
 
-    def __init__(self, *, domain: Domain, rmax: float) -> None:
+    def __init__(self, *, domain: Domain, rmax: float, index: GrainIndex | None = None) -> None:
         self.domain = domain
         self.dim = domain.dim
-        self.index = GrainIndex(domain=domain, rmax=float(rmax))
+        self.index = GrainIndex(domain=domain, rmax=float(rmax)) if index is None else index
 
     @property
     def n(self) -> int:
