@@ -65,8 +65,7 @@ def replay_rain(
 ) -> DemResult:
     """Rain ``source`` onto ``domain`` (scene units) at ``rate`` grains per unit area per
     unit time; ``rest_centres`` hold each grain's centre when it was first at rest."""
-    dim = domain.dim
-    dmax = 2.0 * rmax
+    dim, dmax = domain.dim, 2.0 * rmax
     kn = stiffness(material, dim=dim, rmax=rmax, dynamic_depth=freeze_depth * dmax + dmax)
     gamma_roll = material.tangential_damping * normal_damping(material, kn, 1.0)
     interval = 1.0 / (rate * domain.width ** (dim - 1))
@@ -76,17 +75,14 @@ def replay_rain(
     rest_at: dict[int, np.ndarray] = {}
     clocks: list[float] = []
     clock, cpu = time.perf_counter(), time.process_time()
-    stop, released, t, next_release = "stream_end", 0, 0.0, 0.0
+    stop, released, t, next_release, exhausted = "stream_end", 0, 0.0, 0.0, False
     pending: list[tuple[np.ndarray, float]] = []
-    exhausted = False
     with LammpsSession(
         dim=dim, width=domain.width, top=min(height, 20.0 * rmax) + 12.0 * rmax,
-        material=material, kn=kn, gamma_roll=gamma_roll, skin=rest.skin * rmax,
-        bottom=-rmax,
+        material=material, kn=kn, gamma_roll=gamma_roll, skin=rest.skin * rmax, bottom=-rmax,
     ) as session:  # fmt: skip
         pile = _Pile(session, band, rmax)
-        dt, rmin = 0.0, np.inf
-        releasing, calm = True, 0
+        dt, rmin, releasing, calm = 0.0, np.inf, True, 0
         while True:
             x, speed = pile.positions()
             # grains now at rest for the first time raise the surface
