@@ -37,12 +37,13 @@ __all__ = [
 #: fields of PymunkConfig; --rolling-friction, --erp and --rest-move are BulletConfig's,
 #: --restitution and --rate the lammps engine's (an engine given a parameter it lacks says
 #: so). Any other parameter of an engine is given by --set NAME=VALUE.
+_ROLLING_HELP = "bullet: rolling resistance, in rbar; lammps: coefficient mu_r (>= 0; 0.1)"
+_RATE_HELP = (
+    "lammps --settle rain: grains released per unit area per unit time, in mean radii and "
+    "sqrt(rbar/g) (> 0; 0.01)"
+)
 ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
-    "--friction": (
-        "friction",
-        "float",
-        "Coulomb friction of every contact (finite, >= 0; lammps: 0.5)",
-    ),
+    "--friction": ("friction", "float", "Coulomb friction of contacts (>= 0; lammps 0.5)"),
     "--elasticity": ("elasticity", "float", "restitution in [0, 1]"),
     "--damping": ("damping", "float", "velocity decay rate, per sqrt(rbar/g)"),
     "--dt": ("dt", "float", "time between rest checks, units of sqrt(rbar/g) (> 0)"),
@@ -53,24 +54,11 @@ ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
     "--rest-time": ("rest_time", "float", "time a grain must stay quiet to be at rest"),
     "--max-time": ("max_time", "float", "a grain still moving after this is frozen"),
     "--band-depth": ("band_depth", "float", "keep settled grains this many d_max deep"),
-    "--rolling-friction": (
-        "rolling_friction",
-        "float",
-        "bullet: rolling resistance, in rbar; lammps: rolling coefficient mu_r (>= 0; 0.1)",
-    ),
+    "--rolling-friction": ("rolling_friction", "float", _ROLLING_HELP),
     "--erp": ("erp", "float", "bullet: fraction of a penetration corrected per step"),
     "--rest-move": ("rest_move", "float", "bullet: a sphere still within this many radii"),
-    "--restitution": (
-        "restitution",
-        "float",
-        "lammps: normal coefficient of restitution, in (0, 1] (0.3)",
-    ),
-    "--rate": (
-        "rate",
-        "float",
-        "lammps --settle rain: grains released per unit area per unit time, in mean radii "
-        "and sqrt(rbar/g) (> 0; 0.01)",
-    ),
+    "--restitution": ("restitution", "float", "lammps: restitution, in (0, 1] (0.3)"),
+    "--rate": ("rate", "float", _RATE_HELP),
 }
 
 #: The grains each physics engine replays: 2 (disks on a strip) or 3 (spheres in a box).
