@@ -6,19 +6,32 @@ stream is replayed by the native rule and the engine, the two packs are compared
 (`porepack.study.crosscheck`), a table is printed (`format_table`: one row a seed, then the
 aggregate) and the folder described in `porepack.io.comparison` is written. With
 ``--settle collective`` (``--freeze-depth``, ``--hold-time``) each seed also gets a frozen
-replay, and the summary and ``comparison.json`` a ``settling`` part.
+replay, and the summary and ``comparison.json`` a ``settling`` part. ``--engine lammps``
+(the discrete-element engine, disks or spheres) also settles by ``--settle rain`` (grains
+released at ``--rate``, treated as collective settling) and holds every finished pack
+``--hold-time`` (default 10) to report its creep (the ``hold`` part). The engine and its
+options come from `porepack.cli.engine_options`.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import porepack.cli.common as common
+from porepack.cli.engine_options import (
+    ENGINE_OPTIONS,
+    SETTLE_CHOICES,
+    add_engine_options,
+    engine_from_args,
+    frozen_twin_of,
+    is_collective,
+    require_engine_library,
+)
 from porepack.errors import InputError
 
 if TYPE_CHECKING:
@@ -38,32 +51,6 @@ __all__ = [
     "parse_seeds",
 ]
 
-#: Engine parameter options: option name -> (config field, type name, help). Most are
-#: fields of PymunkConfig; --rolling-friction, --erp and --rest-move are BulletConfig's
-#: (an engine given a parameter it lacks says so).
-ENGINE_OPTIONS: dict[str, tuple[str, str, str]] = {
-    "--friction": ("friction", "float", "Coulomb friction of every contact (finite, >= 0)"),
-    "--elasticity": ("elasticity", "float", "restitution in [0, 1]"),
-    "--damping": ("damping", "float", "velocity decay rate, per sqrt(rbar/g)"),
-    "--dt": ("dt", "float", "time between rest checks, units of sqrt(rbar/g) (> 0)"),
-    "--substeps": ("substeps", "int", "pymunk steps per dt (>= 1)"),
-    "--iterations": ("iterations", "int", "solver iterations per step (>= 1)"),
-    "--slop": ("slop", "float", "collision slop, units of the mean radius (>= 0)"),
-    "--rest-speed": ("rest_speed", "float", "rest speed, units of sqrt(g rbar) (> 0)"),
-    "--rest-time": ("rest_time", "float", "time a grain must stay quiet to be at rest"),
-    "--max-time": ("max_time", "float", "a grain still moving after this is frozen"),
-    "--band-depth": ("band_depth", "float", "keep settled grains this many d_max deep"),
-    "--rolling-friction": ("rolling_friction", "float", "bullet: rolling resistance, in rbar"),
-    "--erp": ("erp", "float", "bullet: fraction of a penetration corrected per step"),
-    "--rest-move": ("rest_move", "float", "bullet: a sphere still within this many radii"),
-}
-
-#: The grains each physics engine replays: 2 (disks on a strip) or 3 (spheres in a box).
-ENGINE_DIMS: dict[str, int] = {"pymunk": 2, "bullet": 3, "mujoco": 3}
-#: The optional library each engine's comparison needs (the union areas of disks: shapely).
-_ENGINE_LIBRARIES: dict[str, str] = {"pymunk": "shapely", "bullet": "pybullet", "mujoco": "mujoco"}
-#: How to fix a --dim that does not match the engine, by the engine's dimension.
-_DIM_FIX: dict[int, str] = {2: "drop --dim 3 (or use --engine bullet)", 3: "add --dim 3"}
 
 _SEED_LIMIT = 10_000
 
@@ -119,7 +106,7 @@ def format_table(rows: Sequence[SeedCrossCheck], agg: Aggregate, *, grains: str 
     """The text table: one row a seed, then the aggregate lines (``grains`` per second)."""
     records = [row.to_dict() for row in rows]
     cells = [[fmt.format(rec[key]) for key, _, fmt in _COLUMNS] for rec in records]
-    heads = [head for _, head, _ in _COLUMNS]
+    heads = [head.replace("disks", grains) for _, head, _ in _COLUMNS]
     widths = [max(len(h), *(len(c[k]) for c in cells)) for k, h in enumerate(heads)]
     lines = ["  ".join(h.rjust(w) for h, w in zip(heads, widths, strict=True))]
     lines += ["  ".join(c.rjust(w) for c, w in zip(cell, widths, strict=True)) for cell in cells]
@@ -156,81 +143,11 @@ def _seeds_type(text: str) -> list[int]:
         raise argparse.ArgumentTypeError(str(exc).removeprefix("--seeds: ")) from None
 
 
-def _finite(kind: str) -> Any:
-    def convert(text: str) -> float | int:
-        try:
-            value: float | int = int(text) if kind == "int" else float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not {kind_name}") from None
-        if kind == "float" and not math.isfinite(value) and text.strip().lower() != "inf":
-            raise argparse.ArgumentTypeError(f"must be a number (got {text!r})")
-        return value
-
-    kind_name = "an integer" if kind == "int" else "a number"
-    return convert
-
-
 # ------------------------------------------------------------- collective settling
 # With --settle collective the engine keeps settled grains dynamic down to the freeze depth
 # (docs/collective-design.md). Each seed then has three packs: the rule, a frozen replay of
 # the same stream (the same engine parameters with settle="frozen") and the collective
 # replay; the settling part of comparison.json and of the summary compares them.
-
-#: The values of ``--settle`` (the engines' ``settle`` field).
-SETTLE_CHOICES = ("frozen", "collective")
-
-
-def _add_settle_options(group: Any, number: Any) -> None:
-    """Declare ``--settle``, ``--freeze-depth`` and ``--hold-time`` (``number`` converts
-    the depth and the time)."""
-    group.add_argument(
-        "--settle",
-        choices=SETTLE_CHOICES,
-        default=None,
-        help="frozen (default): settled grains are static; collective: they stay dynamic "
-        "down to --freeze-depth, and each seed also gets a frozen replay",
-    )
-    group.add_argument(
-        "--freeze-depth",
-        type=number,
-        default=None,
-        metavar="D",
-        help="with --settle collective: freeze grains D largest diameters below the "
-        "surface (> 0, or inf; default 1)",
-    )
-    group.add_argument(
-        "--hold-time",
-        type=number,
-        default=None,
-        metavar="T",
-        help="with --settle collective: after the last drop, hold the pile T time "
-        "units with nothing dropped and report how far its grains creep (default 0: no hold)",
-    )
-
-
-def _is_collective(args: argparse.Namespace) -> bool:
-    """True for ``--settle collective``."""
-    return getattr(args, "settle", None) == "collective"
-
-
-def _settle_params(args: argparse.Namespace) -> dict[str, Any]:
-    """The engine parameters ``settle``, ``freeze_depth`` and ``hold_time`` that were given."""
-    depth = getattr(args, "freeze_depth", None)
-    hold = getattr(args, "hold_time", None)
-    for value, option in ((depth, "--freeze-depth"), (hold, "--hold-time")):
-        if value is not None and not _is_collective(args):
-            raise InputError(
-                f"{option} only applies to collective settling; add --settle collective "
-                f"or drop {option}"
-            )
-    params: dict[str, Any] = {}
-    if getattr(args, "settle", None) is not None:
-        params["settle"] = args.settle
-    if depth is not None:
-        params["freeze_depth"] = depth
-    if hold is not None:
-        params["hold_time"] = hold
-    return params
 
 
 @dataclass(frozen=True)
@@ -266,7 +183,7 @@ def _replay_seed_collective(
     )
 
     native = NativeEngine().replay(stream, height=height)
-    frozen = frozen_twin(engine).replay(stream, height=height)
+    frozen = frozen_twin_of(engine, frozen_twin).replay(stream, height=height)
     other = engine.replay(stream, height=height)
     settling = compare_settling(
         native, frozen, other, seed=stream.seed, area_tol=area_tol, window=window
@@ -343,6 +260,54 @@ def _settling_lines(agg: SettlingAggregate) -> str:
     return "\n".join(lines)
 
 
+#: The hold test's acceptance (docs/dem-design.md): creep median and max, in radii.
+HOLD_LIMITS = {"median": 1e-3, "max": 0.05}
+
+
+def _hold_record(runs: list[tuple[int, Mapping[str, Any]]]) -> dict[str, Any] | None:
+    """The ``hold`` part of ``comparison.json``: each seed's hold test (``info`` of the
+    engine run) and the worst creep over seeds against `HOLD_LIMITS`; None without one."""
+    keys = (
+        "hold_time", "hold_grains", "hold_creep_median", "hold_creep_max",
+        "hold_settle_move_median", "hold_settle_move_max",
+    )  # fmt: skip
+    rows = [
+        {"seed": seed, **{k: info[k] for k in keys if k in info}}
+        for seed, info in runs
+        if "hold_creep_max" in info
+    ]
+    if not rows:
+        return None
+    median = max(row["hold_creep_median"] for row in rows)
+    largest = max(row["hold_creep_max"] for row in rows)
+    return {
+        "limits": HOLD_LIMITS,
+        "creep_median_worst": median,
+        "creep_max_worst": largest,
+        "passed": median < HOLD_LIMITS["median"] and largest < HOLD_LIMITS["max"],
+        "rows": rows,
+    }
+
+
+def _hold_lines(hold: dict[str, Any]) -> str:
+    """The summary lines of the hold test."""
+    rows = hold["rows"]
+    verdict = "passed" if hold["passed"] else "FAILED"
+    lines = [
+        f"hold test ({rows[0]['hold_time']:g} time units, {len(rows)} seeds): creep "
+        f"(radii) median {hold['creep_median_worst']:.2e}, max {hold['creep_max_worst']:.2e} "
+        f"(worst seed; limits {HOLD_LIMITS['median']:g} and {HOLD_LIMITS['max']:g}): {verdict}"
+    ]
+    moves = [row["hold_settle_move_max"] for row in rows if "hold_settle_move_max" in row]
+    if moves:
+        medians = [row["hold_settle_move_median"] for row in rows]
+        lines.append(
+            f"  the frozen band made dynamic first settled by (radii) median "
+            f"{max(medians):.2e}, max {max(moves):.2e}"
+        )
+    return "\n".join(lines)
+
+
 def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     """Declare ``porepack validate`` on the main parser's subparsers."""
     p = subparsers.add_parser(
@@ -360,7 +325,8 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
         "--engine",
         required=True,
         metavar="NAME",
-        help="physics engine: pymunk (disks), bullet or mujoco (spheres, with --dim 3)",
+        help="physics engine: pymunk (disks), bullet or mujoco (spheres, with --dim 3), "
+        "lammps (the DEM, disks or spheres; needs the dem extra: pip install -e '.[dem]')",
     )
     psd = p.add_argument_group("size distribution and strip (a box with --dim 3)")
     psd.add_argument(
@@ -387,10 +353,7 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     psd.add_argument(
         "--seeds", type=_seeds_type, default=[0], metavar="A-B,...", help="seeds (default 0)"
     )
-    eng = p.add_argument_group("engine parameters (defaults: docs/validation.md)")
-    for option, (_, kind, text) in ENGINE_OPTIONS.items():
-        eng.add_argument(option, type=_finite(kind), default=None, help=text)
-    _add_settle_options(eng, _finite("float"))
+    add_engine_options(p)
     run = p.add_argument_group("measurement and output")
     run.add_argument(
         "--window",
@@ -414,31 +377,9 @@ def add_validate(subparsers: argparse._SubParsersAction[Any]) -> None:
     p.set_defaults(func=cmd_validate)
 
 
-def _engine(args: argparse.Namespace) -> Engine:
-    """The physics engine of ``--engine`` with the engine options given."""
-    from porepack.engines.registry import get_engine
-
-    params = {
-        field: getattr(args, option[2:].replace("-", "_"))
-        for option, (field, _, _) in ENGINE_OPTIONS.items()
-        if getattr(args, option[2:].replace("-", "_")) is not None
-    }
-    params.update(_settle_params(args))
-    engine = get_engine(args.engine, **params)
-    if engine.name == "native":
-        raise InputError("--engine native compares the rule with itself; use --engine pymunk")
-    dim = ENGINE_DIMS.get(engine.name, 2)
-    if dim != args.dim:
-        grains = common.GRAINS[dim].domain.grains
-        fix = _DIM_FIX[dim]
-        raise InputError(f"--engine {engine.name} replays {grains} (dim {dim}); {fix}")
-    return engine
-
-
 def _check_validate_args(args: argparse.Namespace) -> float:
     """Cross-option checks of ``validate``; returns the polygon area tolerance."""
     from porepack.measure.union import DEFAULT_AREA_TOL, quad_segs_for
-    from porepack.optional import require
 
     area_tol = DEFAULT_AREA_TOL if args.area_tol is None else args.area_tol
     quad_segs_for(area_tol)
@@ -450,7 +391,7 @@ def _check_validate_args(args: argparse.Namespace) -> float:
             f"--window Y1 = {args.window[1]:g} is above --height {args.height:g}; "
             "the packs end there, choose Y1 <= height"
         )
-    require(_ENGINE_LIBRARIES.get(args.engine, "shapely"))
+    require_engine_library(args.engine, args.dim)
     return area_tol
 
 
@@ -502,7 +443,7 @@ def _validation_record(
     from porepack.measure.union import quad_segs_for
     from porepack.stream import stream_version
 
-    config = getattr(engine, "config", None)
+    config = getattr(engine, "config", engine)
     return {
         "format": "porepack.validation",
         "porepack_version": porepack_version(),
@@ -510,7 +451,7 @@ def _validation_record(
         "libraries": library_versions(),
         "argv": getattr(args, "argv", None),
         "engine": engine.name,
-        "engine_config": config.to_dict() if config is not None else None,
+        "engine_config": config.to_dict() if hasattr(config, "to_dict") else None,
         "law": args.law,
         "mu": args.mu,
         "sigma": args.sigma,
@@ -536,7 +477,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from porepack.stream import ParticleStream
     from porepack.study.crosscheck import aggregate
 
-    engine = _engine(args)
+    engine = engine_from_args(args)
     area_tol = _check_validate_args(args)
     psd = make_psd(args.law, args.mu, args.sigma, weight_exponent=args.dim)
     domain = common.GRAINS[args.dim].domain(args.width, args.boundary)
@@ -544,6 +485,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     rows: list[SeedCrossCheck] = []
     settled: list[_SeedSettling] = []
+    holds: list[tuple[int, Mapping[str, Any]]] = []
     first: tuple[EngineRun, EngineRun] | None = None
     with OutputFolder(args.out, force=args.force) as stage:
         with common.progress_bar(
@@ -551,7 +493,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         ) as bar:
             for seed in bar:
                 stream = ParticleStream(seed, psd, domain)
-                if _is_collective(args):
+                if is_collective(args):
                     row, native, other, extra = _replay_seed_collective(
                         engine, stream, height=args.height, area_tol=area_tol,
                         window=args.window,
@@ -562,6 +504,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
                     row, native, other = _replay_seed(engine, stream, args, area_tol)
                 _write_seed(stage / f"seed-{seed}", row, native, other, plot=not args.no_plot)
                 rows.append(row)
+                holds.append((seed, other.info))
                 first = first or (native, other)
                 bar.set_postfix(diff=f"{row.difference:+.4f}", prefix=row.prefix)
         agg = aggregate(rows, confidence=args.confidence)
@@ -574,6 +517,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
             )
             write_comparison_csv(stage / "settling.csv", record["settling"]["rows"])
             text += "\n" + _settling_lines(settling_agg)
+        hold = _hold_record(holds)
+        if hold is not None:
+            record["hold"] = hold
+            text += "\n" + _hold_lines(hold)
         if not args.no_plot and first is not None:
             from porepack.viz.crosscheck import plot_crosscheck
 
