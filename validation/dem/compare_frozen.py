@@ -5,7 +5,7 @@ rounded up and at least 12, target height 16) go through the native rule and thr
 `porepack.engines.dem.DemEngine` (``--settle``: frozen by default, collective, or rain at
 ``--rate``; default material unless a block says otherwise); both packs are measured in
 the bulk window they share by
-`porepack.study.compare.compare_seed` (the DEM pack by caps minus the exact lenses of its
+`porepack.study.compare.crosscheck_seed` (the DEM pack by caps minus the exact lenses of its
 overlapping pairs). Writes ``results.csv`` (one row per pack) and ``summary.json`` (the
 mean difference DEM minus rule per block and s, with the half width of its 95%
 Student-t interval over seeds).
@@ -36,7 +36,7 @@ from porepack.domain import Box
 from porepack.engines.dem import DemEngine, Material
 from porepack.psd import WeightedNormalPSD
 from porepack.stream import ParticleStream
-from porepack.study.compare import compare_seed
+from porepack.study.crosscheck import crosscheck_seed
 
 HERE = Path(__file__).resolve().parent
 MU = 1.0
@@ -62,7 +62,7 @@ def run_one(block: str, s: float, seed: int, settle: str, rate: float) -> dict[s
     stream = ParticleStream(seed, psd, Box(width(s)))
     material = replace(Material(), **BLOCKS[block])
     engine = DemEngine(material=material, settle=settle, rate=rate)
-    c, _, dem = compare_seed(stream, engine, height=HEIGHT)
+    c, _, dem = crosscheck_seed(stream, engine, height=HEIGHT)
     row = {"block": block, "settle": settle, "rate": rate if settle == "rain" else "", "s": s,
            "width": width(s), "height": HEIGHT, **asdict(c)}  # fmt: skip
     row["window"] = list(c.window)
