@@ -27,20 +27,25 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import time
+from pathlib import Path
+
+if __package__ in (None, ""):  # run by path: the repository root holds `benchmarks`
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 BOX_DIAMETERS = 8.0
 S_LN = (0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.15)
 
 
-def _stream_of(s_ln: float, seed: int):  # type: ignore[no-untyped-def]
-    """The lognormal stream of log-sd ``s_ln`` in its box of BOX_DIAMETERS largest diameters."""
+def _stream_of(s_ln: float, seed: int, box: float = BOX_DIAMETERS):  # type: ignore[no-untyped-def]
+    """The lognormal stream of log-sd ``s_ln`` in its box of ``box`` largest diameters."""
     from porepack.domain import Box
     from porepack.psd import make_psd
     from porepack.stream import ParticleStream
 
     psd = make_psd("lognormal", 1.0, math.sqrt(math.expm1(s_ln * s_ln)), weight_exponent=3)
-    return ParticleStream(seed=seed, psd=psd, domain=Box(BOX_DIAMETERS * 2.0 * psd.rmax)), psd
+    return ParticleStream(seed=seed, psd=psd, domain=Box(box * 2.0 * psd.rmax)), psd
 
 
 #: Packing fraction of the homogeneous pack of the cost model.
@@ -96,7 +101,7 @@ def model_table(values: list[float]) -> None:
 
 
 def main() -> None:
-    from porepack.study.bench import machine, sphere_kernel_seconds
+    from benchmarks.harness import machine, sphere_kernel_seconds
 
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawTextHelpFormatter
@@ -104,6 +109,9 @@ def main() -> None:
     ap.add_argument("--spheres", type=int, default=100_000, help="spheres per run")
     ap.add_argument("--s-ln", type=float, nargs="+", default=list(S_LN), help="log-sds")
     ap.add_argument("--seed", type=int, default=1, help="stream seed")
+    ap.add_argument(
+        "--box", type=float, default=BOX_DIAMETERS, help="box side in largest diameters (>= 4)"
+    )
     ap.add_argument("--json", help="also write the results to this JSON file")
     ap.add_argument("--model", action="store_true", help="print the cost model instead")
     args = ap.parse_args()
@@ -114,17 +122,17 @@ def main() -> None:
     info = machine()
     print(f"machine: {info['cores']} cores, {info['cpu']}; numba {info['numba']}, "
           f"porepack {info['porepack']}; {args.spheres:,} spheres, box "
-          f"{BOX_DIAMETERS:g} largest diameters, seed {args.seed}")  # fmt: skip
+          f"{args.box:g} largest diameters, seed {args.seed}")  # fmt: skip
     print()
     print("| s_ln | phi sorting | size ratio | box side | spheres/s | vs s_ln=0 "
           "| height / d_max | events/sphere |")  # fmt: skip
     print("|---:|---:|---:|---:|---:|---:|---:|---:|")
     rows = []
     base = None
-    warm = _stream_of(0.0, args.seed)[0]
+    warm = _stream_of(0.0, args.seed, args.box)[0]
     sphere_kernel_seconds(*warm.take(0, 200), warm.domain.width)
     for s_ln in args.s_ln:
-        stream, psd = _stream_of(s_ln, args.seed)
+        stream, psd = _stream_of(s_ln, args.seed, args.box)
         x, y, r, theta = stream.take(0, args.spheres)
         width = stream.domain.width
         start = time.perf_counter()
