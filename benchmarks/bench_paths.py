@@ -48,7 +48,7 @@ from porepack.engines.native import disk_kernel as kernel
 from porepack.engines.native import sphere_kernel
 from porepack.engines.native.codes import STATUS_GRID
 from porepack.engines.native.deposition import deposit_stream, trace_stream
-from porepack.engines.native.dimensions import SPLIT, DiskState, SphereGrid, SphereState
+from porepack.engines.native.dimensions import DiskState, SphereGrids, SphereState
 from porepack.psd import make_psd
 from porepack.stream import ParticleStream
 
@@ -106,29 +106,46 @@ def sphere_seconds(
     module: ModuleType, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, ths: np.ndarray,
     width: float, rmax: float, mode: str,
 ) -> float:  # fmt: skip
-    """Seconds of one sphere kernel pass on an empty box (two size classes, as
-    `porepack.engines.native.dimensions` sets them up)."""
+    """Seconds of one sphere kernel pass on an empty box (the size classes of
+    `porepack.engines.native.dimensions`; the baseline's two grids for the baseline)."""
     n = xs.size
-    small = SphereGrid.empty(width, 2.0 * SPLIT * rmax, SPLIT * rmax, 64)
-    large = SphereGrid.empty(width, 2.0 * rmax, rmax, 64)
-    state = SphereState.empty(n, small, large)
+    grids = SphereGrids.empty(width, float(rs.min()), rmax, 64)
+    state = SphereState.empty(n, grids)
+    # the baseline kernel's two grids: radii up to rmax / 2 in cells >= rmax, the others
+    old = [
+        (np.full((64, nc, nc), -1, dtype=np.int32), np.full((nc, nc), -1, dtype=np.int64))
+        for nc in (max(1, int(width // rmax)), max(1, int(width // (2.0 * rmax))))
+    ]
+    tops = (0.5 * rmax, rmax)
+    old_sizes = [(width / o[1].shape[0], top) for o, top in zip(old, tops, strict=True)]
     rec = sphere_kernel.no_path_rows() if mode != "on" else np.empty((12 * n, 22))
     start = time.process_time()
     count = taken = 0
     while taken < n:
-        g0, g1 = state.small, state.large
-        common = (
-            xs[taken:], ys[taken:], rs[taken:], ths[taken:], state.pos, state.support,
-            state.events, state.link, g0.head, g0.coltop, g1.head, g1.coltop, count, width,
-            g0.cell_width, g0.rmax, g1.cell_width, g1.rmax, np.inf, n + 1,
-        )  # fmt: skip
         if mode == "baseline":
-            count, status, consumed, need = module.deposit_spheres_chunk(*common)
+            (h0, c0), (h1, c1) = old
+            count, status, consumed, need = module.deposit_spheres_chunk(
+                xs[taken:], ys[taken:], rs[taken:], ths[taken:], state.pos, state.support,
+                state.events, state.link, h0, c0, h1, c1, count, width, *old_sizes[0],
+                *old_sizes[1], np.inf, n + 1,
+            )  # fmt: skip
         else:
-            count, status, consumed, need, _ = module.deposit_spheres_chunk(*common, rec, 0)
+            g = state.grids
+            count, status, consumed, need, _ = module.deposit_spheres_chunk(
+                xs[taken:], ys[taken:], rs[taken:], ths[taken:], state.pos, state.support,
+                state.events, state.link, g.head, g.coltop, g.layout, g.sizes, count, width,
+                np.inf, n + 1, rec, 0,
+            )  # fmt: skip
         taken += consumed
         if status == STATUS_GRID:
-            (g1 if rs[taken] > g0.rmax else g0).grow(need)
+            if mode == "baseline":
+                j = 1 if rs[taken] > 0.5 * rmax else 0
+                h, c = old[j]
+                grown = np.full((max(2 * h.shape[0], need), *h.shape[1:]), -1, dtype=np.int32)
+                grown[: h.shape[0]] = h
+                old[j] = (grown, c)
+            else:
+                state.grids.grow(state.grids.class_of(float(rs[taken])), need)
     seconds = time.process_time() - start
     assert count == n
     return seconds

@@ -27,14 +27,14 @@ from porepack.paths import Paths
 
 __all__ = [
     "DISKS",
+    "MAX_CLASSES",
     "SPECS",
     "SPHERES",
-    "SPLIT",
     "Chunk",
     "DiskState",
     "GrowableState",
     "Spec",
-    "SphereGrid",
+    "SphereGrids",
     "SphereState",
     "read_only_copy",
 ]
@@ -43,10 +43,9 @@ __all__ = [
 #: spheres.
 Chunk = tuple[np.ndarray, ...]
 
-#: Radii above ``SPLIT * rmax`` go in the grid of the large spheres when the smallest
-#: radius is below it: a search then reaches only ``r + SPLIT * rmax`` into the many
-#: small spheres of a wide PSD.
-SPLIT = 0.5
+#: The most size classes the sphere grids have: the smallest classes of a size ratio above
+#: ``2**MAX_CLASSES`` share the finest grid (docs/broad-psd-design.md, section 2).
+MAX_CLASSES = 8
 
 
 def read_only_copy(a: np.ndarray) -> np.ndarray:
@@ -137,34 +136,94 @@ class DiskState(GrowableState):
         self.head = _grown(self.head, rows)
 
 
+def class_count(rmin: float, rmax: float) -> int:
+    """Size classes of radii in ``[rmin, rmax]``: the fewest halvings of ``rmax`` that reach
+    ``rmin`` or below, at least 1 and at most `MAX_CLASSES`."""
+    k = 1
+    while k < MAX_CLASSES and rmax * 0.5**k > rmin:
+        k += 1
+    return k
+
+
 @dataclass
-class SphereGrid:
-    """The neighbour grid of one size class: cell lists by layer and the top of each column."""
+class SphereGrids:
+    """The neighbour grids of the sphere kernel, one per factor-2 size class, in flat arrays.
+
+    ``head`` (int32) holds the cells of every class, class ``j``'s layers contiguous from
+    offset ``layout[j, 2]``; ``coltop`` (int64) the top layer of each column, class ``j``'s
+    from ``layout[j, 3]``; ``layout[j] = (ncols, layers, head offset, coltop offset)`` and
+    ``sizes[j] = (cell side, largest radius)`` (docs/broad-psd-design.md, section 2).
+    """
 
     head: np.ndarray
     coltop: np.ndarray
-    cell_width: float
-    rmax: float
+    layout: np.ndarray
+    sizes: np.ndarray
 
     @classmethod
-    def empty(cls, width: float, cw_min: float, rmax: float, layers: int) -> SphereGrid:
-        ncols = max(1, int(width // cw_min))
+    def empty(
+        cls, width: float, rmin: float, rmax: float, layers: list[int] | int, scale: float = 1.0
+    ) -> SphereGrids:
+        """Empty grids of the classes of radii ``[rmin, rmax]`` in a box of side ``width``,
+        cells at least ``2 scale`` times the largest radius of their class wide, and
+        ``layers`` layers each (one count for all, or one per class)."""
+        k = class_count(rmin, rmax)
+        tops = [rmax * 0.5 ** (k - 1 - j) for j in range(k)]
+        ncols = [max(1, int(width // (2.0 * top * scale))) for top in tops]
+        per_class = [layers] * k if isinstance(layers, int) else list(layers)
+        sizes = np.array([[width / nc, t] for nc, t in zip(ncols, tops, strict=True)], dtype=float)
+        layout = np.zeros((k, 4), dtype=np.int64)
+        head_size = col_size = 0
+        for j in range(k):
+            layout[j] = (ncols[j], max(1, per_class[j]), head_size, col_size)
+            head_size += int(layout[j, 1]) * ncols[j] ** 2
+            col_size += ncols[j] ** 2
         return cls(
-            head=np.full((layers, ncols, ncols), -1, dtype=np.int32),
-            coltop=np.full((ncols, ncols), -1, dtype=np.int64),
-            cell_width=width / ncols,
-            rmax=rmax,
+            head=np.full(head_size, -1, dtype=np.int32),
+            coltop=np.full(col_size, -1, dtype=np.int64),
+            layout=layout,
+            sizes=sizes,
         )
 
-    def grow(self, layers: int) -> None:
-        """Give the grid at least ``layers`` layers (twice as many as now, or more)."""
-        self.head = _grown(self.head, layers)
+    @property
+    def classes(self) -> int:
+        """The number of size classes."""
+        return int(self.layout.shape[0])
+
+    def class_of(self, r: float) -> int:
+        """The class of radius ``r``, as the kernel files it: the first whose largest
+        radius is ``>= r`` (the last if none)."""
+        j = 0
+        while j < self.classes - 1 and r > self.sizes[j, 1]:
+            j += 1
+        return j
+
+    def cells(self, j: int) -> np.ndarray:
+        """A view of class ``j``'s cells, shaped ``(layers, ncols, ncols)``."""
+        nc, layers, start, _ = (int(v) for v in self.layout[j])
+        return self.head[start : start + layers * nc * nc].reshape(layers, nc, nc)
+
+    def column_tops(self, j: int) -> np.ndarray:
+        """A view of class ``j``'s column tops, shaped ``(ncols, ncols)``."""
+        nc, _, _, start = (int(v) for v in self.layout[j])
+        return self.coltop[start : start + nc * nc].reshape(nc, nc)
+
+    def grow(self, j: int, layers: int) -> None:
+        """Give class ``j`` at least ``layers`` layers (twice as many as now, or more),
+        keeping every cell of every class."""
+        grown = _grown(self.cells(j), layers)
+        extra = grown.size - self.cells(j).size
+        start = int(self.layout[j, 2])
+        end = start + self.cells(j).size
+        self.head = np.concatenate([self.head[:start], grown.ravel(), self.head[end:]])
+        self.layout[j, 1] = grown.shape[0]
+        self.layout[j + 1 :, 2] += extra
 
 
 @dataclass
 class SphereState(GrowableState):
     """Sphere rows ``x, y, z, r``, supports, event counts, the grid links, and the grids of
-    the small and the large spheres."""
+    the size classes."""
 
     ARRAYS = ("pos", "support", "events", "link")
 
@@ -172,20 +231,18 @@ class SphereState(GrowableState):
     support: np.ndarray
     events: np.ndarray
     link: np.ndarray
-    small: SphereGrid
-    large: SphereGrid
+    grids: SphereGrids
     path_rows: np.ndarray = field(default_factory=sphere_kernel.no_path_rows)
     n_path_rows: int = 0
 
     @classmethod
-    def empty(cls, capacity: int, small: SphereGrid, large: SphereGrid) -> SphereState:
+    def empty(cls, capacity: int, grids: SphereGrids) -> SphereState:
         return cls(
             pos=np.empty((capacity, 4)),
             support=np.empty((capacity, 3), dtype=np.int32),
             events=np.empty(capacity, dtype=np.int32),
             link=np.empty(capacity, dtype=np.int32),
-            small=small,
-            large=large,
+            grids=grids,
         )
 
 
@@ -368,19 +425,18 @@ class _Spheres:
         estimate = 0.75 * width * width * (height + 2.0 * rmax) / mean_size + 16.0
         capacity = _capacity(capacity_limit, estimate)
 
-        def grid(r_class: float, count: int) -> SphereGrid:
-            cw_min = 2.0 * r_class * scale
-            layers = (height + 2.0 * rmax) / cw_min + 1.0
-            cells = max(1, int(width // cw_min)) ** 2
-            return SphereGrid.empty(
-                width, cw_min, r_class, max(1, int(min(layers, count // cells + 2)))
-            )
+        k = class_count(rmin, rmax)
 
-        if rmin < SPLIT * rmax:
-            small, large = grid(SPLIT * rmax, capacity), grid(rmax, capacity)
-        else:
-            small, large = grid(rmax, capacity), SphereGrid.empty(width, width, rmax, 1)
-        return SphereState.empty(capacity, small, large)
+        def layers(top: float) -> int:
+            # the target height, or as many layers as the capacity fills in one class
+            cw_min = 2.0 * top * scale
+            rows = (height + 2.0 * rmax) / cw_min + 1.0
+            cells = max(1, int(width // cw_min)) ** 2
+            return max(1, int(min(rows, capacity // cells + 2)))
+
+        tops = [rmax * 0.5 ** (k - 1 - j) for j in range(k)]
+        grids = SphereGrids.empty(width, rmin, rmax, [layers(t) for t in tops], scale)
+        return SphereState.empty(capacity, grids)
 
     def deposit(
         self,
@@ -393,19 +449,18 @@ class _Spheres:
     ) -> tuple[int, int, int, int]:
         assert isinstance(state, SphereState)
         xs, ys, rs, thetas = chunk
-        small, large = state.small, state.large
+        grids = state.grids
         n, status, consumed, need, state.n_path_rows = sphere_kernel.deposit_spheres_chunk(
             xs, ys, rs, thetas, state.pos, state.support, state.events, state.link,
-            small.head, small.coltop, large.head, large.coltop, n, domain.width,
-            small.cell_width, small.rmax, large.cell_width, large.rmax, height, max_grains,
-            state.path_rows, state.n_path_rows,
+            grids.head, grids.coltop, grids.layout, grids.sizes, n, domain.width, height,
+            max_grains, state.path_rows, state.n_path_rows,
         )  # fmt: skip
         return n, status, consumed, need
 
     def grow_grid(self, state: GrowableState, chunk: Chunk, consumed: int, need: int) -> None:
         assert isinstance(state, SphereState)
-        small, large = state.small, state.large
-        (large if chunk[2][consumed] > small.rmax else small).grow(need)
+        grids = state.grids
+        grids.grow(grids.class_of(float(chunk[2][consumed])), need)
 
     def failure(self, status: int, i: int, chunk: Chunk, j: int) -> DepositionError:
         xs, ys, rs, _ = chunk

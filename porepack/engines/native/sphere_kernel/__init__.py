@@ -11,11 +11,13 @@ horizontal, so that every event is closed-form: a new sphere touched (a root of
 ``A cos t + B sin t + C``), the floor, a support whose force falls to zero (a value of
 ``cos t``), or the lowest point.
 
-Neighbour search uses a uniform grid of cubic cells, ``head[layer, row, column]`` with
-per-cell linked lists (``link``) and the highest occupied layer of each column
-(``coltop``); a fall scans the columns under the sphere from the top down and stops as
-soon as no lower layer can hold a higher contact, and a roll scans the cells of its arc's
-bounding box grown by the reach of a contact. Cost per sphere does not grow with the pack.
+Neighbour search uses one uniform grid of cubic cells per factor-2 size class (cells one
+largest diameter of the class wide, at most eight classes), with per-cell linked lists
+(``link``) and the highest occupied layer of each column (``coltop``); a fall scans, in
+each class, the columns under the sphere from the top down and stops as soon as no lower
+layer can hold a higher contact, and a roll scans the cells of its arc's bounding box grown
+by the reach of a contact into each class. Cost per sphere grows neither with the pack nor
+with the size ratio (docs/broad-psd-design.md, section 2).
 
 The modules: `projection` (the descent and the supports an arc keeps), `grid` (the
 contact searches and filing a sphere), `events` (the arc and its events, the rest on

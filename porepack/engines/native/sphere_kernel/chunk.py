@@ -31,7 +31,13 @@ from porepack.engines.native.sphere_kernel.events import (
     retouch,
     settle_on_three,
 )
-from porepack.engines.native.sphere_kernel.grid import arc_contact, arc_key, fall, file_at_rest
+from porepack.engines.native.sphere_kernel.grid import (
+    arc_classes,
+    arc_key,
+    class_of,
+    fall_classes,
+    file_at_rest,
+)
 from porepack.engines.native.sphere_kernel.path_rows import write_arc, write_line
 from porepack.engines.native.sphere_kernel.periodic import periodic_difference, periodic_wrap
 from porepack.engines.native.sphere_kernel.projection import (
@@ -57,16 +63,12 @@ def deposit_spheres_chunk(
     support: np.ndarray,
     events: np.ndarray,
     link: np.ndarray,
-    small_head: np.ndarray,
-    small_coltop: np.ndarray,
-    large_head: np.ndarray,
-    large_coltop: np.ndarray,
+    head: np.ndarray,
+    coltop: np.ndarray,
+    layout: np.ndarray,
+    sizes: np.ndarray,
     n: int,
     width: float,
-    small_cell: float,
-    small_rmax: float,
-    large_cell: float,
-    large_rmax: float,
     height: float,
     max_grains: int,
     path_rows: np.ndarray,
@@ -76,16 +78,16 @@ def deposit_spheres_chunk(
 
     The state arrays ``pos`` (rows ``x, y, z, r``: one cache line holds what a
     candidate's test reads), ``support``, ``events`` and ``link`` must have room for
-    ``n + len(xs)`` spheres. Settled spheres sit in one of two grids by size: radii up to
-    ``small_rmax`` in ``small_head`` (cells ``small_cell`` wide), larger ones up to
-    ``large_rmax`` in ``large_head`` (cells ``large_cell``), so that a search reaches only
-    as far as the largest sphere of each class requires; with one size class the second
-    grid stays empty.
+    ``n + len(xs)`` spheres. Settled spheres sit in the grid of their factor-2 size class
+    (``head``, ``coltop``, ``layout``, ``sizes``: see `porepack.engines.native.sphere_kernel.
+    grid`), so that a search reaches into each class only as far as its largest sphere
+    requires.
 
     Returns ``(n, status, consumed, layers, n_path_rows)`` as the disk kernel does: the new
     count, why it returned (`STATUS_CONTINUE`, `STATUS_HEIGHT`, `STATUS_MAX_GRAINS`, `STATUS_GRID`
     when particle ``consumed`` rests above the grid of its class, which must grow to
-    ``layers`` layers before the call is repeated from that particle, `STATUS_PATHS` when
+    ``layers`` layers (the class: `class_of` its radius) before the call is repeated from
+    that particle, `STATUS_PATHS` when
     the path rows are full at particle ``consumed``, or an error `STATUS_EVENTS` /
     `STATUS_NAN` for particle ``consumed - 1``), how many particles it took and the rows of
     ``path_rows`` written so far.
@@ -94,27 +96,27 @@ def deposit_spheres_chunk(
     final settle, from row ``n_path_rows`` on; a buffer of zero rows (`no_path_rows`) traces
     nothing. Tracing changes no result.
     """
-    small_top = int(np.int64(-1))
-    large_top = int(np.int64(-1))
-    for cy in range(small_coltop.shape[0]):
-        for cx in range(small_coltop.shape[1]):
-            small_top = max(small_top, small_coltop[cy, cx])
-    for cy in range(large_coltop.shape[0]):
-        for cx in range(large_coltop.shape[1]):
-            large_top = max(large_top, large_coltop[cy, cx])
+    nclass = layout.shape[0]
+    class_top = np.full(nclass, -1, dtype=np.int64)  # top layer of each class
+    for c in range(nclass):
+        start = layout[c, 3]
+        for i in range(start, start + layout[c, 0] * layout[c, 0]):
+            class_top[c] = max(class_top[c], coltop[i])
     touch = np.empty(8, dtype=np.int64)  # spheres touched now
     left = np.empty(8, dtype=np.int64)  # supports just released at a tangent
     skip = np.empty(16, dtype=np.int64)
     late = np.empty(8, dtype=np.int64)
     tie_k = np.empty(16, dtype=np.int64)  # spheres touched at the same event
     tie_key = np.empty(16)
+    tie_class = np.empty(16, dtype=np.int64)
     normals = np.empty((8, 3))
     offset = np.empty(3)
     e1 = np.empty(3)
     e2 = np.empty(3)
     arc_centre = np.empty(3)
     tracing = path_rows.shape[0] > 0
-    for p in range(xs.shape[0]):
+    p = 0
+    while p < xs.shape[0]:
         r = rs[p]
         px = xs[p]
         py = ys[p]
@@ -131,6 +133,7 @@ def deposit_spheres_chunk(
         s1 = s0
         s2 = s0
         rows_before = n_path_rows
+        ties_full = False
         while True:
             nev += 1
             if nev > MAX_EVENTS:
@@ -138,14 +141,13 @@ def deposit_spheres_chunk(
             if nt == 0:
                 for s in range(nleft):
                     skip[s] = left[s]
-                j, zc, ntie = fall(
-                    px, py, pz, r, skip, nleft, pos, link, small_head, small_coltop, width,
-                    small_cell, small_rmax, -np.inf, int(np.int64(-1)), tie_k, tie_key, zero,
+                j, zc, ntie = fall_classes(
+                    px, py, pz, r, skip, nleft, pos, link, head, coltop, layout, sizes, width,
+                    tie_k, tie_key, tie_class,
                 )  # fmt: skip
-                j, zc, ntie = fall(
-                    px, py, pz, r, skip, nleft, pos, link, large_head, large_coltop, width,
-                    large_cell, large_rmax, zc, j, tie_k, tie_key, ntie,
-                )  # fmt: skip
+                if ntie < 0:
+                    ties_full = True
+                    break
                 if j < 0 or zc <= r:
                     j = int(np.int64(-1))
                     zc = r
@@ -279,16 +281,13 @@ def deposit_spheres_chunk(
             for i in range(nleft):
                 skip[ns] = left[i]
                 ns += 1
-            hit, ct, st, ntie = arc_contact(
+            hit, ct, st, ntie = arc_classes(
                 ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                pos, link, small_head, small_top, width, small_cell, small_rmax,
-                int(np.int64(-1)), cs1, sn1, tie_k, tie_key, zero,
+                pos, link, head, layout, sizes, class_top, width, tie_k, tie_key, tie_class,
             )  # fmt: skip
-            hit, ct, st, ntie = arc_contact(
-                ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                pos, link, large_head, large_top, width, large_cell, large_rmax, hit, ct, st,
-                tie_k, tie_key, ntie,
-            )  # fmt: skip
+            if ntie < 0:
+                ties_full = True
+                break
             if hit >= 0:
                 ev = EVENT_CONTACT
                 released = int(np.int64(-1))
@@ -330,24 +329,30 @@ def deposit_spheres_chunk(
                         if not known:
                             touch[nt] = k
                             nt += 1
+        if ties_full:
+            # more near ties than the lists hold: enlarge them and repeat the particle
+            # (nothing of it is filed yet)
+            grown = 2 * tie_k.shape[0]
+            tie_k = np.empty(grown, dtype=np.int64)
+            tie_key = np.empty(grown)
+            tie_class = np.empty(grown, dtype=np.int64)
+            n_path_rows = rows_before
+            continue
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
             return n, STATUS_NAN, p + 1, 0, n_path_rows
-        big = r > small_rmax
+        c = class_of(r, sizes)
         lay = file_at_rest(
-            n, px, py, pz, r, s0, s1, s2, nev, pos, support, events, link,
-            large_head if big else small_head, large_coltop if big else small_coltop,
-            large_cell if big else small_cell,
+            n, px, py, pz, r, s0, s1, s2, nev, pos, support, events, link, head, coltop,
+            layout, sizes, c,
         )  # fmt: skip
         if lay < 0:
             # the grid is too low: the caller grows it and calls again from this particle
             return n, STATUS_GRID, p, -lay, rows_before
-        if big:
-            large_top = max(large_top, lay)
-        else:
-            small_top = max(small_top, lay)
+        class_top[c] = max(class_top[c], lay)
         n += 1
         if pz > height:
             return n, STATUS_HEIGHT, p + 1, 0, n_path_rows
         if n >= max_grains:
             return n, STATUS_MAX_GRAINS, p + 1, 0, n_path_rows
+        p += 1
     return n, STATUS_CONTINUE, xs.shape[0], 0, n_path_rows

@@ -1,5 +1,11 @@
-"""The neighbour grid of settled spheres: contact searches of a fall and of an arc, and
-filing a sphere at rest.
+"""The neighbour grids of settled spheres, one per factor-2 size class: contact searches of a
+fall and of an arc, and filing a sphere at rest.
+
+All classes share two flat arrays: ``head`` (int32, class ``j``'s cells from offset
+``layout[j, 2]``, index ``(layer * ncols + row) * ncols + column``) and ``coltop`` (int64,
+the top layer of each column, from ``layout[j, 3]``), with ``layout[j] = (ncols, layers,
+head offset, coltop offset)`` and ``sizes[j] = (cell side, largest radius)``; the model is
+in docs/broad-psd-design.md, section 2.
 """
 
 from __future__ import annotations
@@ -18,7 +24,44 @@ from porepack.engines.native.sphere_kernel.tolerances import (
     TIE_TOL,
 )
 
-__all__ = ["arc_contact", "arc_extent", "arc_key", "cell_range", "fall", "file_at_rest"]
+__all__ = [
+    "arc_classes",
+    "arc_contact",
+    "arc_extent",
+    "arc_key",
+    "cell_range",
+    "class_of",
+    "fall",
+    "fall_classes",
+    "file_at_rest",
+]
+
+
+@njit(cache=True, error_model="numpy")
+def class_of(r: float, sizes: np.ndarray) -> int:
+    """The size class of radius ``r``: the first ``j`` with ``r <= sizes[j, 1]`` (the last
+    class if none)."""
+    j = 0
+    last = sizes.shape[0] - 1
+    while j < last and r > sizes[j, 1]:
+        j += 1
+    return j
+
+
+@njit(cache=True, error_model="numpy")
+def _compact(tie_k: np.ndarray, tie_key: np.ndarray, tie_class: np.ndarray, ntie: int,
+             bound: float, below: bool) -> int:  # fmt: skip
+    """Drop the entries whose key is below ``bound`` (``below``) or above it (not
+    ``below``), keeping the order of the others; returns how many are left."""
+    m = 0
+    for i in range(ntie):
+        keep = tie_key[i] >= bound if below else tie_key[i] <= bound
+        if keep:
+            tie_k[m] = tie_k[i]
+            tie_key[m] = tie_key[i]
+            tie_class[m] = tie_class[i]
+            m += 1
+    return m
 
 
 @njit(cache=True, error_model="numpy")
@@ -43,33 +86,38 @@ def fall(
     link: np.ndarray,
     head: np.ndarray,
     coltop: np.ndarray,
+    layout: np.ndarray,
+    sizes: np.ndarray,
+    c: int,
     width: float,
-    cell_width: float,
-    rmax: float,
     best: float,
     bj: int,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
+    tie_class: np.ndarray,
     ntie: int,
 ) -> tuple[int, float, int]:
-    """First contact of a sphere falling vertically from ``(px, py, pz)`` in one size class.
+    """First contact of a sphere falling vertically from ``(px, py, pz)`` in size class ``c``.
 
-    ``head``, ``coltop``, ``cell_width`` and ``rmax`` are the grid of one class of settled spheres
-    and its largest radius; ``(bj, best)`` is the highest contact found so far (``(-1,
-    -inf)`` at first). Returns the highest contact ``(j, z)`` with this class included: the
-    sphere it lands on and the height of its centre then, and the number of spheres met
-    within `TIE_TOL` of the radius below the highest so far (recorded in ``tie_k`` with
-    their heights in ``tie_key``). Spheres ``skip[:nskip]`` are ignored (those it just
-    left).
+    ``head``, ``coltop``, ``layout`` and ``sizes`` are the grids (module docstring);
+    ``(bj, best)`` is the highest contact found so far (``(-1, -inf)`` at first). Returns
+    the highest contact ``(j, z)`` with this class included: the sphere it lands on and the
+    height of its centre then, and the number of spheres met within `TIE_TOL` of the radius
+    below the highest so far (recorded in ``tie_k`` with their heights in ``tie_key`` and
+    their class in ``tie_class``), or -1 when more than the lists hold are (the caller
+    enlarges them and repeats). Spheres ``skip[:nskip]`` are ignored (those it just left).
     """
-    ncols = coltop.shape[0]
-    reach = r + rmax
+    ncols = layout[c, 0]
+    hoff = layout[c, 2]
+    coff = layout[c, 3]
+    cell_width = sizes[c, 0]
+    reach = r + sizes[c, 1]
     cx0, cx1 = cell_range(px - reach, px + reach, cell_width, ncols)
     cy0, cy1 = cell_range(py - reach, py + reach, cell_width, ncols)
     top = -1
     for cy in range(cy0, cy1 + 1):
         for cx in range(cx0, cx1 + 1):
-            t = coltop[cy % ncols, cx % ncols]
+            t = coltop[coff + cy % ncols * ncols + cx % ncols]
             if t > top:
                 top = t
     if top < 0:
@@ -78,15 +126,17 @@ def fall(
         top = math.floor(pz / cell_width)
     limit = pz + HEIGHT_TOL * r
     for k in range(top, -1, -1):
-        if best >= (k + 1) * cell_width + reach:
+        # no sphere of layer k or below can come within TIE_TOL r of the highest contact
+        if best - TIE_TOL * r >= (k + 1) * cell_width + reach:
             break
         for cy in range(cy0, cy1 + 1):
             cyw = cy % ncols
             sy = py - (cy - cyw) // ncols * width
+            row = hoff + (k * ncols + cyw) * ncols
             for cx in range(cx0, cx1 + 1):
                 cxw = cx % ncols
                 sx = px - (cx - cxw) // ncols * width
-                j = head[k, cyw, cxw]
+                j = head[row + cxw]
                 while j >= 0:
                     dx = sx - pos[j, 0]
                     dy = sy - pos[j, 1]
@@ -101,14 +151,75 @@ def fall(
                             for s in range(nskip):
                                 if skip[s] == j:
                                     passed = True
-                            if not passed and ntie < tie_k.shape[0]:
+                            if not passed and ntie == tie_k.shape[0]:
+                                ntie = _compact(
+                                    tie_k, tie_key, tie_class, ntie, best - TIE_TOL * r, True
+                                )
+                                if ntie == tie_k.shape[0]:
+                                    return bj, best, -1
+                            if not passed:
                                 tie_k[ntie] = j
                                 tie_key[ntie] = zc
+                                tie_class[ntie] = c
                                 ntie += 1
                             if not passed and (zc > best or (zc == best and j < bj)):
                                 best = zc
                                 bj = j
                     j = link[j]
+    return bj, best, ntie
+
+
+@njit(cache=True, error_model="numpy")
+def fall_classes(
+    px: float,
+    py: float,
+    pz: float,
+    r: float,
+    skip: np.ndarray,
+    nskip: int,
+    pos: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    coltop: np.ndarray,
+    layout: np.ndarray,
+    sizes: np.ndarray,
+    width: float,
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+    tie_class: np.ndarray,
+) -> tuple[int, float, int]:
+    """`fall` through every size class: its own first, then the coarser, then the finer ones.
+
+    Returns ``(j, z, ntie)`` as `fall` does (``j = -1`` when nothing is met), with the near
+    ties sorted by class, stably: the order does not depend on the order of the classes.
+    """
+    own = class_of(r, sizes)
+    nclass = sizes.shape[0]
+    bj = int(np.int64(-1))
+    best = -np.inf
+    ntie = int(np.int64(0))
+    for step in range(nclass):
+        c = own + step if own + step < nclass else nclass - 1 - step
+        bj, best, ntie = fall(
+            px, py, pz, r, skip, nskip, pos, link, head, coltop, layout, sizes, c, width,
+            best, bj, tie_k, tie_key, tie_class, ntie,
+        )  # fmt: skip
+        if ntie < 0:
+            return bj, best, ntie
+    # insertion sort by class, stable
+    for i in range(1, ntie):
+        k = tie_k[i]
+        key = tie_key[i]
+        cls = tie_class[i]
+        m = i
+        while m > 0 and tie_class[m - 1] > cls:
+            tie_k[m] = tie_k[m - 1]
+            tie_key[m] = tie_key[m - 1]
+            tie_class[m] = tie_class[m - 1]
+            m -= 1
+        tie_k[m] = k
+        tie_key[m] = key
+        tie_class[m] = cls
     return bj, best, ntie
 
 
@@ -163,15 +274,17 @@ def arc_contact(
     pos: np.ndarray,
     link: np.ndarray,
     head: np.ndarray,
+    layout: np.ndarray,
+    sizes: np.ndarray,
+    c: int,
     toplayer: int,
     width: float,
-    cell_width: float,
-    rmax: float,
     bk: int,
     bc: float,
     bs: float,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
+    tie_class: np.ndarray,
     ntie: int,
 ) -> tuple[int, float, float, int]:
     """First sphere the arc ``o + offset + arc_radius (cos t e1 + sin t e2)`` enters.
@@ -180,18 +293,21 @@ def arc_contact(
 
     The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
     ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
-    when no sphere is entered before ``t1``, searching one size class (its grid ``head``,
-    ``cell_width`` and largest radius ``rmax``) on top of the earliest entry ``(bk, bc, bs)`` found
-    so far (``(-1, c1, s1)`` at first). Every sphere entered up to `TIE_TOL` after the
-    earliest entry so far is recorded in ``tie_k, tie_key`` (``ntie`` of them, returned
-    updated), so that the caller can take all spheres touched at the event. Spheres
+    when no sphere is entered before ``t1``, searching size class ``c`` (of the grids ``head``,
+    ``layout``, ``sizes``; its top layer ``toplayer``) on top of the earliest entry ``(bk,
+    bc, bs)`` found so far (``(-1, c1, s1)`` at first). Every sphere entered up to `TIE_TOL`
+    after the earliest entry so far is recorded in ``tie_k, tie_key, tie_class`` (``ntie``
+    of them, returned updated; -1 when the lists are too short: the caller enlarges them
+    and repeats), so that the caller can take all spheres touched at the event. Spheres
     ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
     tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
     entered again strictly later.
     """
-    ncols = head.shape[1]
-    nlay = head.shape[0]
-    reach = r + rmax
+    ncols = layout[c, 0]
+    nlay = layout[c, 1]
+    hoff = layout[c, 2]
+    cell_width = sizes[c, 0]
+    reach = r + sizes[c, 1]
     if toplayer < 0:
         return bk, bc, bs, ntie
     xlo, xhi = arc_extent(ox + offset[0], arc_radius * e1[0], arc_radius * e2[0], c0, s0, c1, s1)
@@ -222,7 +338,7 @@ def arc_contact(
             cxw = cx % ncols
             sx = offset[0] - ((cx - cxw) // ncols * width - ox)
             for lay in range(k0, k1 + 1):
-                k = head[lay, cyw, cxw]
+                k = head[hoff + (lay * ncols + cyw) * ncols + cxw]
                 while k >= 0:
                     # c_k - o must lie within Rk of the arc's bounding box, and the sphere
                     # must straddle the circle's plane: all tests in one branch (each of
@@ -283,9 +399,14 @@ def arc_contact(
                             for s in range(nlate):
                                 if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
                                     use = False
-                        if use and key <= best + TIE_TOL and ntie < tie_k.shape[0]:
+                        if use and key <= best + TIE_TOL and ntie == tie_k.shape[0]:
+                            ntie = _compact(tie_k, tie_key, tie_class, ntie, best + TIE_TOL, False)
+                            if ntie == tie_k.shape[0]:
+                                return bk, bc, bs, -1
+                        if use and key <= best + TIE_TOL:
                             tie_k[ntie] = k
                             tie_key[ntie] = key
+                            tie_class[ntie] = c
                             ntie += 1
                         if use and (key < best or (key == best and (bk < 0 or k < bk))):
                             best = key
@@ -293,6 +414,52 @@ def arc_contact(
                             bs = se
                             bk = k
                     k = link[k]
+    return bk, bc, bs, ntie
+
+
+@njit(cache=True, error_model="numpy")
+def arc_classes(
+    ox: float,
+    oy: float,
+    oz: float,
+    offset: np.ndarray,
+    arc_radius: float,
+    e1: np.ndarray,
+    e2: np.ndarray,
+    c0: float,
+    s0: float,
+    c1: float,
+    s1: float,
+    r: float,
+    skip: np.ndarray,
+    nskip: int,
+    late: np.ndarray,
+    nlate: int,
+    pos: np.ndarray,
+    link: np.ndarray,
+    head: np.ndarray,
+    layout: np.ndarray,
+    sizes: np.ndarray,
+    class_top: np.ndarray,
+    width: float,
+    tie_k: np.ndarray,
+    tie_key: np.ndarray,
+    tie_class: np.ndarray,
+) -> tuple[int, float, float, int]:
+    """`arc_contact` through every size class, in increasing order (``class_top``: the top
+    layer of each)."""
+    bk = int(np.int64(-1))
+    bc = c1
+    bs = s1
+    ntie = int(np.int64(0))
+    for c in range(sizes.shape[0]):
+        bk, bc, bs, ntie = arc_contact(
+            ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late,
+            nlate, pos, link, head, layout, sizes, c, class_top[c], width, bk, bc, bs, tie_k,
+            tie_key, tie_class, ntie,
+        )  # fmt: skip
+        if ntie < 0:
+            break
     return bk, bc, bs, ntie
 
 
@@ -313,12 +480,16 @@ def file_at_rest(
     link: np.ndarray,
     head: np.ndarray,
     coltop: np.ndarray,
-    cell_width: float,
+    layout: np.ndarray,
+    sizes: np.ndarray,
+    c: int,
 ) -> int:
-    """Record sphere ``n`` at rest and file it in its grid; returns its layer, or minus the
-    number of layers the grid needs when it is too low (nothing is written then)."""
+    """Record sphere ``n`` at rest and file it in the grid of its class ``c``; returns its
+    layer, or minus the number of layers the class needs when it has too few (nothing is
+    written then)."""
+    cell_width = sizes[c, 0]
     lay = math.floor(pz / cell_width)
-    if lay >= head.shape[0]:
+    if lay >= layout[c, 1]:
         return -(lay + 1)
     pos[n, 0] = px
     pos[n, 1] = py
@@ -336,11 +507,13 @@ def file_at_rest(
     support[n, 1] = s1
     support[n, 2] = s2
     events[n] = nev
-    ncols = coltop.shape[0]
+    ncols = layout[c, 0]
     cx = min(math.floor(px / cell_width), ncols - 1)
     cy = min(math.floor(py / cell_width), ncols - 1)
-    link[n] = head[lay, cy, cx]
-    head[lay, cy, cx] = n
-    if lay > coltop[cy, cx]:
-        coltop[cy, cx] = lay
+    cell = layout[c, 2] + (lay * ncols + cy) * ncols + cx
+    link[n] = head[cell]
+    head[cell] = n
+    column = layout[c, 3] + cy * ncols + cx
+    if lay > coltop[column]:
+        coltop[column] = lay
     return lay
