@@ -283,7 +283,8 @@ def deposit_spheres_chunk(
                 ns += 1
             hit, ct, st, ntie = arc_classes(
                 ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
-                pos, link, head, layout, sizes, class_top, width, tie_k, tie_key, tie_class,
+                pos, link, head, coltop, layout, sizes, class_top, width, tie_k, tie_key,
+                tie_class,
             )  # fmt: skip
             if ntie < 0:
                 ties_full = True

@@ -274,6 +274,7 @@ def arc_contact(
     pos: np.ndarray,
     link: np.ndarray,
     head: np.ndarray,
+    coltop: np.ndarray,
     layout: np.ndarray,
     sizes: np.ndarray,
     c: int,
@@ -293,12 +294,13 @@ def arc_contact(
 
     The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
     ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
-    when no sphere is entered before ``t1``, searching size class ``c`` (of the grids ``head``,
-    ``layout``, ``sizes``; its top layer ``toplayer``) on top of the earliest entry ``(bk,
-    bc, bs)`` found so far (``(-1, c1, s1)`` at first). Every sphere entered up to `TIE_TOL`
-    after the earliest entry so far is recorded in ``tie_k, tie_key, tie_class`` (``ntie``
-    of them, returned updated; -1 when the lists are too short: the caller enlarges them
-    and repeats), so that the caller can take all spheres touched at the event. Spheres
+    when no sphere is entered before ``t1``, searching size class ``c`` (of the grids
+    ``head``, ``coltop``, ``layout``, ``sizes``; its top layer ``toplayer``) on top of the
+    earliest entry ``(bk, bc, bs)`` found so far (``(-1, c1, s1)`` at first). Every sphere
+    entered up to `TIE_TOL` after the earliest entry so far is recorded in ``tie_k, tie_key,
+    tie_class`` (``ntie`` of them, returned updated; -1 when the lists are too short: the
+    caller enlarges them and repeats), so that the caller can take all spheres touched at
+    the event. Spheres
     ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
     tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
     entered again strictly later.
@@ -306,6 +308,7 @@ def arc_contact(
     ncols = layout[c, 0]
     nlay = layout[c, 1]
     hoff = layout[c, 2]
+    coff = layout[c, 3]
     cell_width = sizes[c, 0]
     reach = r + sizes[c, 1]
     if toplayer < 0:
@@ -337,7 +340,8 @@ def arc_contact(
         for cx in range(cx0, cx1 + 1):
             cxw = cx % ncols
             sx = offset[0] - ((cx - cxw) // ncols * width - ox)
-            for lay in range(k0, k1 + 1):
+            # the cells above the column's top are empty
+            for lay in range(k0, min(k1, coltop[coff + cyw * ncols + cxw]) + 1):
                 k = head[hoff + (lay * ncols + cyw) * ncols + cxw]
                 while k >= 0:
                     # c_k - o must lie within Rk of the arc's bounding box, and the sphere
@@ -438,6 +442,7 @@ def arc_classes(
     pos: np.ndarray,
     link: np.ndarray,
     head: np.ndarray,
+    coltop: np.ndarray,
     layout: np.ndarray,
     sizes: np.ndarray,
     class_top: np.ndarray,
@@ -455,8 +460,8 @@ def arc_classes(
     for c in range(sizes.shape[0]):
         bk, bc, bs, ntie = arc_contact(
             ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late,
-            nlate, pos, link, head, layout, sizes, c, class_top[c], width, bk, bc, bs, tie_k,
-            tie_key, tie_class, ntie,
+            nlate, pos, link, head, coltop, layout, sizes, c, class_top[c], width, bk, bc, bs,
+            tie_k, tie_key, tie_class, ntie,
         )  # fmt: skip
         if ntie < 0:
             break
