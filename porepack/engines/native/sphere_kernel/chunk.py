@@ -142,8 +142,8 @@ def deposit_spheres_chunk(
                 for s in range(nleft):
                     skip[s] = left[s]
                 j, zc, ntie = fall_classes(
-                    px, py, pz, r, skip, nleft, pos, link, head, coltop, layout, sizes, width,
-                    tie_k, tie_key, tie_class,
+                    px, py, pz, r, skip, nleft, pos, link, head, coltop, layout, sizes,
+                    class_top, width, tie_k, tie_key, tie_class,
                 )  # fmt: skip
                 if ntie < 0:
                     ties_full = True

@@ -24,7 +24,13 @@ from porepack.engines.native.sphere_kernel.tolerances import (
     TIE_TOL,
 )
 
+#: Angle (radians) past the earliest entry found so far up to which an arc is still searched
+#: in the other classes: far more than the `TIE_TOL` of a near tie in arc keys needs
+#: (about ``sqrt(2 TIE_TOL)``, where the key is flattest, at a right angle).
+ARC_MARGIN = 1e-3
+
 __all__ = [
+    "ARC_MARGIN",
     "arc_classes",
     "arc_contact",
     "arc_extent",
@@ -34,6 +40,7 @@ __all__ = [
     "fall",
     "fall_classes",
     "file_at_rest",
+    "sort_by_class",
 ]
 
 
@@ -46,6 +53,26 @@ def class_of(r: float, sizes: np.ndarray) -> int:
     while j < last and r > sizes[j, 1]:
         j += 1
     return j
+
+
+@njit(cache=True, error_model="numpy")
+def sort_by_class(
+    tie_k: np.ndarray, tie_key: np.ndarray, tie_class: np.ndarray, ntie: int
+) -> None:
+    """Sort the first ``ntie`` near ties by class, stably (an insertion sort: a few entries)."""
+    for i in range(1, ntie):
+        k = tie_k[i]
+        key = tie_key[i]
+        cls = tie_class[i]
+        m = i
+        while m > 0 and tie_class[m - 1] > cls:
+            tie_k[m] = tie_k[m - 1]
+            tie_key[m] = tie_key[m - 1]
+            tie_class[m] = tie_class[m - 1]
+            m -= 1
+        tie_k[m] = k
+        tie_key[m] = key
+        tie_class[m] = cls
 
 
 @njit(cache=True, error_model="numpy")
@@ -183,6 +210,7 @@ def fall_classes(
     coltop: np.ndarray,
     layout: np.ndarray,
     sizes: np.ndarray,
+    class_top: np.ndarray,
     width: float,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
@@ -191,7 +219,9 @@ def fall_classes(
     """`fall` through every size class: its own first, then the coarser, then the finer ones.
 
     Returns ``(j, z, ntie)`` as `fall` does (``j = -1`` when nothing is met), with the near
-    ties sorted by class, stably: the order does not depend on the order of the classes.
+    ties sorted by class, stably: the order does not depend on the order of the classes. A
+    class is left unread when its top layer (``class_top``) is empty or too low to come
+    within `TIE_TOL` of the highest contact so far.
     """
     own = class_of(r, sizes)
     nclass = sizes.shape[0]
@@ -200,26 +230,16 @@ def fall_classes(
     ntie = int(np.int64(0))
     for step in range(nclass):
         c = own + step if own + step < nclass else nclass - 1 - step
+        top = class_top[c]
+        if top < 0 or best - TIE_TOL * r >= (top + 1) * sizes[c, 0] + r + sizes[c, 1]:
+            continue
         bj, best, ntie = fall(
             px, py, pz, r, skip, nskip, pos, link, head, coltop, layout, sizes, c, width,
             best, bj, tie_k, tie_key, tie_class, ntie,
         )  # fmt: skip
         if ntie < 0:
             return bj, best, ntie
-    # insertion sort by class, stable
-    for i in range(1, ntie):
-        k = tie_k[i]
-        key = tie_key[i]
-        cls = tie_class[i]
-        m = i
-        while m > 0 and tie_class[m - 1] > cls:
-            tie_k[m] = tie_k[m - 1]
-            tie_key[m] = tie_key[m - 1]
-            tie_class[m] = tie_class[m - 1]
-            m -= 1
-        tie_k[m] = k
-        tie_key[m] = key
-        tie_class[m] = cls
+    sort_by_class(tie_k, tie_key, tie_class, ntie)
     return bj, best, ntie
 
 
@@ -320,6 +340,8 @@ def arc_contact(
     cy0, cy1 = cell_range(ylo - reach, yhi + reach, cell_width, ncols)
     k0 = max(0, math.floor((zlo - reach) / cell_width))
     k1 = min(nlay - 1, toplayer, math.floor((zhi + reach) / cell_width))
+    if k1 < k0:
+        return bk, bc, bs, ntie
     # the arc's bounding box relative to o
     bx0 = xlo - ox
     bx1 = xhi - ox
@@ -451,20 +473,39 @@ def arc_classes(
     tie_key: np.ndarray,
     tie_class: np.ndarray,
 ) -> tuple[int, float, float, int]:
-    """`arc_contact` through every size class, in increasing order (``class_top``: the top
-    layer of each)."""
+    """`arc_contact` through every size class (``class_top``: the top layer of each): its
+    own first, then the coarser, then the finer ones, each searched only up to `ARC_MARGIN`
+    past the earliest entry found so far; the near ties sorted by class, stably."""
+    own = class_of(r, sizes)
+    nclass = sizes.shape[0]
     bk = int(np.int64(-1))
     bc = c1
     bs = s1
     ntie = int(np.int64(0))
-    for c in range(sizes.shape[0]):
+    # the end of the arc still searched
+    ec = c1
+    es = s1
+    turn_c = math.cos(ARC_MARGIN)
+    turn_s = math.sin(ARC_MARGIN)
+    for step in range(nclass):
+        c = own + step if own + step < nclass else nclass - 1 - step
         bk, bc, bs, ntie = arc_contact(
-            ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, c1, s1, r, skip, nskip, late,
+            ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, ec, es, r, skip, nskip, late,
             nlate, pos, link, head, coltop, layout, sizes, c, class_top[c], width, bk, bc, bs,
             tie_k, tie_key, tie_class, ntie,
         )  # fmt: skip
         if ntie < 0:
-            break
+            return bk, bc, bs, ntie
+        if bk >= 0:
+            # the entry turned on by ARC_MARGIN, if that is short of the end and of t0 + pi
+            nc = bc * turn_c - bs * turn_s
+            ns = bs * turn_c + bc * turn_s
+            if ns * c0 - nc * s0 >= 0.0 and arc_key(nc * c0 + ns * s0, ns * c0 - nc * s0) < (
+                arc_key(ec * c0 + es * s0, es * c0 - ec * s0)
+            ):
+                ec = nc
+                es = ns
+    sort_by_class(tie_k, tie_key, tie_class, ntie)
     return bk, bc, bs, ntie
 
 
