@@ -103,8 +103,8 @@ def test_a_near_tie_list_full_of_lower_contacts_still_takes_the_late_ties():
     tie_key = np.empty(16)
     tie_class = np.empty(16, dtype=np.int64)
     j, z, ntie = fall.py_func(
-        3.0, 3.0, np.inf, 1.0, np.empty(0, dtype=np.int64), 0, pos, grid[0], grid[1], grid[2],
-        grid[3], grid[4], 0, 8.0, -np.inf, -1, tie_k, tie_key, tie_class, 0,
+        3.0, 3.0, np.inf, 1.0, np.empty(0, dtype=np.int64), 0, pos, *grid, np.zeros(1, np.int64),
+        8.0, tie_k, tie_key, tie_class,
     )  # fmt: skip
     assert (j, z) == (18, 1.0 + math.sqrt(4.0 - 0.16))
     assert {18, 19} <= set(tie_k[:ntie].tolist())
@@ -118,8 +118,8 @@ def test_more_live_near_ties_than_the_list_holds_are_reported_not_dropped():
     pos, *grid = _one_cell_scene(ring)
     tie_k = np.empty(16, dtype=np.int64)
     j, _, ntie = fall.py_func(
-        3.0, 3.0, np.inf, 1.0, np.empty(0, dtype=np.int64), 0, pos, grid[0], grid[1], grid[2],
-        grid[3], grid[4], 0, 8.0, -np.inf, -1, tie_k, np.empty(16), np.empty(16, np.int64), 0,
+        3.0, 3.0, np.inf, 1.0, np.empty(0, dtype=np.int64), 0, pos, *grid, np.zeros(1, np.int64),
+        8.0, tie_k, np.empty(16), np.empty(16, np.int64),
     )  # fmt: skip
     assert ntie == -1 and j >= 0
 

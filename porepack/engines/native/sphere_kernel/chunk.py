@@ -32,10 +32,10 @@ from porepack.engines.native.sphere_kernel.events import (
     settle_on_three,
 )
 from porepack.engines.native.sphere_kernel.grid import (
-    arc_classes,
+    arc_contact,
     arc_key,
     class_of,
-    fall_classes,
+    fall,
     file_at_rest,
 )
 from porepack.engines.native.sphere_kernel.path_rows import write_arc, write_line
@@ -141,7 +141,7 @@ def deposit_spheres_chunk(
             if nt == 0:
                 for s in range(nleft):
                     skip[s] = left[s]
-                j, zc, ntie = fall_classes(
+                j, zc, ntie = fall(
                     px, py, pz, r, skip, nleft, pos, link, head, coltop, layout, sizes,
                     class_top, width, tie_k, tie_key, tie_class,
                 )  # fmt: skip
@@ -281,7 +281,7 @@ def deposit_spheres_chunk(
             for i in range(nleft):
                 skip[ns] = left[i]
                 ns += 1
-            hit, ct, st, ntie = arc_classes(
+            hit, ct, st, ntie = arc_contact(
                 ax, ay, az, offset, arc_radius, e1, e2, cs0, sn0, cs1, sn1, r, skip, ns, late, nl,
                 pos, link, head, coltop, layout, sizes, class_top, width, tie_k, tie_key,
                 tie_class,

@@ -31,14 +31,12 @@ ARC_MARGIN = 1e-3
 
 __all__ = [
     "ARC_MARGIN",
-    "arc_classes",
     "arc_contact",
     "arc_extent",
     "arc_key",
     "cell_range",
     "class_of",
     "fall",
-    "fall_classes",
     "file_at_rest",
     "sort_by_class",
 ]
@@ -115,130 +113,93 @@ def fall(
     coltop: np.ndarray,
     layout: np.ndarray,
     sizes: np.ndarray,
-    c: int,
-    width: float,
-    best: float,
-    bj: int,
-    tie_k: np.ndarray,
-    tie_key: np.ndarray,
-    tie_class: np.ndarray,
-    ntie: int,
-) -> tuple[int, float, int]:
-    """First contact of a sphere falling vertically from ``(px, py, pz)`` in size class ``c``.
-
-    ``head``, ``coltop``, ``layout`` and ``sizes`` are the grids (module docstring);
-    ``(bj, best)`` is the highest contact found so far (``(-1, -inf)`` at first). Returns
-    the highest contact ``(j, z)`` with this class included: the sphere it lands on and the
-    height of its centre then, and the number of spheres met within `TIE_TOL` of the radius
-    below the highest so far (recorded in ``tie_k`` with their heights in ``tie_key`` and
-    their class in ``tie_class``), or -1 when more than the lists hold are (the caller
-    enlarges them and repeats). Spheres ``skip[:nskip]`` are ignored (those it just left).
-    """
-    ncols = layout[c, 0]
-    hoff = layout[c, 2]
-    coff = layout[c, 3]
-    cell_width = sizes[c, 0]
-    reach = r + sizes[c, 1]
-    cx0, cx1 = cell_range(px - reach, px + reach, cell_width, ncols)
-    cy0, cy1 = cell_range(py - reach, py + reach, cell_width, ncols)
-    top = -1
-    for cy in range(cy0, cy1 + 1):
-        for cx in range(cx0, cx1 + 1):
-            t = coltop[coff + cy % ncols * ncols + cx % ncols]
-            if t > top:
-                top = t
-    if top < 0:
-        return bj, best, ntie
-    if pz < (top + 1) * cell_width:
-        top = math.floor(pz / cell_width)
-    limit = pz + HEIGHT_TOL * r
-    for k in range(top, -1, -1):
-        # no sphere of layer k or below can come within TIE_TOL r of the highest contact
-        if best - TIE_TOL * r >= (k + 1) * cell_width + reach:
-            break
-        for cy in range(cy0, cy1 + 1):
-            cyw = cy % ncols
-            sy = py - (cy - cyw) // ncols * width
-            row = hoff + (k * ncols + cyw) * ncols
-            for cx in range(cx0, cx1 + 1):
-                cxw = cx % ncols
-                sx = px - (cx - cxw) // ncols * width
-                j = head[row + cxw]
-                while j >= 0:
-                    dx = sx - pos[j, 0]
-                    dy = sy - pos[j, 1]
-                    contact = r + pos[j, 3]
-                    q = contact * contact - dx * dx - dy * dy
-                    small = min(r, pos[j, 3])
-                    if q > 2.0 * contact * GRAZE_TOL * small + 16.0 * _EPS * contact * contact:
-                        zc = pos[j, 2] + math.sqrt(q)
-                        # ties go to the lower index, so the cell layout never matters
-                        if zc <= limit and zc >= best - TIE_TOL * r:
-                            passed = False
-                            for s in range(nskip):
-                                if skip[s] == j:
-                                    passed = True
-                            if not passed and ntie == tie_k.shape[0]:
-                                ntie = _compact(
-                                    tie_k, tie_key, tie_class, ntie, best - TIE_TOL * r, True
-                                )
-                                if ntie == tie_k.shape[0]:
-                                    return bj, best, -1
-                            if not passed:
-                                tie_k[ntie] = j
-                                tie_key[ntie] = zc
-                                tie_class[ntie] = c
-                                ntie += 1
-                            if not passed and (zc > best or (zc == best and j < bj)):
-                                best = zc
-                                bj = j
-                    j = link[j]
-    return bj, best, ntie
-
-
-@njit(cache=True, error_model="numpy")
-def fall_classes(
-    px: float,
-    py: float,
-    pz: float,
-    r: float,
-    skip: np.ndarray,
-    nskip: int,
-    pos: np.ndarray,
-    link: np.ndarray,
-    head: np.ndarray,
-    coltop: np.ndarray,
-    layout: np.ndarray,
-    sizes: np.ndarray,
     class_top: np.ndarray,
     width: float,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
     tie_class: np.ndarray,
 ) -> tuple[int, float, int]:
-    """`fall` through every size class: its own first, then the coarser, then the finer ones.
+    """First contact of a sphere falling vertically from ``(px, py, pz)``.
 
-    Returns ``(j, z, ntie)`` as `fall` does (``j = -1`` when nothing is met), with the near
-    ties sorted by class, stably: the order does not depend on the order of the classes. A
-    class is left unread when its top layer (``class_top``) is empty or too low to come
-    within `TIE_TOL` of the highest contact so far.
+    ``head``, ``coltop``, ``layout``, ``sizes`` are the grids (module docstring),
+    ``class_top`` the top layer of each class. Returns ``(j, z, ntie)``: the sphere it lands
+    on (-1 if none) and the height of its centre then, and the number of spheres met within
+    `TIE_TOL` of the radius below the highest contact (in ``tie_k``, their heights in
+    ``tie_key``, their classes in ``tie_class``, sorted by class, stably), or -1 when more
+    than the lists hold are (the caller enlarges them and repeats). Spheres
+    ``skip[:nskip]`` are ignored (those it just left). The classes are searched from the
+    sphere's own, then the coarser, then the finer ones; a class whose top cannot come
+    within `TIE_TOL` of the highest contact so far is left unread.
     """
     own = class_of(r, sizes)
     nclass = sizes.shape[0]
-    bj = int(np.int64(-1))
+    bj = -1
     best = -np.inf
-    ntie = int(np.int64(0))
+    ntie = 0
+    limit = pz + HEIGHT_TOL * r
     for step in range(nclass):
         c = own + step if own + step < nclass else nclass - 1 - step
+        cell_width = sizes[c, 0]
+        reach = r + sizes[c, 1]
         top = class_top[c]
-        if top < 0 or best - TIE_TOL * r >= (top + 1) * sizes[c, 0] + r + sizes[c, 1]:
+        if top < 0 or best - TIE_TOL * r >= (top + 1) * cell_width + reach:
             continue
-        bj, best, ntie = fall(
-            px, py, pz, r, skip, nskip, pos, link, head, coltop, layout, sizes, c, width,
-            best, bj, tie_k, tie_key, tie_class, ntie,
-        )  # fmt: skip
-        if ntie < 0:
-            return bj, best, ntie
+        ncols = layout[c, 0]
+        hoff = layout[c, 2]
+        coff = layout[c, 3]
+        cx0, cx1 = cell_range(px - reach, px + reach, cell_width, ncols)
+        cy0, cy1 = cell_range(py - reach, py + reach, cell_width, ncols)
+        top = -1
+        for cy in range(cy0, cy1 + 1):
+            for cx in range(cx0, cx1 + 1):
+                t = coltop[coff + cy % ncols * ncols + cx % ncols]
+                if t > top:
+                    top = t
+        if top < 0:
+            continue
+        if pz < (top + 1) * cell_width:
+            top = math.floor(pz / cell_width)
+        for k in range(top, -1, -1):
+            # no sphere of layer k or below can come within TIE_TOL r of the highest contact
+            if best - TIE_TOL * r >= (k + 1) * cell_width + reach:
+                break
+            for cy in range(cy0, cy1 + 1):
+                cyw = cy % ncols
+                sy = py - (cy - cyw) // ncols * width
+                row = hoff + (k * ncols + cyw) * ncols
+                for cx in range(cx0, cx1 + 1):
+                    cxw = cx % ncols
+                    sx = px - (cx - cxw) // ncols * width
+                    j = head[row + cxw]
+                    while j >= 0:
+                        dx = sx - pos[j, 0]
+                        dy = sy - pos[j, 1]
+                        contact = r + pos[j, 3]
+                        q = contact * contact - dx * dx - dy * dy
+                        small = min(r, pos[j, 3])
+                        if q > 2.0 * contact * GRAZE_TOL * small + 16.0 * _EPS * contact * contact:
+                            zc = pos[j, 2] + math.sqrt(q)
+                            # ties go to the lower index, so the cell layout never matters
+                            if zc <= limit and zc >= best - TIE_TOL * r:
+                                passed = False
+                                for s in range(nskip):
+                                    if skip[s] == j:
+                                        passed = True
+                                if not passed and ntie == tie_k.shape[0]:
+                                    ntie = _compact(
+                                        tie_k, tie_key, tie_class, ntie, best - TIE_TOL * r, True
+                                    )
+                                    if ntie == tie_k.shape[0]:
+                                        return bj, best, -1
+                                if not passed:
+                                    tie_k[ntie] = j
+                                    tie_key[ntie] = zc
+                                    tie_class[ntie] = c
+                                    ntie += 1
+                                if not passed and (zc > best or (zc == best and j < bj)):
+                                    best = zc
+                                    bj = j
+                        j = link[j]
     sort_by_class(tie_k, tie_key, tie_class, ntie)
     return bj, best, ntie
 
@@ -297,191 +258,35 @@ def arc_contact(
     coltop: np.ndarray,
     layout: np.ndarray,
     sizes: np.ndarray,
-    c: int,
-    toplayer: int,
-    width: float,
-    bk: int,
-    bc: float,
-    bs: float,
-    tie_k: np.ndarray,
-    tie_key: np.ndarray,
-    tie_class: np.ndarray,
-    ntie: int,
-) -> tuple[int, float, float, int]:
-    """First sphere the arc ``o + offset + arc_radius (cos t e1 + sin t e2)`` enters.
-
-    ``t0 <= t <= t1``; ``o = (ox, oy, oz)`` is the centre of the first support.
-
-    The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
-    ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t)`` at the entry, or ``(-1, c1, s1)``
-    when no sphere is entered before ``t1``, searching size class ``c`` (of the grids
-    ``head``, ``coltop``, ``layout``, ``sizes``; its top layer ``toplayer``) on top of the
-    earliest entry ``(bk, bc, bs)`` found so far (``(-1, c1, s1)`` at first). Every sphere
-    entered up to `TIE_TOL` after the earliest entry so far is recorded in ``tie_k, tie_key,
-    tie_class`` (``ntie`` of them, returned updated; -1 when the lists are too short: the
-    caller enlarges them and repeats), so that the caller can take all spheres touched at
-    the event. Spheres
-    ``skip[:nskip]`` are ignored (the supports of the arc and those it just left at a
-    tangent); spheres ``late[:nlate]`` (touched at ``t0`` and being left) count only when
-    entered again strictly later.
-    """
-    ncols = layout[c, 0]
-    nlay = layout[c, 1]
-    hoff = layout[c, 2]
-    coff = layout[c, 3]
-    cell_width = sizes[c, 0]
-    reach = r + sizes[c, 1]
-    if toplayer < 0:
-        return bk, bc, bs, ntie
-    xlo, xhi = arc_extent(ox + offset[0], arc_radius * e1[0], arc_radius * e2[0], c0, s0, c1, s1)
-    ylo, yhi = arc_extent(oy + offset[1], arc_radius * e1[1], arc_radius * e2[1], c0, s0, c1, s1)
-    zlo, zhi = arc_extent(oz + offset[2], arc_radius * e1[2], arc_radius * e2[2], c0, s0, c1, s1)
-    cx0, cx1 = cell_range(xlo - reach, xhi + reach, cell_width, ncols)
-    cy0, cy1 = cell_range(ylo - reach, yhi + reach, cell_width, ncols)
-    k0 = max(0, math.floor((zlo - reach) / cell_width))
-    k1 = min(nlay - 1, toplayer, math.floor((zhi + reach) / cell_width))
-    if k1 < k0:
-        return bk, bc, bs, ntie
-    # the arc's bounding box relative to o
-    bx0 = xlo - ox
-    bx1 = xhi - ox
-    by0 = ylo - oy
-    by1 = yhi - oy
-    bz0 = zlo - oz
-    bz1 = zhi - oz
-    pz_rel = offset[2] + oz
-    # the normal of the circle's plane
-    nx = e1[1] * e2[2] - e1[2] * e2[1]
-    ny = e1[2] * e2[0] - e1[0] * e2[2]
-    nz = e1[0] * e2[1] - e1[1] * e2[0]
-    best = arc_key(bc * c0 + bs * s0, bs * c0 - bc * s0)
-    for cy in range(cy0, cy1 + 1):
-        cyw = cy % ncols
-        # the periodic image of a cell's spheres the arc can reach: shifted by whole widths
-        sy = offset[1] - ((cy - cyw) // ncols * width - oy)
-        for cx in range(cx0, cx1 + 1):
-            cxw = cx % ncols
-            sx = offset[0] - ((cx - cxw) // ncols * width - ox)
-            # the cells above the column's top are empty
-            for lay in range(k0, min(k1, coltop[coff + cyw * ncols + cxw]) + 1):
-                k = head[hoff + (lay * ncols + cyw) * ncols + cxw]
-                while k >= 0:
-                    # c_k - o must lie within Rk of the arc's bounding box, and the sphere
-                    # must straddle the circle's plane: all tests in one branch (each of
-                    # them alone is a coin flip for the branch predictor)
-                    nxt = link[k]
-                    Rk = r + pos[k, 3]
-                    wx = sx - pos[k, 0]
-                    wy = sy - pos[k, 1]
-                    wz = pz_rel - pos[k, 2]
-                    qx = offset[0] - wx
-                    qy = offset[1] - wy
-                    qz = offset[2] - wz
-                    wn = wx * nx + wy * ny + wz * nz
-                    inside = (
-                        (qx >= bx0 - Rk)
-                        & (qx <= bx1 + Rk)
-                        & (qy >= by0 - Rk)
-                        & (qy <= by1 + Rk)
-                        & (qz >= bz0 - Rk)
-                        & (qz <= bz1 + Rk)
-                        & (wn * wn < Rk * Rk)
-                    )
-                    if not inside:
-                        k = nxt
-                        continue
-                    # w = offset - c_k, relative to the origin o
-                    w2 = wx * wx + wy * wy + wz * wz
-                    A = 2.0 * arc_radius * (wx * e1[0] + wy * e1[1] + wz * e1[2])
-                    B = 2.0 * arc_radius * (wx * e2[0] + wy * e2[1] + wz * e2[2])
-                    C = w2 + arc_radius * arc_radius - Rk * Rk
-                    M2 = A * A + B * B
-                    # an entering root needs the circle to cross the sphere: |C| < M, and
-                    # min f = C - M below minus the graze
-                    g = 2.0 * Rk * GRAZE_TOL * min(r, pos[k, 3])
-                    if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
-                        sq = math.sqrt(M2 - C * C)
-                        # the point of the circle where f = A cos + B sin + C turns < 0
-                        inv = 1.0 / M2
-                        ce = (-C * A - B * sq) * inv
-                        se = (-C * B + A * sq) * inv
-                        cd = ce * c0 + se * s0
-                        sd = se * c0 - ce * s0
-                        use = True
-                        if sd < 0.0:
-                            # behind the start: only a contact right at it counts
-                            if sd >= -ANGLE_TOL and cd > 0.0:
-                                sd = 0.0
-                                ce = c0
-                                se = s0
-                            else:
-                                use = False
-                        key = arc_key(cd, sd)
-                        if use:
-                            for s in range(nskip):
-                                if skip[s] == k:
-                                    use = False
-                        if use:
-                            for s in range(nlate):
-                                if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
-                                    use = False
-                        if use and key <= best + TIE_TOL and ntie == tie_k.shape[0]:
-                            ntie = _compact(tie_k, tie_key, tie_class, ntie, best + TIE_TOL, False)
-                            if ntie == tie_k.shape[0]:
-                                return bk, bc, bs, -1
-                        if use and key <= best + TIE_TOL:
-                            tie_k[ntie] = k
-                            tie_key[ntie] = key
-                            tie_class[ntie] = c
-                            ntie += 1
-                        if use and (key < best or (key == best and (bk < 0 or k < bk))):
-                            best = key
-                            bc = ce
-                            bs = se
-                            bk = k
-                    k = link[k]
-    return bk, bc, bs, ntie
-
-
-@njit(cache=True, error_model="numpy")
-def arc_classes(
-    ox: float,
-    oy: float,
-    oz: float,
-    offset: np.ndarray,
-    arc_radius: float,
-    e1: np.ndarray,
-    e2: np.ndarray,
-    c0: float,
-    s0: float,
-    c1: float,
-    s1: float,
-    r: float,
-    skip: np.ndarray,
-    nskip: int,
-    late: np.ndarray,
-    nlate: int,
-    pos: np.ndarray,
-    link: np.ndarray,
-    head: np.ndarray,
-    coltop: np.ndarray,
-    layout: np.ndarray,
-    sizes: np.ndarray,
     class_top: np.ndarray,
     width: float,
     tie_k: np.ndarray,
     tie_key: np.ndarray,
     tie_class: np.ndarray,
 ) -> tuple[int, float, float, int]:
-    """`arc_contact` through every size class (``class_top``: the top layer of each): its
-    own first, then the coarser, then the finer ones, each searched only up to `ARC_MARGIN`
-    past the earliest entry found so far; the near ties sorted by class, stably."""
+    """First sphere the arc ``o + offset + arc_radius (cos t e1 + sin t e2)`` enters.
+
+    ``t0 <= t <= t1``; ``o = (ox, oy, oz)`` is the centre of the first support.
+
+    The ends are given by ``(c0, s0) = (cos t0, sin t0)`` and ``(c1, s1)``, with
+    ``0 <= t1 - t0 <= pi``. Returns ``(k, cos t, sin t, ntie)``: the sphere entered first
+    and the point of entry, or ``(-1, c1, s1, ntie)`` when no sphere is entered before
+    ``t1``, searching the grids ``head``, ``coltop``, ``layout``, ``sizes`` (``class_top``:
+    the top layer of each class). Every sphere entered up to `TIE_TOL` after the earliest
+    entry is recorded in ``tie_k, tie_key, tie_class`` (``ntie`` of them, sorted by class,
+    stably; -1 when the lists are too short: the caller enlarges them and repeats), so
+    that the caller can take all spheres touched at the event. Spheres ``skip[:nskip]`` are
+    ignored (the supports of the arc and those it just left at a tangent); spheres
+    ``late[:nlate]`` (touched at ``t0`` and being left) count only when entered again
+    strictly later. The classes are searched from the sphere's own, then the coarser, then
+    the finer ones, each only up to `ARC_MARGIN` past the earliest entry found so far.
+    """
     own = class_of(r, sizes)
     nclass = sizes.shape[0]
-    bk = int(np.int64(-1))
+    bk = -1
     bc = c1
     bs = s1
-    ntie = int(np.int64(0))
+    ntie = 0
     # the end of the arc still searched
     ec = c1
     es = s1
@@ -489,13 +294,8 @@ def arc_classes(
     turn_s = math.sin(ARC_MARGIN)
     for step in range(nclass):
         c = own + step if own + step < nclass else nclass - 1 - step
-        bk, bc, bs, ntie = arc_contact(
-            ox, oy, oz, offset, arc_radius, e1, e2, c0, s0, ec, es, r, skip, nskip, late,
-            nlate, pos, link, head, coltop, layout, sizes, c, class_top[c], width, bk, bc, bs,
-            tie_k, tie_key, tie_class, ntie,
-        )  # fmt: skip
-        if ntie < 0:
-            return bk, bc, bs, ntie
+        if class_top[c] < 0:
+            continue
         if bk >= 0:
             # the entry turned on by ARC_MARGIN, if that is short of the end and of t0 + pi
             nc = bc * turn_c - bs * turn_s
@@ -505,6 +305,127 @@ def arc_classes(
             ):
                 ec = nc
                 es = ns
+        ncols = layout[c, 0]
+        nlay = layout[c, 1]
+        hoff = layout[c, 2]
+        coff = layout[c, 3]
+        cell_width = sizes[c, 0]
+        reach = r + sizes[c, 1]
+        xlo, xhi = arc_extent(
+            ox + offset[0], arc_radius * e1[0], arc_radius * e2[0], c0, s0, ec, es
+        )
+        ylo, yhi = arc_extent(
+            oy + offset[1], arc_radius * e1[1], arc_radius * e2[1], c0, s0, ec, es
+        )
+        zlo, zhi = arc_extent(
+            oz + offset[2], arc_radius * e1[2], arc_radius * e2[2], c0, s0, ec, es
+        )
+        cx0, cx1 = cell_range(xlo - reach, xhi + reach, cell_width, ncols)
+        cy0, cy1 = cell_range(ylo - reach, yhi + reach, cell_width, ncols)
+        k0 = max(0, math.floor((zlo - reach) / cell_width))
+        k1 = min(nlay - 1, class_top[c], math.floor((zhi + reach) / cell_width))
+        if k1 < k0:
+            continue
+        # the arc's bounding box relative to o
+        bx0 = xlo - ox
+        bx1 = xhi - ox
+        by0 = ylo - oy
+        by1 = yhi - oy
+        bz0 = zlo - oz
+        bz1 = zhi - oz
+        pz_rel = offset[2] + oz
+        # the normal of the circle's plane
+        nx = e1[1] * e2[2] - e1[2] * e2[1]
+        ny = e1[2] * e2[0] - e1[0] * e2[2]
+        nz = e1[0] * e2[1] - e1[1] * e2[0]
+        best = arc_key(bc * c0 + bs * s0, bs * c0 - bc * s0)
+        for cy in range(cy0, cy1 + 1):
+            cyw = cy % ncols
+            # the periodic image of a cell's spheres the arc can reach: shifted by whole widths
+            sy = offset[1] - ((cy - cyw) // ncols * width - oy)
+            for cx in range(cx0, cx1 + 1):
+                cxw = cx % ncols
+                sx = offset[0] - ((cx - cxw) // ncols * width - ox)
+                # the cells above the column's top are empty
+                for lay in range(k0, min(k1, coltop[coff + cyw * ncols + cxw]) + 1):
+                    k = head[hoff + (lay * ncols + cyw) * ncols + cxw]
+                    while k >= 0:
+                        # c_k - o must lie within Rk of the arc's bounding box, and the sphere
+                        # must straddle the circle's plane: all tests in one branch (each of
+                        # them alone is a coin flip for the branch predictor)
+                        nxt = link[k]
+                        Rk = r + pos[k, 3]
+                        wx = sx - pos[k, 0]
+                        wy = sy - pos[k, 1]
+                        wz = pz_rel - pos[k, 2]
+                        qx = offset[0] - wx
+                        qy = offset[1] - wy
+                        qz = offset[2] - wz
+                        wn = wx * nx + wy * ny + wz * nz
+                        inside = (
+                            (qx >= bx0 - Rk)
+                            & (qx <= bx1 + Rk)
+                            & (qy >= by0 - Rk)
+                            & (qy <= by1 + Rk)
+                            & (qz >= bz0 - Rk)
+                            & (qz <= bz1 + Rk)
+                            & (wn * wn < Rk * Rk)
+                        )
+                        if not inside:
+                            k = nxt
+                            continue
+                        # w = offset - c_k, relative to the origin o
+                        w2 = wx * wx + wy * wy + wz * wz
+                        A = 2.0 * arc_radius * (wx * e1[0] + wy * e1[1] + wz * e1[2])
+                        B = 2.0 * arc_radius * (wx * e2[0] + wy * e2[1] + wz * e2[2])
+                        C = w2 + arc_radius * arc_radius - Rk * Rk
+                        M2 = A * A + B * B
+                        # an entering root needs the circle to cross the sphere: |C| < M, and
+                        # min f = C - M below minus the graze
+                        g = 2.0 * Rk * GRAZE_TOL * min(r, pos[k, 3])
+                        if C * C < M2 and (C + g <= 0.0 or (C + g) * (C + g) < M2):
+                            sq = math.sqrt(M2 - C * C)
+                            # the point of the circle where f = A cos + B sin + C turns < 0
+                            inv = 1.0 / M2
+                            ce = (-C * A - B * sq) * inv
+                            se = (-C * B + A * sq) * inv
+                            cd = ce * c0 + se * s0
+                            sd = se * c0 - ce * s0
+                            use = True
+                            if sd < 0.0:
+                                # behind the start: only a contact right at it counts
+                                if sd >= -ANGLE_TOL and cd > 0.0:
+                                    sd = 0.0
+                                    ce = c0
+                                    se = s0
+                                else:
+                                    use = False
+                            key = arc_key(cd, sd)
+                            if use:
+                                for s in range(nskip):
+                                    if skip[s] == k:
+                                        use = False
+                            if use:
+                                for s in range(nlate):
+                                    if late[s] == k and sd <= ANGLE_TOL and cd > 0.0:
+                                        use = False
+                            if use and key <= best + TIE_TOL and ntie == tie_k.shape[0]:
+                                ntie = _compact(
+                                    tie_k, tie_key, tie_class, ntie, best + TIE_TOL, False
+                                )
+                                if ntie == tie_k.shape[0]:
+                                    return bk, bc, bs, -1
+                            if use and key <= best + TIE_TOL:
+                                tie_k[ntie] = k
+                                tie_key[ntie] = key
+                                tie_class[ntie] = c
+                                ntie += 1
+                            if use and (key < best or (key == best and (bk < 0 or k < bk))):
+                                best = key
+                                bc = ce
+                                bs = se
+                                bk = k
+                        k = link[k]
     sort_by_class(tie_k, tie_key, tie_class, ntie)
     return bk, bc, bs, ntie
 
