@@ -128,17 +128,17 @@ def fall(
     ``tie_key``, their classes in ``tie_class``, sorted by class, stably), or -1 when more
     than the lists hold are (the caller enlarges them and repeats). Spheres
     ``skip[:nskip]`` are ignored (those it just left). The classes are searched from the
-    sphere's own, then the coarser, then the finer ones; a class whose top cannot come
-    within `TIE_TOL` of the highest contact so far is left unread.
+    coarsest down (the large spheres give the highest contacts, which cut the layers of the
+    finer classes); a class whose top cannot come within `TIE_TOL` of the highest contact
+    so far is left unread.
     """
-    own = class_of(r, sizes)
     nclass = sizes.shape[0]
     bj = -1
     best = -np.inf
     ntie = 0
     limit = pz + HEIGHT_TOL * r
     for step in range(nclass):
-        c = own + step if own + step < nclass else nclass - 1 - step
+        c = nclass - 1 - step
         cell_width = sizes[c, 0]
         reach = r + sizes[c, 1]
         top = class_top[c]
