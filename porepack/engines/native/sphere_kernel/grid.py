@@ -75,13 +75,13 @@ def sort_by_class(
 
 @njit(cache=True, error_model="numpy")
 def _compact(tie_k: np.ndarray, tie_key: np.ndarray, tie_class: np.ndarray, ntie: int,
-             bound: float, below: bool) -> int:  # fmt: skip
-    """Drop the entries whose key is below ``bound`` (``below``) or above it (not
-    ``below``), keeping the order of the others; returns how many are left."""
+             sign: float, bound: float) -> int:  # fmt: skip
+    """Keep the entries with ``sign * key >= bound`` (``sign`` 1 or -1: negation is exact),
+    in their order; returns how many are left. A flag argument instead would be typed as a
+    literal and compile the function twice."""
     m = 0
     for i in range(ntie):
-        keep = tie_key[i] >= bound if below else tie_key[i] <= bound
-        if keep:
+        if sign * tie_key[i] >= bound:
             tie_k[m] = tie_k[i]
             tie_key[m] = tie_key[i]
             tie_class[m] = tie_class[i]
@@ -187,7 +187,7 @@ def fall(
                                         passed = True
                                 if not passed and ntie == tie_k.shape[0]:
                                     ntie = _compact(
-                                        tie_k, tie_key, tie_class, ntie, best - TIE_TOL * r, True
+                                        tie_k, tie_key, tie_class, ntie, 1.0, best - TIE_TOL * r
                                     )
                                     if ntie == tie_k.shape[0]:
                                         return bj, best, -1
@@ -411,7 +411,7 @@ def arc_contact(
                                         use = False
                             if use and key <= best + TIE_TOL and ntie == tie_k.shape[0]:
                                 ntie = _compact(
-                                    tie_k, tie_key, tie_class, ntie, best + TIE_TOL, False
+                                    tie_k, tie_key, tie_class, ntie, -1.0, -(best + TIE_TOL)
                                 )
                                 if ntie == tie_k.shape[0]:
                                     return bk, bc, bs, -1
