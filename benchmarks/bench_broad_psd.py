@@ -11,14 +11,15 @@ height reached, in largest diameters, and the mean number of events per sphere.
 
 With ``--model`` it prints instead the cost model of docs/broad-psd-design.md (no
 deposition): the expected number of candidate spheres a fall examines, in a homogeneous
-pack of packing fraction 0.6, with today's two grids (radii above and below rmax/2, cells
-of rmax and 2 rmax) and with one grid per factor-2 size class (cells of the class's largest
-diameter), and the grid cells per sphere of the latter.
+pack of packing fraction 0.6, with the former two grids (radii above and below rmax/2,
+cells of rmax and 2 rmax) and with one grid per factor-2 size class (cells of the class's
+largest diameter, the kernel's grids now), and the grid cells per sphere of the latter.
 
 Run::
 
     nice python benchmarks/bench_broad_psd.py                      # 10^5 spheres, 7 sortings
     nice python benchmarks/bench_broad_psd.py --spheres 20000 --s-ln 0 1.0 --json out.json
+    nice python benchmarks/bench_broad_psd.py --spheres 300000 --box 4 --s-ln 0 0.4 0.8 1.0 1.15
     python benchmarks/bench_broad_psd.py --model
 """
 
