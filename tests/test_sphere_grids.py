@@ -124,6 +124,25 @@ def test_more_live_near_ties_than_the_list_holds_are_reported_not_dropped():
     assert ntie == -1 and j >= 0
 
 
+def test_a_sphere_meeting_a_ring_of_twelve_near_ties_at_once_rests_on_three_of_them():
+    """Twelve spheres of radius 0.1 on a ring of radius 0.55 on the floor (class 0 of four),
+    a unit sphere (class 3) dropped on its centre: it meets all twelve at the height
+    0.1 + sqrt(1.1**2 - 0.55**2) (to rounding) and rests there on three of them. (Which
+    three depends on the order the near ties are met in; see docs/broad-psd-design.md,
+    section 2: the one pack known to differ from the two-grid kernel's.)"""
+    a = 2.0 * math.pi * np.arange(12) / 12
+    x = np.append(5.0 + 0.55 * np.cos(a), 5.0)
+    y = np.append(5.0 + 0.55 * np.sin(a), 5.0)
+    r = np.append(np.full(12, 0.1), 1.0)
+    p = deposit_sphere_sequence(x, y, r, width=10.0, height=1e9)
+    assert p.n == 13 and p.stop == "stream_end"
+    assert np.allclose(p.centres[:12, 2], 0.1, rtol=0, atol=1e-15)  # the ring on the floor
+    assert p.centres[12].tolist() == pytest.approx(
+        [5.0, 5.0, 0.1 + math.sqrt(1.1**2 - 0.55**2)], abs=1e-9
+    )
+    assert len(set(p.support[12].tolist())) == 3 and all(0 <= k < 12 for k in p.support[12])
+
+
 def _pack_hash(p) -> str:  # type: ignore[no-untyped-def]
     h = hashlib.sha256()
     for a in (p.centres, p.r, p.support, p.events):
