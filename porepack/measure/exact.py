@@ -6,6 +6,10 @@ line ``y = t``. The solid area between two lines ``y0 < y1`` is the sum of
 ``A_below(y1 - y) - A_below(y0 - y)`` over the disks; on a periodic strip (or between
 walls) with no overlaps that is exact, and the porosity is
 ``1 - solid / (L (y1 - y0))``.
+
+Radii outside ``[2**-128, 2**128]`` (where ``r^2`` over- or underflows) are measured in the
+scaled units ``2**-e`` of `length_units`, exactly: a power of two scales floats exactly and
+porosity is a ratio.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 from numba import njit
 
 from porepack.errors import InputError
+from porepack.psd.scale import unit_exponent
 
 __all__ = [
     "area_below",
@@ -24,9 +29,41 @@ __all__ = [
     "band_solid_area",
     "bulk_window",
     "column_profile",
+    "length_units",
     "slice_porosity",
     "top_envelope_minimum",
 ]
+
+
+def length_units(r: np.ndarray) -> int:
+    """The exponent ``e`` of the units ``2**-e`` grains of radii ``r`` are measured in.
+
+    0 (the lengths as given) when the radii lie in ``[2**-128, 2**128]`` or there are none,
+    else the ``e`` that brings the largest radius into ``[0.5, 1)``
+    (`porepack.psd.scale.unit_exponent`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> length_units(np.array([1.0, 3.0])), length_units(np.array([2.0**-900]))
+    (0, 899)
+    """
+    r = np.asarray(r, dtype=float)
+    if r.size == 0:
+        return 0
+    lo, hi = float(np.min(r)), float(np.max(r))
+    if not (lo > 0.0 and hi < math.inf):
+        return 0
+    return unit_exponent(lo, hi)
+
+
+def _scaled(e: int, *lengths: np.ndarray) -> tuple[np.ndarray, ...]:
+    return tuple(np.ldexp(np.asarray(a, dtype=float), e) for a in lengths)
+
+
+def _scaled_window(window: tuple[float, float], e: int) -> tuple[float, float]:
+    y0, y1 = _check_window(window)
+    return math.ldexp(y0, e), math.ldexp(y1, e)
 
 
 def area_below(t: np.ndarray | float, y: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -68,6 +105,10 @@ def band_porosity(
     True
     """
     y0, y1 = _check_window(window)
+    e = length_units(r)
+    if e:
+        ys, rs = _scaled(e, y, r)
+        return band_porosity(ys, rs, math.ldexp(width, e), _scaled_window(window, e))
     return 1.0 - band_solid_area(y, r, y0, y1) / (width * (y1 - y0))
 
 
@@ -107,6 +148,14 @@ def slice_porosity(
         raise InputError(f"slice thickness must be a positive number (got {thickness!r})")
     y = np.asarray(y, dtype=float)
     r = np.asarray(r, dtype=float)
+    e = length_units(r)
+    if e:
+        ys, rs = _scaled(e, y, r)
+        edges, phi = slice_porosity(
+            ys, rs, math.ldexp(width, e), math.ldexp(thickness, e),
+            top=None if top is None else math.ldexp(top, e),
+        )  # fmt: skip
+        return np.ldexp(edges, -e), phi
     if top is None:
         top = float(np.max(y + r)) if y.size else thickness
     nslices = max(1, int(np.ceil(top / thickness)))
@@ -267,6 +316,11 @@ def top_envelope_minimum(
     r = np.asarray(r, dtype=float)
     if x.size == 0:
         return 0.0
+    e = length_units(r)
+    if e:
+        xs, ys, rs = _scaled(e, x, y, r)
+        low = top_envelope_minimum(xs, ys, rs, math.ldexp(width, e), periodic=periodic)
+        return math.ldexp(low, -e)
     step = float(np.min(r)) / 16.0
     nsamples = int(np.ceil(width / step))
     envelope = _upper_envelope(x, y, r, float(width), nsamples, periodic)

@@ -25,7 +25,13 @@ from numba import njit
 
 from porepack.domain import minimum_image_mod, wrap
 from porepack.errors import InputError
-from porepack.measure.exact import _check_window, _slice_solid
+from porepack.measure.exact import (
+    _check_window,
+    _scaled,
+    _scaled_window,
+    _slice_solid,
+    length_units,
+)
 
 __all__ = [
     "SURFACE_TOL",
@@ -87,6 +93,10 @@ def slab_porosity(
     True
     """
     z0, z1 = _check_window(window)
+    e = length_units(r)
+    if e:
+        zs, rs = _scaled(e, z, r)
+        return slab_porosity(zs, rs, math.ldexp(width, e), _scaled_window(window, e))
     return 1.0 - slab_solid_volume(z, r, z0, z1) / (width * width * (z1 - z0))
 
 
@@ -114,6 +124,14 @@ def slab_profile(
         raise InputError(f"slice thickness must be a positive number (got {thickness!r})")
     z = np.asarray(z, dtype=float)
     r = np.asarray(r, dtype=float)
+    e = length_units(r)
+    if e:
+        zs, rs = _scaled(e, z, r)
+        edges, phi = slab_profile(
+            zs, rs, math.ldexp(width, e), math.ldexp(thickness, e),
+            top=None if top is None else math.ldexp(top, e),
+        )  # fmt: skip
+        return np.ldexp(edges, -e), phi
     if top is None:
         top = float(np.max(z + r)) if z.size else thickness
     nslices = max(1, int(np.ceil(top / thickness)))
@@ -383,8 +401,11 @@ def sphere_bulk_window(
     """
     z0 = 2.0 * d_max
     r = np.asarray(r, dtype=float)
-    tol = SURFACE_TOL * float(np.mean(r)) if r.size else None
-    z1 = top_surface_minimum(x, y, z, r + probe, width, tol=tol).lower - probe - d_max
+    e = length_units(r)  # the surface squares lengths: find it in scaled units
+    xs, ys, zs, rs = _scaled(e, x, y, z, r + probe) if e else (x, y, z, r + probe)
+    tol = SURFACE_TOL * float(np.mean(np.ldexp(r, e))) if r.size else None
+    low = top_surface_minimum(xs, ys, zs, rs, math.ldexp(width, e), tol=tol).lower
+    z1 = math.ldexp(low, -e) - probe - d_max
     if z1 <= z0:
         raise InputError(
             f"the pack is too shallow for the default bulk window (z0 = 2 d_max = {z0:g}, "

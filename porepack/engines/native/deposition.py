@@ -63,7 +63,7 @@ def _stream(
     domain.check_width(2.0 * psd.rmax)
     done = run(
         spec, stream.take, domain=domain, length=None, rmin=psd.rmin, rmax=psd.rmax,
-        mean_size=spec.mean_size(psd.ppf(_QUANTILES)), height=height, max_grains=limit,
+        radii=psd.ppf(_QUANTILES), height=height, max_grains=limit,
         cell_width=cell_width, progress=progress, paths=paths,
     )  # fmt: skip
     return done.packing(domain, height, psd, stream.seed), done
@@ -94,7 +94,7 @@ def _sequence(
 
     done = run(
         spec, source, domain=domain, length=rs.size, rmin=float(rs.min()), rmax=rmax,
-        mean_size=spec.mean_size(rs), height=height, max_grains=limit,
+        radii=rs, height=height, max_grains=limit,
         cell_width=cell_width, progress=progress, paths=paths,
     )  # fmt: skip
     return done.packing(domain, height, None, None), done

@@ -246,8 +246,16 @@ class Spec(Protocol):
         ...
 
 
+#: Grains the first allocation holds at most; the arrays grow (doubling) beyond it.
+FIRST_CAPACITY = 1 << 20
+
+
 def _capacity(limit: int, estimate: float) -> int:
-    return max(16, int(min(float(limit), estimate)))
+    """The first allocation: the likely grain count (``estimate``, NaN or inf when lengths
+    over- or underflow), never above ``limit`` or `FIRST_CAPACITY`."""
+    if not math.isfinite(estimate):
+        estimate = float(FIRST_CAPACITY)
+    return max(16, int(min(float(limit), float(FIRST_CAPACITY), estimate)))
 
 
 def _what_failed(status: int, bound: int, otherwise: str) -> str:
