@@ -22,6 +22,8 @@ can call them; they also run as plain Python through their ``py_func`` attribute
 from __future__ import annotations
 
 import itertools
+import math
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
@@ -328,7 +330,17 @@ class Domain:
         return tuple(np.concatenate([p[k] for p in parts]) for k in range(len(cols)))
 
     def check_width(self, d_max: float) -> None:
-        """Raise `InputError` unless the width is at least four largest diameters."""
+        """Raise `InputError` unless the width is at least four largest diameters.
+
+        Four diameters must be a float: ``d_max`` above a quarter of the largest float
+        (4.5e307) is refused with that limit.
+        """
+        if not 4.0 * d_max < math.inf:
+            raise InputError(
+                f"the largest diameter {d_max:g} is above {sys.float_info.max / 4.0:.4g}, "
+                f"where a {self.side} of four diameters exceeds the largest float; give the "
+                "sizes in a larger length unit"
+            )
         if self.width < 4.0 * d_max:
             raise InputError(
                 f"width {self.width:g} is less than 4 largest diameters (4 * {d_max:g} = "

@@ -339,8 +339,11 @@ def _write_folder(
 
         write_paths(stage / PATHS_NAME, paths)
         files.append(PATHS_NAME)
-    if not args.no_plot:
+    skipped = None if args.no_plot else _pictures_skipped(packing)
+    if not args.no_plot and skipped is None:
         files += GRAINS[packing.dim].pictures(packing, stage, window=window, porosity=porosity)
+    elif skipped is not None:
+        warn(f"pictures skipped: {skipped}")
     extra = {
         "window_source": "given" if args.window is not None else "default",
         "max_grains": args.max_grains,
@@ -352,11 +355,35 @@ def _write_folder(
     }
     if undefined is not None:
         extra["porosity_undefined"] = undefined
+    if skipped is not None:
+        extra["pictures_skipped"] = skipped
     meta = pio.packing_metadata(
         packing, window=window, porosity=porosity, seconds=seconds, extra=extra
     )
     pio.write_json(stage / pio.JSON_NAME, meta)
     return meta
+
+
+#: Pictures are drawn for lengths in ``[2**-PICTURE_EXPONENT, 2**PICTURE_EXPONENT]``
+#: (5.4e-20 to 1.8e19): matplotlib fails on a pack of disks of radius 1e-38 (a singular
+#: transform; 1e-30 is drawn), so the band keeps a margin.
+PICTURE_EXPONENT = 64
+
+
+def _pictures_skipped(packing: Packing) -> str | None:
+    """Why the pictures of ``packing`` are not drawn (None: they are): lengths outside
+    ``[2**-PICTURE_EXPONENT, 2**PICTURE_EXPONENT]``."""
+    if packing.n == 0:
+        return None
+    smallest, largest = float(packing.r.min()), max(packing.width, packing.top)
+    low, high = 2.0**-PICTURE_EXPONENT, 2.0**PICTURE_EXPONENT
+    if low <= smallest and largest <= high:
+        return None
+    return (
+        f"the lengths ({smallest:.4g} to {largest:.4g}) lie outside [{low:.3g}, {high:.3g}], "
+        "where the plotting library fails; the pack and its porosity are written (give the "
+        "sizes in a length unit that brings them near 1 for pictures)"
+    )
 
 
 def _summary(
