@@ -35,6 +35,9 @@ from porepack.study.sweep import SweepConfig
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "bad-input.md"
 SIM = ["simulate", "--mu", "1", "--sigma", "0.2", "--width", "40", "--height", "30"]
+#: ``simulate`` with the height and no size distribution (the case adds it; width 40 unless
+#: the case gives its own, argparse keeping the last).
+PHI = ["simulate", "--width", "40", "--height", "30"]
 SIM3 = ["simulate", "--dim", "3", "--mu", "1", "--sigma", "0.1", "--width", "16", "--height", "12"]
 
 
@@ -192,6 +195,48 @@ CLI_CASES: list[tuple[str, Callable[[Path], list[str]], str]] = [
     ("simulate-unknown-option", fixed([*SIM, "--colour", "red"]), "unrecognized arguments"),
     ("simulate-missing-width", fixed(replace(SIM, "--width", None)), "required: --width"),
     ("simulate-missing-mu", fixed(replace(SIM, "--mu", None)), "--mu required"),
+    (
+        "simulate-phi-normal-missing-sorting",
+        fixed([*PHI, "--law", "phi-normal", "--d50", "2"]),
+        "--law phi-normal needs --sorting",
+    ),
+    (
+        "simulate-phi-normal-with-mu",
+        fixed([*SIM, "--law", "phi-normal", "--d50", "2", "--sorting", "0.5"]),
+        "is given by --d50 and --sorting, not --mu and --sigma",
+    ),
+    ("simulate-d50-zero", fixed([*PHI, "--d50", "0", "--sorting", "0.5"]), "--d50: must be > 0"),
+    (
+        "simulate-sorting-negative",
+        fixed([*PHI, "--d50", "2", "--sorting", "-0.5"]),
+        "--sorting: must be >= 0",
+    ),
+    (
+        "simulate-truncation-too-wide",
+        fixed([*SIM, "--law", "lognormal", "--truncation", "9"]),
+        "0 < truncation <= 8",
+    ),
+    (
+        "simulate-truncation-normal-law",
+        fixed([*SIM, "--truncation", "3"]),
+        "truncation is an option of the laws 'lognormal' and 'phi-normal'",
+    ),
+    ("simulate-unit-unknown", fixed([*SIM, "--unit", "ft"]), "--unit: invalid choice: 'ft'"),
+    (
+        "simulate-radius-subnormal",
+        fixed([*PHI, "--mu", "1e-310", "--sigma", "0", "--width", "1e-307"]),
+        "the smallest radius 1e-310 is below 2.225e-308",
+    ),
+    (
+        "simulate-diameter-above-float-limit",
+        fixed([*PHI, "--mu", "3e307", "--sigma", "0", "--width", "1.5e308"]),
+        "the largest diameter 6e+307 is above 4.494e+307",
+    ),
+    (
+        "simulate-width-beyond-scale",
+        fixed(replace(replace(SIM, "--width", "1e50"), "--sigma", "0")),
+        "a length of 1e+50 is more than 2**128 largest radii",
+    ),
     ("unknown-command", fixed(["simulat", "--mu", "1"]), "invalid choice: 'simulat'"),
     ("no-command", fixed([]), "required: COMMAND"),
     (

@@ -407,3 +407,40 @@ def test_python_m_porepack_bad_input(tmp_path: Path) -> None:
     assert_one_line_error(proc.stderr, "width")
     assert proc.stdout == ""
     assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("dim", ["2", "3"])
+def test_simulate_phi_normal_is_the_api_pack_and_records_its_sedimentology(
+    tmp_path: Path, dim: str
+) -> None:
+    from porepack.psd import describe, make_psd
+
+    out = tmp_path / "phi"
+    args = ["simulate", "--law", "phi-normal", "--d50", "2", "--sorting", "0.4"]
+    args += ["--truncation", "2.5", "--width", "24", "--height", "16", "--dim", dim]
+    assert cli.main([*args, "--unit", "mm", "--seed", "4", "--no-plot", "--out", str(out)]) == 0
+    psd = make_psd("phi-normal", d50=2.0, sorting=0.4, truncation=2.5, weight_exponent=int(dim))
+    p = porepack.simulate_psd(psd, width=24.0, height=16.0, seed=4, dim=int(dim))
+    meta = json.loads((out / "packing.json").read_text())
+    csv = np.loadtxt(out / "packing.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert csv.shape[0] == p.n and np.array_equal(csv[:, int(dim)], p.r)
+    assert meta["psd"] == psd.to_dict() and meta["psd"]["truncation"] == 2.5
+    assert meta["length_unit"] == "mm"
+    assert meta["sedimentology"] == json.loads(json.dumps(describe(psd, int(dim), "mm")))
+    assert meta["sedimentology"]["d50"] == pytest.approx(2.0, rel=1e-9)
+
+
+def test_simulate_records_no_unit_by_default_and_no_sedimentology_for_a_stream(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "plain"
+    assert cli.main(sim_args(out, "--no-plot")) == 0
+    meta = json.loads((out / "packing.json").read_text())
+    assert meta["length_unit"] is None and meta["sedimentology"]["unit_assumed"] is True
+    stream = tmp_path / "s.csv"
+    stream.write_text("x,r\n10,1\n20,1\n")
+    given = tmp_path / "given"
+    args = ["simulate", "--stream", str(stream), "--width", "40", "--height", "9"]
+    assert cli.main([*args, "--unit", "um", "--no-plot", "--out", str(given)]) == 0
+    meta = json.loads((given / "packing.json").read_text())
+    assert meta["length_unit"] == "um" and "sedimentology" not in meta

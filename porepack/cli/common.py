@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, NoReturn
 
 from porepack.domain import BOUNDARIES, Box, Strip
 from porepack.errors import InputError
-from porepack.psd import LAWS
+from porepack.psd import ALL_LAWS, DEFAULT_LAW, LAWS, PHI_NORMAL
 
 if TYPE_CHECKING:
     import numpy as np
@@ -35,11 +35,14 @@ __all__ = [
     "EXIT_OK",
     "GRAINS",
     "LAWS",
+    "LAW_OPTIONS",
     "PROG",
     "Grains",
     "Parser",
     "add_common_options",
+    "add_law_options",
     "emit",
+    "law_of_options",
     "nonnegative_float",
     "nonnegative_int",
     "positive_float",
@@ -133,6 +136,47 @@ def window_type(text: str) -> tuple[float, float]:
     if not y1 > y0:
         raise argparse.ArgumentTypeError(f"needs Y0 < Y1 (got {text!r}); swap or widen it")
     return y0, y1
+
+
+#: The options of a law: its parameters and the truncation (``porepack.psd.make_psd``).
+LAW_OPTIONS = ("mu", "sigma", "d50", "sorting", "truncation")
+
+
+def add_law_options(group: argparse._ArgumentGroup, *, d50_unit: str) -> None:
+    """Add --law (every law, phi-normal too), --d50, --sorting and --truncation to
+    ``group``; --mu and --sigma are the command's own (their help differs)."""
+    group.add_argument(
+        "--law", choices=ALL_LAWS, default=None,
+        help=f"radius law (default: {DEFAULT_LAW}, or {PHI_NORMAL} with --d50/--sorting)",
+    )  # fmt: skip
+    group.add_argument(
+        "--d50", type=positive_float, help=f"phi-normal: mass-median diameter ({d50_unit})"
+    )
+    group.add_argument(
+        "--sorting", type=nonnegative_float, help="phi-normal: sd of phi of the mass (>= 0)"
+    )
+    group.add_argument(
+        "--truncation", type=positive_float, metavar="T",
+        help="lognormal and phi-normal: support +-T sd in log size (default 2, at most 8)",
+    )  # fmt: skip
+
+
+def law_of_options(args: argparse.Namespace) -> tuple[str, tuple[str, str]]:
+    """The law of --law (phi-normal when only --d50/--sorting name one) and its two
+    parameters, refusing the other law's parameters and naming missing ones."""
+    by_phi = args.d50 is not None or args.sorting is not None
+    law = args.law or (PHI_NORMAL if by_phi else DEFAULT_LAW)
+    needed, other = (("d50", "sorting"), ("mu", "sigma"))[:: 1 if law == PHI_NORMAL else -1]
+    wrong = [f"--{name}" for name in other if getattr(args, name) is not None]
+    if wrong:
+        raise InputError(
+            f"--law {law} is given by --{needed[0]} and --{needed[1]}, not "
+            f"{' and '.join(wrong)}; drop {' and '.join(wrong)}"
+        )
+    missing = [f"--{name}" for name in needed if getattr(args, name) is None]
+    if missing:
+        raise InputError(f"--law {law} needs {' and '.join(missing)}")
+    return law, needed  # type: ignore[return-value]
 
 
 def add_common_options(

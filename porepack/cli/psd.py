@@ -8,23 +8,22 @@ from typing import TYPE_CHECKING, Any
 
 from porepack.cli.common import (
     EXIT_OK,
+    LAW_OPTIONS,
     Parser,
     add_common_options,
+    add_law_options,
     emit,
+    law_of_options,
     nonnegative_float,
     positive_float,
 )
 from porepack.errors import InputError
-from porepack.psd import ALL_LAWS, DEFAULT_LAW, PHI_NORMAL
 from porepack.psd.sedimentology import LENGTH_IN_MM, PHI_PERCENTILES, diameter_of_phi
 
 if TYPE_CHECKING:
     from porepack.psd import PSD
 
 __all__ = ["add_psd", "cmd_psd_describe"]
-
-#: The options of a law: its parameters and the truncation.
-_LAW_OPTIONS = ("mu", "sigma", "d50", "sorting", "truncation")
 
 
 def add_psd(subparsers: argparse._SubParsersAction[Parser]) -> None:
@@ -53,23 +52,9 @@ def add_psd(subparsers: argparse._SubParsersAction[Parser]) -> None:
         help="a sieve table (CSV, header opening_<unit>,retained_g or percent_passing)",
     )  # fmt: skip
     law = d.add_argument_group("law (instead of FILE)")
-    law.add_argument(
-        "--law",
-        choices=ALL_LAWS,
-        help=f"the law (default: {DEFAULT_LAW}, or {PHI_NORMAL} with --d50)",
-    )
+    add_law_options(law, d50_unit="in --unit")
     law.add_argument("--mu", type=positive_float, help="mean radius of the sieve law (> 0)")
     law.add_argument("--sigma", type=nonnegative_float, help="its standard deviation (>= 0)")
-    law.add_argument(
-        "--d50", type=positive_float, help="phi-normal: mass-median diameter (in --unit)"
-    )
-    law.add_argument(
-        "--sorting", type=nonnegative_float, help="phi-normal: sd of phi of the mass (>= 0)"
-    )
-    law.add_argument(
-        "--truncation", type=positive_float, metavar="T",
-        help="lognormal and phi-normal: support +-T sd in log size (default 2)",
-    )  # fmt: skip
     law.add_argument(
         "--unit", choices=tuple(LENGTH_IN_MM), default=None,
         help="length unit of the law's sizes (default: mm; a sieve table names its own)",
@@ -86,7 +71,7 @@ def _law_of(args: argparse.Namespace) -> tuple[PSD, str, str]:
     """The PSD of the options, its unit and a one-line description of it."""
     from porepack.psd import make_psd
 
-    given = [f"--{name}" for name in _LAW_OPTIONS if getattr(args, name) is not None]
+    given = [f"--{name}" for name in LAW_OPTIONS if getattr(args, name) is not None]
     if args.file is not None:
         if args.law is not None or given or args.unit is not None:
             extra = ", ".join(([f"--law {args.law}"] if args.law else []) + given) or "--unit"
@@ -104,19 +89,8 @@ def _law_of(args: argparse.Namespace) -> tuple[PSD, str, str]:
             "give a sieve table FILE, or a law: --mu and --sigma (with --law), or "
             "--law phi-normal --d50 D --sorting S"
         )
-    by_phi = args.d50 is not None or args.sorting is not None
-    law = args.law or (PHI_NORMAL if by_phi else DEFAULT_LAW)
-    needed, other = (("d50", "sorting"), ("mu", "sigma"))[:: 1 if law == PHI_NORMAL else -1]
-    wrong = [f"--{name}" for name in other if getattr(args, name) is not None]
-    if wrong:
-        raise InputError(
-            f"--law {law} is given by --{needed[0]} and --{needed[1]}, not "
-            f"{' and '.join(wrong)}; drop {' and '.join(wrong)}"
-        )
-    missing = [f"--{name}" for name in needed if getattr(args, name) is None]
-    if missing:
-        raise InputError(f"--law {law} needs {' and '.join(missing)}")
-    values = {name: getattr(args, name) for name in _LAW_OPTIONS}
+    law, needed = law_of_options(args)
+    values = {name: getattr(args, name) for name in LAW_OPTIONS}
     psd = make_psd(law, weight_exponent=args.dim, **values)
     unit = args.unit or "mm"
     shown = ", ".join(f"{name} {values[name]:g}" for name in needed)

@@ -14,10 +14,12 @@ from porepack.cli.common import (
     BOUNDARIES,
     EXIT_OK,
     GRAINS,
-    LAWS,
+    LAW_OPTIONS,
     Parser,
     add_common_options,
+    add_law_options,
     emit,
+    law_of_options,
     nonnegative_float,
     nonnegative_int,
     positive_float,
@@ -28,6 +30,7 @@ from porepack.cli.common import (
     window_type,
 )
 from porepack.errors import InputError
+from porepack.psd.sedimentology import LENGTH_IN_MM
 
 if TYPE_CHECKING:
     import numpy as np
@@ -66,9 +69,7 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
     psd = p.add_argument_group("size distribution (not used with --stream)")
     psd.add_argument("--mu", type=positive_float, help="mean radius mu (> 0)")
     psd.add_argument("--sigma", type=nonnegative_float, help="standard deviation (>= 0)")
-    psd.add_argument(
-        "--law", choices=LAWS, default=None, help="radius law (default: weighted-normal)"
-    )
+    add_law_options(psd, d50_unit="in the length unit of --width")
     psd.add_argument(
         "--psd-file",
         type=Path,
@@ -78,6 +79,11 @@ def add_simulate(subparsers: argparse._SubParsersAction[Parser]) -> None:
         "--height are in the unit of the openings)",
     )
     psd.add_argument("--seed", type=nonnegative_int, default=None, help="stream seed (default: 0)")
+    psd.add_argument(
+        "--unit", choices=tuple(LENGTH_IN_MM), default=None,
+        help="length unit of the radii, --width and --height, recorded in packing.json "
+        "(default: none, dimensionless; a sieve table names its own)",
+    )  # fmt: skip
     strip = p.add_argument_group("strip (a box with --dim 3)")
     strip.add_argument(
         "--dim",
@@ -159,18 +165,22 @@ def _refuse_with(
 def _check_simulate_args(args: argparse.Namespace) -> None:
     """Cross-option checks of ``simulate`` (each option's own value is checked already)."""
     if args.psd_file is not None:
-        names = ("mu", "sigma", "law", "stream")
+        names = (*LAW_OPTIONS, "law", "stream")
         _refuse_with(args, "--psd-file", names, "the sieve table gives the radii")
+        if args.unit is not None:
+            _refuse_with(args, "--psd-file", ("unit",), "the table names its unit")
     elif args.stream is not None:
-        names = ("mu", "sigma", "law", "seed")
+        names = (*LAW_OPTIONS, "law", "seed")
         _refuse_with(args, "--stream", names, "the stream file gives the grains")
-    else:
+    elif args.law is None and all(getattr(args, name) is None for name in LAW_OPTIONS[2:]):
         missing = [f"--{name}" for name in ("mu", "sigma") if getattr(args, name) is None]
         if missing:
             raise InputError(
                 f"{' and '.join(missing)} required (or give --stream FILE to deposit a "
                 "given sequence)"
             )
+    else:
+        law_of_options(args)
     refuse_boundary(args, "a box of spheres is periodic in x and y, with no side walls")
     if args.window is not None and args.window[1] > args.height:
         raise InputError(
@@ -251,8 +261,9 @@ def _read_inputs(args: argparse.Namespace) -> _Inputs:
         )
     from porepack.psd import make_psd
 
-    law = args.law or "weighted-normal"
-    return _Inputs(psd=make_psd(law, args.mu, args.sigma, weight_exponent=args.dim))
+    law, _ = law_of_options(args)
+    params = {name: getattr(args, name) for name in LAW_OPTIONS}
+    return _Inputs(psd=make_psd(law, weight_exponent=args.dim, **params))
 
 
 def _deposit(args: argparse.Namespace, inputs: _Inputs) -> tuple[Packing, float, Paths | None]:
@@ -357,6 +368,9 @@ def _write_folder(
         extra["porosity_undefined"] = undefined
     if skipped is not None:
         extra["pictures_skipped"] = skipped
+    extra["length_unit"] = _length_unit(args, inputs)
+    if inputs.psd is not None:
+        extra["sedimentology"] = _sedimentology(inputs.psd, args.dim, extra["length_unit"])
     meta = pio.packing_metadata(
         packing, window=window, porosity=porosity, seconds=seconds, extra=extra
     )
@@ -368,6 +382,24 @@ def _write_folder(
 #: (5.4e-20 to 1.8e19): matplotlib fails on a pack of disks of radius 1e-38 (a singular
 #: transform; 1e-30 is drawn), so the band keeps a margin.
 PICTURE_EXPONENT = 64
+
+
+def _length_unit(args: argparse.Namespace, inputs: _Inputs) -> str | None:
+    """The length unit of the pack: --unit, the sieve table's, or None (dimensionless)."""
+    if inputs.psd_file is not None:
+        return str(inputs.psd_file["summary"]["unit"])
+    return args.unit  # type: ignore[no-any-return]
+
+
+def _sedimentology(psd: PSD, dim: int, unit: str | None) -> dict[str, Any]:
+    """`porepack.psd.describe` of the pack's PSD; without a unit, phi reads one length
+    unit as 1 mm (``unit_assumed``)."""
+    from porepack.psd import describe
+
+    stats = describe(psd, dim, unit or "mm")
+    if unit is None:
+        stats["unit_assumed"] = True
+    return stats
 
 
 def _pictures_skipped(packing: Packing) -> str | None:
