@@ -444,3 +444,32 @@ def test_simulate_records_no_unit_by_default_and_no_sedimentology_for_a_stream(
     assert cli.main([*args, "--unit", "um", "--no-plot", "--out", str(given)]) == 0
     meta = json.loads((given / "packing.json").read_text())
     assert meta["length_unit"] == "um" and "sedimentology" not in meta
+
+
+def test_analyze_gives_permeability_in_square_metres_and_darcy_for_a_pack_in_mm(
+    tmp_path: Path,
+) -> None:
+    pytest.importorskip("porespy")
+    pytest.importorskip("openpnm")
+    pytest.importorskip("lbmpy")
+    from porepack.flow.analysis import DARCY
+
+    runs = {}
+    for unit in ("mm", None):
+        pack = tmp_path / f"pack-{unit}"
+        args = ["simulate", "--dim", "3", "--mu", "1", "--sigma", "0", "--width", "8"]
+        args += ["--height", "12", "--seed", "3", "--no-plot", "--out", str(pack)]
+        assert cli.main([*args, *(["--unit", unit] if unit else [])]) == 0
+        out = tmp_path / f"an-{unit}"
+        code = cli.main(["analyze", str(pack), "--resolution", "4", "--directions", "z",
+                         "--solver", "network", "--no-structure", "--no-plot",
+                         "--out", str(out), "-q"])  # fmt: skip
+        assert code == 0
+        runs[unit] = json.loads((out / "analysis.json").read_text())
+    row, plain = runs["mm"]["permeability"][0], runs[None]["permeability"][0]
+    assert runs["mm"]["config"]["length_unit"] == "mm"
+    assert row["k_network"] == plain["k_network"] > 0
+    assert row["k_network_m2"] == pytest.approx(row["k_network"] * 1e-6, rel=1e-15)
+    assert row["k_network_darcy"] == pytest.approx(row["k_network_m2"] / 9.869233e-13)
+    assert row["k_kozeny_carman_darcy"] == pytest.approx(row["k_kozeny_carman"] * 1e-6 / DARCY)
+    assert row["k_lbm_m2"] is None and plain["k_network_m2"] is None

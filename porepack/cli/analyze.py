@@ -8,6 +8,7 @@ figures of `porepack.viz.flow` into ``--out`` (default ``PACK_DIR/analysis``).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 import porepack.cli.common as common
@@ -80,7 +81,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     from porepack.flow.analysis import AnalysisConfig, analyze, resolution_series
     from porepack.io.atomic import OutputFolder
     from porepack.io.jsonfiles import write_json
-    from porepack.io.packfiles import read_packing
+    from porepack.io.packfiles import read_length_unit, read_packing
     from porepack.io.tables import write_csv
     from porepack.optional import require
 
@@ -94,6 +95,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     for name in ("porespy", "openpnm", "lbmpy"):
         require(name)
     packing = read_packing(args.pack, check=True)
+    config = dataclasses.replace(config, length_unit=read_length_unit(args.pack))
     if packing.domain.grains != "spheres":
         raise InputError(
             f"{args.pack} holds a pack of disks; analyze takes a pack of spheres "
@@ -148,6 +150,8 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         parts = [f"k_{row['direction']}:"]
         if row["k_lbm"] is not None:
             parts.append(f"lbm {row['k_lbm']:.4g} ({row['lbm_over_kc']:.3f} KC)")
+            if row["k_lbm_darcy"] is not None:
+                parts.append(f"= {row['k_lbm_m2']:.4g} m^2 = {row['k_lbm_darcy']:.4g} darcy")
         if row["k_network"] is not None:
             parts.append(f"network {row['k_network']:.4g} ({row['network_over_kc']:.3f} KC)")
         if row["tortuosity"] is not None:

@@ -32,17 +32,39 @@ from porepack.flow.structure import PoreSizes, Tortuosity, pore_sizes, tortuosit
 from porepack.measure.raster import Window
 from porepack.measure.voxels import Voxels, voxelize
 from porepack.packing import Packing
+from porepack.psd.sedimentology import LENGTH_IN_MM
 
 __all__ = [
+    "DARCY",
     "DEFAULT_RESOLUTION",
     "MIN_RESOLUTION",
     "SOLVERS",
     "AnalysisConfig",
     "FlowAnalysis",
     "analyze",
+    "in_square_metres",
     "parse_directions",
     "resolution_series",
 ]
+
+#: One darcy in m^2.
+DARCY: Final[float] = 9.869233e-13
+
+
+def in_square_metres(k: float | None, unit: str | None) -> float | None:
+    """A permeability ``k`` in ``unit**2`` (a key of
+    `porepack.psd.sedimentology.LENGTH_IN_MM`) in m^2; None without a unit or a value.
+
+    Examples
+    --------
+    >>> in_square_metres(2.0, "mm"), in_square_metres(2.0, None)
+    (2e-06, None)
+    """
+    if k is None or unit is None:
+        return None
+    metres = LENGTH_IN_MM[unit] / 1000.0
+    return k * metres * metres
+
 
 #: Voxels per mean radius below which `analyze` refuses to solve (docs/flow-design.md).
 MIN_RESOLUTION: Final[float] = 4.0
@@ -89,6 +111,9 @@ class AnalysisConfig:
         The voxel side instead of ``resolution`` (so that packs of different mean radius
         give images of one shape); the resolution it gives must still be at least
         `MIN_RESOLUTION`.
+    length_unit : str, optional
+        The pack's length unit (``packing.json``'s ``length_unit``: um, mm, cm or m); with
+        it the permeabilities are also given in m^2 and darcy. None: dimensionless.
     """
 
     resolution: float = DEFAULT_RESOLUTION
@@ -98,8 +123,14 @@ class AnalysisConfig:
     lbm: LBMSettings = field(default_factory=LBMSettings)
     structure: bool = True
     voxel_size: float | None = None
+    length_unit: str | None = None
 
     def __post_init__(self) -> None:
+        if self.length_unit is not None and self.length_unit not in LENGTH_IN_MM:
+            raise InputError(
+                f"length unit must be one of {', '.join(LENGTH_IN_MM)} or none (got "
+                f"{self.length_unit!r}); fix length_unit in packing.json"
+            )
         if not (np.isfinite(self.resolution) and self.resolution >= MIN_RESOLUTION):
             raise InputError(
                 f"the resolution must be at least {MIN_RESOLUTION:g} voxels per mean radius "
@@ -192,11 +223,19 @@ class FlowAnalysis:
                     "network_over_lbm": None if k_lbm is None or k_net is None else k_net / k_lbm,
                     "tortuosity": None if tort is None else tort.tortuosity,
                     "formation_factor": None if tort is None else tort.formation_factor,
+                    **self._physical("lbm", k_lbm),
+                    **self._physical("network", k_net),
+                    **self._physical("kozeny_carman", kc),
                     "lbm_steps": None if a not in self.lbm else self.lbm[a].steps,
                     "lbm_converged": None if a not in self.lbm else self.lbm[a].converged,
                 }
             )
         return out
+
+    def _physical(self, route: str, k: float | None) -> dict[str, float | None]:
+        """``k`` (in the pack's length unit squared) in m^2 and darcy, None without a unit."""
+        m2 = in_square_metres(k, self.config.length_unit)
+        return {f"k_{route}_m2": m2, f"k_{route}_darcy": None if m2 is None else m2 / DARCY}
 
     def record(self) -> dict[str, Any]:
         """Everything, as written to ``analysis.json``."""
@@ -222,6 +261,7 @@ class FlowAnalysis:
                 },
                 "structure": cfg.structure,
                 "voxel_size": cfg.voxel_size,
+                "length_unit": cfg.length_unit,
             },
             "image": self.voxels.record(),
             "mean_radius": self.mean_radius,

@@ -65,6 +65,7 @@ __all__ = [
     "library_versions",
     "packing_metadata",
     "porepack_version",
+    "read_length_unit",
     "read_packing",
     "read_sphere_stream_csv",
     "read_stream_csv",
@@ -215,6 +216,16 @@ def _packing_paths(path: PathLike) -> tuple[Path, Path]:
         f"{p} is neither an output folder nor a packing .json/.csv file; "
         "give the folder written by 'porepack simulate --out'"
     )
+
+
+def read_length_unit(path: PathLike) -> str | None:
+    """The ``length_unit`` packing.json records for the pack at ``path`` (a folder or its
+    files, as `read_packing`); None for a dimensionless pack or a file written before the
+    key existed."""
+    json_path, _ = _packing_paths(path)
+    meta = read_json(json_path, what="pack record")
+    unit = meta.get("length_unit") if isinstance(meta, dict) else None
+    return None if unit is None else str(unit)
 
 
 def _check_grains(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
