@@ -119,7 +119,7 @@ def record_dim(record: Mapping[str, Any], *, where: str) -> int:
     if kind is None or not isinstance(named, Mapping):
         return int(dim)
     other = DOMAINS[kind]
-    if other.dim != dim:
+    if other is not case:
         raise InputError(
             f"{where}: 'domain' is a {kind} but 'dim' is {dim!r}; a {kind} is {other.dim}D"
         )
@@ -213,18 +213,19 @@ def packing_from_record(
     """
     width, height, seed, psd = check_pack_record(record, where=where, format=format)
     dim = record_dim(record, where=where)
-    given = sum(c is not None for c in (x, y, z))
-    if given != dim:
+    case = Domain.case(dim)
+    given = tuple(name for name, c in zip("xyz", (x, y, z), strict=True) if c is not None)
+    if given != case.axes:
         # the third coordinate is the height z of a sphere; disks have none
-        heights = "heights z" if z is not None else "no heights z"
+        heights = "heights z" if "z" in given else "no heights z"
         raise InputError(
-            f"{where}: the record describes {Domain.case(dim).grains} (dim {dim}) but the "
+            f"{where}: the record describes {case.grains} (dim {dim}) but the "
             f"data has {heights}; the files do not belong together"
         )
     if record["n_disks"] != x.shape[0]:
         raise InputError(
             f"{where}: says n_disks = {record['n_disks']!r} but the data holds {x.shape[0]} "
-            f"{Domain.case(dim).grains}; the files do not belong together"
+            f"{case.grains}; the files do not belong together"
         )
     try:
         return Packing(
