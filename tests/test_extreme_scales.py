@@ -21,6 +21,7 @@ from porepack.domain import Box, Strip
 from porepack.engines.native.deposition import trace_stream
 from porepack.engines.native.dimensions import DISKS, FIRST_CAPACITY, SPHERES
 from porepack.errors import InputError
+from porepack.io.packfiles import read_packing
 from porepack.measure.exact import band_porosity, length_units, slice_porosity
 from porepack.measure.spheres import slab_porosity, slab_profile
 from porepack.psd import make_psd
@@ -57,6 +58,8 @@ def test_the_issue_scales_give_a_pack_and_a_porosity(
     assert code == 0, err
     meta = json.loads((out / "packing.json").read_text())
     assert 0.1 < meta["porosity"] < 0.5
+    back = read_packing(out, check=True)  # its overlap and support checks square lengths
+    assert measure.porosity(back, tuple(meta["window"])) == meta["porosity"]
     csv = np.loadtxt(out / "packing.csv", delimiter=",", skiprows=1, ndmin=2)
     r = csv[:, dim]
     assert np.all(r >= float(mu) - 2 * float(sigma)) and np.all(r <= float(mu) + 2 * float(sigma))

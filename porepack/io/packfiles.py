@@ -22,8 +22,10 @@ This module never imports matplotlib.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as _dt
 import hashlib
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,6 +46,7 @@ from porepack.io.record import (
     record_dim,
 )
 from porepack.io.tables import format_columns, read_numeric_table
+from porepack.measure.exact import length_units
 from porepack.measure.invariants import overlaps
 from porepack.packing import FLOOR, NONE, Packing
 from porepack.psd import SAMPLER
@@ -251,7 +254,8 @@ def _check_grains(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
             f"{csv_path}:{row + 2}: {domain.grain} {row} ({up} = {float(h[row])!r}, r = "
             f"{float(r[row])!r}) reaches below the floor {up} = 0; the file is damaged"
         )
-    pairs, rel = overlaps(packing)
+    scaled = _in_measured_units(packing)
+    pairs, rel = overlaps(scaled)
     bad = rel > overlap_tol
     if bad.any():
         k = int(np.argmax(np.where(bad, rel, -np.inf)))
@@ -261,19 +265,35 @@ def _check_grains(packing: Packing, csv_path: Path, overlap_tol: float) -> None:
             f"{float(rel[k]):.3g} of the smaller radius (more than {overlap_tol:g}); "
             "a pack of porepack never overlaps, the file is damaged or edited"
         )
-    _check_supports(packing, csv_path, overlap_tol)
+    _check_supports(packing, csv_path, overlap_tol, scaled)
 
 
-def _check_supports(packing: Packing, csv_path: Path, tol: float) -> None:
-    """Every recorded support touches its grain (the floor: height ``r``) to ``tol``.
+def _in_measured_units(packing: Packing) -> Packing:
+    """``packing`` in the units its distances are checked in: itself, or for radii beyond
+    ``2**+-128`` (where squared distances over- or underflow) every length times the
+    power of two of `porepack.measure.exact.length_units`."""
+    e = length_units(packing.r)
+    if e == 0:
+        return packing
+    lengths = {name: np.ldexp(getattr(packing, name), e) for name in (*packing.domain.axes, "r")}
+    return dataclasses.replace(
+        packing, **lengths, width=math.ldexp(packing.width, e),
+        height=math.ldexp(packing.height, e), psd=None,
+    )  # fmt: skip
+
+
+def _check_supports(packing: Packing, csv_path: Path, tol: float, scaled: Packing) -> None:
+    """Every recorded support touches its grain (the floor: height ``r``) to ``tol``;
+    distances are measured on ``scaled`` (`_in_measured_units`).
 
     Disk tables store no supports, so this checks spheres only."""
     r, h, grain = packing.r, packing.heights, packing.domain.grain
     rows, cols = np.nonzero(packing.support >= 0)
     k = packing.support[rows, cols].astype(np.int64)
     if rows.size:
-        dist = packing.domain.distance(packing.centres[rows], packing.centres[k])
-        gap = np.abs(dist - (r[rows] + r[k])) / np.minimum(r[rows], r[k])
+        rs = scaled.r
+        dist = scaled.domain.distance(scaled.centres[rows], scaled.centres[k])
+        gap = np.abs(dist - (rs[rows] + rs[k])) / np.minimum(rs[rows], rs[k])
         bad = gap > tol
         if bad.any():
             m = int(np.argmax(np.where(bad, gap, -np.inf)))
