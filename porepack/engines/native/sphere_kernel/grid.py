@@ -135,7 +135,7 @@ def fall(
     nclass = sizes.shape[0]
     bj = -1
     best = -np.inf
-    ntie = np.int64(0)  # not Literal[int](0): _compact compiles once
+    ntie = int(np.int64(0))  # not Literal[int](0): _compact compiles once
     limit = pz + HEIGHT_TOL * r
     for step in range(nclass):
         c = nclass - 1 - step
@@ -286,7 +286,7 @@ def arc_contact(
     bk = -1
     bc = c1
     bs = s1
-    ntie = np.int64(0)  # not Literal[int](0): _compact compiles once
+    ntie = int(np.int64(0))  # not Literal[int](0): _compact compiles once
     # the end of the arc still searched
     ec = c1
     es = s1
